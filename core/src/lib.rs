@@ -1,0 +1,57 @@
+//! # gentlegrip-core
+//!
+//! The small, stable heart of gentlegrip: time and units, message types, the
+//! stage traits, the pipeline builder and its allocation-free tick, the safety
+//! supervisor, a wait-free hand-off for off-tick workers, and the plugin registry.
+//!
+//! A pipeline is `sensor → estimators → detector → force target → controller →
+//! supervisor → actuator`:
+//!
+//! | trait | reads | writes |
+//! |---|---|---|
+//! | [`TactileSensor`] | the device | [`TactileFrame`] |
+//! | [`ContactEstimator`] | frame | [`Estimates`] (contacts, [`ObjectBelief`]) |
+//! | [`SlipDetector`] | frame, estimates | [`SlipEstimate`] per finger |
+//! | [`ForceTarget`] | estimates, slip | [`ForceCommand`] |
+//! | [`GripController`] | estimates, setpoints | [`ActuatorCommand`] |
+//! | [`Supervisor`] (core, not a plugin) | command, contacts | the command sent |
+//! | [`GripperActuator`] | the command sent | the device, [`GripperState`] |
+//!
+//! Units are SI and named in every field (`_n` newtons, `_m` metres, `_s`
+//! seconds, `_pa` pascals, `_rad` radians); time is [`Time`], integer nanoseconds.
+//! No burn, no I/O and no threads here except [`handoff`] and the
+//! [`FixedRateRunner`].
+
+pub mod error;
+pub mod handoff;
+pub mod msg;
+pub mod pipeline;
+pub mod registry;
+pub mod resources;
+pub mod spec;
+pub mod stage;
+pub mod supervisor;
+pub mod time;
+
+pub use error::{ErrorKind, StageError};
+pub use msg::*;
+pub use pipeline::{
+    BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,
+    PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageRole, TickRecord,
+};
+pub use registry::{ParamSpec, ParamValue, PluginDescriptor, PluginKind};
+pub use resources::Resources;
+pub use spec::{
+    CommandMode, GripperSpec, ImageSpec, Provision, Requirement, SensorSpec, TaxelQuantity,
+};
+pub use stage::{
+    ContactEstimator, ForceTarget, GripController, GripperActuator, Lifecycle, SlipDetector,
+    StartContext, TactileSensor, TickContext,
+};
+pub use supervisor::{HoldReason, Interventions, Supervisor, SupervisorConfig};
+pub use time::Time;
+
+#[doc(hidden)]
+pub use inventory;
+#[doc(hidden)]
+pub use typetag;

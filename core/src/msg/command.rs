@@ -1,0 +1,96 @@
+use crate::spec::CommandMode;
+use crate::time::Time;
+
+/// What a force target asks of one finger.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum FingerSetpoint {
+    /// Keep the finger where it is.
+    #[default]
+    Hold,
+    /// Open the finger fully.
+    Open,
+    /// Press with this normal force, newtons.
+    Force(f64),
+    /// Move to this position, in the gripper's position unit (metres or counts, see [`CommandMode`]).
+    Position(f64),
+}
+
+/// The force target's output: a setpoint per finger and an optional wrist angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceCommand {
+    /// One setpoint per finger.
+    pub fingers: Vec<FingerSetpoint>,
+    /// Wrist rotation target in radians, if the target asks for one (paper 001 Algorithm 2).
+    pub wrist_angle_rad: Option<f64>,
+}
+
+impl ForceCommand {
+    /// All fingers on hold. Allocates.
+    pub fn new(fingers: usize) -> Self {
+        ForceCommand {
+            fingers: vec![FingerSetpoint::Hold; fingers],
+            wrist_angle_rad: None,
+        }
+    }
+    /// Set every finger to `setpoint`. Real-time safe.
+    pub fn set_all(&mut self, setpoint: FingerSetpoint) {
+        self.fingers.fill(setpoint);
+    }
+}
+
+/// The command sent to the gripper: one value per finger in the gripper's [`CommandMode`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorCommand {
+    /// The unit of `fingers`, fixed by the gripper at build time.
+    pub mode: CommandMode,
+    /// One value per finger, in the unit of `mode`.
+    pub fingers: Vec<f64>,
+    /// Wrist angle in radians, if commanded.
+    pub wrist_angle_rad: Option<f64>,
+}
+
+impl ActuatorCommand {
+    /// All fingers at zero in `mode`. Allocates.
+    pub fn new(mode: CommandMode, fingers: usize) -> Self {
+        ActuatorCommand {
+            mode,
+            fingers: vec![0.0; fingers],
+            wrist_angle_rad: None,
+        }
+    }
+    /// Copy values from another command of the same size. Real-time safe.
+    pub fn copy_from(&mut self, other: &ActuatorCommand) {
+        self.mode = other.mode;
+        self.fingers.copy_from_slice(&other.fingers);
+        self.wrist_angle_rad = other.wrist_angle_rad;
+    }
+    /// Whether every value is finite.
+    pub fn is_finite(&self) -> bool {
+        self.fingers.iter().all(|v| v.is_finite()) && self.wrist_angle_rad.is_none_or(f64::is_finite)
+    }
+}
+
+/// What the gripper reports about itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GripperState {
+    /// When the state was read.
+    pub stamp: Time,
+    /// Finger positions in the gripper's position unit (metres from open, or counts).
+    pub positions: Vec<f64>,
+    /// Per-finger force the gripper itself measures (motor current, built-in sensor), newtons; NaN if it cannot.
+    pub forces_n: Vec<f64>,
+    /// Current wrist angle in radians.
+    pub wrist_angle_rad: f64,
+}
+
+impl GripperState {
+    /// A state at the origin for `fingers` fingers. Allocates.
+    pub fn new(fingers: usize) -> Self {
+        GripperState {
+            stamp: Time::ZERO,
+            positions: vec![0.0; fingers],
+            forces_n: vec![f64::NAN; fingers],
+            wrist_angle_rad: 0.0,
+        }
+    }
+}

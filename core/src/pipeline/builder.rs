@@ -1,0 +1,355 @@
+use crate::error::StageError;
+use crate::msg::{ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame};
+use crate::pipeline::check::unmet;
+use crate::pipeline::tick::Pipeline;
+use crate::resources::Resources;
+use crate::spec::{CommandMode, GripperSpec, Provision, Requirement, SensorSpec};
+use crate::stage::{
+    ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, StartContext,
+    TactileSensor,
+};
+use crate::supervisor::{Interventions, Supervisor, SupervisorConfig};
+use crate::time::Time;
+use std::fmt;
+
+/// A stage's place in the tick, for messages and fault records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StageRole {
+    /// The tactile sensor.
+    Sensor,
+    /// The estimator at this index of the chain.
+    Estimator(usize),
+    /// The slip detector.
+    Detector,
+    /// The force target.
+    Target,
+    /// The controller.
+    Controller,
+    /// The gripper actuator.
+    Actuator,
+}
+
+impl StageRole {
+    /// The pipeline-file key of this stage (`estimators` for every estimator).
+    pub fn config_key(self) -> &'static str {
+        match self {
+            StageRole::Sensor => "sensor",
+            StageRole::Estimator(_) => "estimators",
+            StageRole::Detector => "detector",
+            StageRole::Target => "target",
+            StageRole::Controller => "controller",
+            StageRole::Actuator => "actuator",
+        }
+    }
+}
+
+impl fmt::Display for StageRole {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StageRole::Estimator(i) => write!(f, "estimators[{i}]"),
+            other => f.write_str(other.config_key()),
+        }
+    }
+}
+
+/// Why a pipeline could not be built. Every message names the stages involved.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BuildError {
+    /// The control rate is not a positive finite number or exceeds the gripper's.
+    #[error("control rate {rate_hz} Hz is invalid: {why}")]
+    InvalidRate {
+        /// The rate asked for, Hz.
+        rate_hz: f64,
+        /// Why it is invalid.
+        why: String,
+    },
+    /// The sensor covers more fingers than the gripper has, or none.
+    #[error("sensor `{sensor}` covers {sensor_fingers} finger(s) but gripper `{gripper}` has {gripper_fingers}; a sensor must cover 1 to {gripper_fingers} fingers")]
+    FingerMismatch {
+        /// Sensor model.
+        sensor: String,
+        /// Fingers the sensor covers.
+        sensor_fingers: usize,
+        /// Gripper model.
+        gripper: String,
+        /// Fingers the gripper has.
+        gripper_fingers: usize,
+    },
+    /// A stage needs something the sensor, gripper or earlier estimators do not give.
+    #[error("{role} `{stage}` needs {requirement}, but {have}")]
+    Unmet {
+        /// Where the stage sits.
+        role: StageRole,
+        /// The stage's type name.
+        stage: String,
+        /// What it needs.
+        requirement: String,
+        /// What there is instead.
+        have: String,
+    },
+    /// The controller cannot produce the gripper's command mode.
+    #[error("controller `{controller}` produces {modes}, but gripper `{gripper}` is commanded by {mode}")]
+    CommandMode {
+        /// Controller type name.
+        controller: String,
+        /// What it produces.
+        modes: String,
+        /// Gripper model.
+        gripper: String,
+        /// What the gripper takes.
+        mode: CommandMode,
+    },
+    /// A stage's start failed.
+    #[error("{role} `{stage}` failed to start: {source}")]
+    Start {
+        /// Where the stage sits.
+        role: StageRole,
+        /// The stage's type name.
+        stage: String,
+        /// The stage's error.
+        source: StageError,
+    },
+}
+
+impl BuildError {
+    /// The stage the error is about, if one.
+    pub fn role(&self) -> Option<StageRole> {
+        match self {
+            BuildError::Unmet { role, .. } | BuildError::Start { role, .. } => Some(*role),
+            BuildError::CommandMode { .. } => Some(StageRole::Controller),
+            BuildError::FingerMismatch { .. } => Some(StageRole::Sensor),
+            BuildError::InvalidRate { .. } => None,
+        }
+    }
+}
+
+/// Assembles a [`Pipeline`] from stages, checks it, sizes every buffer and starts it.
+pub struct PipelineBuilder {
+    pub(crate) name: String,
+    pub(crate) control_rate_hz: f64,
+    pub(crate) sensor: Box<dyn TactileSensor>,
+    pub(crate) estimators: Vec<Box<dyn ContactEstimator>>,
+    pub(crate) detector: Option<Box<dyn SlipDetector>>,
+    pub(crate) target: Box<dyn ForceTarget>,
+    pub(crate) controller: Box<dyn GripController>,
+    pub(crate) actuator: Box<dyn GripperActuator>,
+    pub(crate) supervisor: SupervisorConfig,
+}
+
+impl PipelineBuilder {
+    /// A pipeline of the four stages every grasp needs, at 50 Hz, with the default supervisor.
+    pub fn new(
+        sensor: Box<dyn TactileSensor>,
+        target: Box<dyn ForceTarget>,
+        controller: Box<dyn GripController>,
+        actuator: Box<dyn GripperActuator>,
+    ) -> Self {
+        PipelineBuilder {
+            name: "pipeline".into(),
+            control_rate_hz: 50.0,
+            sensor,
+            estimators: Vec::new(),
+            detector: None,
+            target,
+            controller,
+            actuator,
+            supervisor: SupervisorConfig::default(),
+        }
+    }
+    /// Name for messages and records.
+    pub fn name(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+    /// Control rate in hertz (default 50 Hz).
+    pub fn control_rate_hz(mut self, rate_hz: f64) -> Self {
+        self.control_rate_hz = rate_hz;
+        self
+    }
+    /// Append an estimator to the chain.
+    pub fn estimator(mut self, estimator: Box<dyn ContactEstimator>) -> Self {
+        self.estimators.push(estimator);
+        self
+    }
+    /// Set the slip detector (without one, every finger's slip state stays `Unknown`).
+    pub fn detector(mut self, detector: Box<dyn SlipDetector>) -> Self {
+        self.detector = Some(detector);
+        self
+    }
+    /// Set the supervisor's limits.
+    pub fn supervisor(mut self, config: SupervisorConfig) -> Self {
+        self.supervisor = config;
+        self
+    }
+
+    /// Check rates, finger counts, every requirement and the command mode, without
+    /// starting anything. Returns the sensor's and gripper's specs.
+    pub fn validate(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {
+        validate_parts(
+            self.control_rate_hz,
+            self.sensor.as_ref(),
+            &self.estimators,
+            self.detector.as_deref(),
+            self.target.as_ref(),
+            self.controller.as_ref(),
+            self.actuator.as_ref(),
+        )
+    }
+
+    /// Validate, allocate every buffer, start every stage (sensor and actuator first)
+    /// and read the gripper's pose as the supervisor's first hold. Not real-time safe.
+    pub fn build(mut self, resources: &mut Resources) -> Result<Pipeline, BuildError> {
+        let (sensor_spec, gripper_spec) = self.validate()?;
+        let period = Time::period_of_hz(self.control_rate_hz);
+        let mut ctx = StartContext {
+            sensor: &sensor_spec,
+            gripper: &gripper_spec,
+            control_period: period,
+            resources,
+        };
+        let started = |role: StageRole, name: &str, r: Result<(), StageError>| {
+            r.map_err(|source| BuildError::Start {
+                role,
+                stage: name.to_string(),
+                source,
+            })
+        };
+        started(StageRole::Sensor, self.sensor.typetag_name(), self.sensor.start(&mut ctx))?;
+        started(StageRole::Actuator, self.actuator.typetag_name(), self.actuator.start(&mut ctx))?;
+        for (i, e) in self.estimators.iter_mut().enumerate() {
+            started(StageRole::Estimator(i), e.typetag_name(), e.start(&mut ctx))?;
+        }
+        if let Some(d) = self.detector.as_mut() {
+            started(StageRole::Detector, d.typetag_name(), d.start(&mut ctx))?;
+        }
+        started(StageRole::Target, self.target.typetag_name(), self.target.start(&mut ctx))?;
+        started(
+            StageRole::Controller,
+            self.controller.typetag_name(),
+            self.controller.start(&mut ctx),
+        )?;
+
+        let fingers = gripper_spec.fingers;
+        let mut gripper_state = GripperState::new(fingers);
+        started(
+            StageRole::Actuator,
+            self.actuator.typetag_name(),
+            self.actuator.read_state(Time::ZERO, &mut gripper_state),
+        )?;
+        let mode = gripper_spec.command_mode;
+        let mut initial = ActuatorCommand::new(mode, fingers);
+        if matches!(mode, CommandMode::PositionM | CommandMode::PositionCounts) {
+            initial.fingers.copy_from_slice(&gripper_state.positions);
+        }
+        let mut estimates = Estimates::new(fingers);
+        if let Some(labels) = self.estimators.iter().map(|e| e.class_labels()).find(|l| !l.is_empty()) {
+            estimates.belief.class_probabilities = vec![0.0; labels.len()];
+            estimates.belief.class_labels = labels;
+        }
+        Ok(Pipeline {
+            name: self.name,
+            period,
+            frame: TactileFrame::for_spec(&sensor_spec),
+            scratch: TactileFrame::for_spec(&sensor_spec),
+            frame_accepted: false,
+            started_at: None,
+            gripper_state,
+            estimates,
+            slip: vec![SlipEstimate::default(); fingers],
+            target_out: ForceCommand::new(fingers),
+            requested: initial.clone(),
+            commanded: initial.clone(),
+            supervisor: Supervisor::new(self.supervisor, initial),
+            interventions: Interventions::default(),
+            totals: Interventions::default(),
+            fault: None,
+            index: 0,
+            sensor_spec,
+            gripper_spec,
+            sensor: self.sensor,
+            estimators: self.estimators,
+            detector: self.detector,
+            target: self.target,
+            controller: self.controller,
+            actuator: self.actuator,
+            stopped: false,
+        })
+    }
+}
+
+/// The builder's checks over borrowed stages; shared by [`PipelineBuilder::validate`]
+/// and the config loader (which validates before it owns a builder).
+pub(crate) fn validate_parts(
+    rate: f64,
+    sensor: &dyn TactileSensor,
+    estimators: &[Box<dyn ContactEstimator>],
+    detector: Option<&dyn SlipDetector>,
+    target: &dyn ForceTarget,
+    controller: &dyn GripController,
+    actuator: &dyn GripperActuator,
+) -> Result<(SensorSpec, GripperSpec), BuildError> {
+    let sensor_spec = sensor.spec();
+    let gripper = actuator.spec();
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(BuildError::InvalidRate {
+            rate_hz: rate,
+            why: "it must be a positive number".into(),
+        });
+    }
+    if rate > gripper.max_command_rate_hz {
+        return Err(BuildError::InvalidRate {
+            rate_hz: rate,
+            why: format!(
+                "gripper `{}` accepts at most {} Hz",
+                gripper.model, gripper.max_command_rate_hz
+            ),
+        });
+    }
+    if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
+        return Err(BuildError::FingerMismatch {
+            sensor: sensor_spec.model.clone(),
+            sensor_fingers: sensor_spec.fingers,
+            gripper: gripper.model.clone(),
+            gripper_fingers: gripper.fingers,
+        });
+    }
+    let check = |role: StageRole, stage: &str, reqs: Vec<Requirement>, provided: &[Provision]| {
+        for req in &reqs {
+            if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
+                return Err(BuildError::Unmet {
+                    role,
+                    stage: stage.to_string(),
+                    requirement: req.to_string(),
+                    have,
+                });
+            }
+        }
+        Ok(())
+    };
+    let mut provided: Vec<Provision> = Vec::new();
+    for (i, e) in estimators.iter().enumerate() {
+        check(StageRole::Estimator(i), e.typetag_name(), e.requirements(), &provided)?;
+        provided.extend(e.provides());
+    }
+    if let Some(d) = detector {
+        check(StageRole::Detector, d.typetag_name(), d.requirements(), &provided)?;
+    }
+    check(StageRole::Target, target.typetag_name(), target.requirements(), &provided)?;
+    check(
+        StageRole::Controller,
+        controller.typetag_name(),
+        controller.requirements(),
+        &provided,
+    )?;
+    let modes = controller.command_modes();
+    if !modes.contains(&gripper.command_mode) {
+        return Err(BuildError::CommandMode {
+            controller: controller.typetag_name().to_string(),
+            modes: modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(" or "),
+            gripper: gripper.model.clone(),
+            mode: gripper.command_mode,
+        });
+    }
+    Ok((sensor_spec, gripper))
+}

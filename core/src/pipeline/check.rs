@@ -1,0 +1,58 @@
+//! Compatibility of a stage's requirements with the sensor, the gripper and earlier estimators.
+
+use crate::spec::{GripperSpec, Provision, Requirement, SensorSpec};
+
+/// Why `req` is not met, or `None` if it is.
+pub(crate) fn unmet(
+    req: &Requirement,
+    sensor: &SensorSpec,
+    gripper: &GripperSpec,
+    provided: &[Provision],
+) -> Option<String> {
+    let ok = match req {
+        Requirement::Taxels {
+            quantity,
+            min_per_finger,
+        } => {
+            sensor.taxels_per_finger >= *min_per_finger
+                && quantity.is_none_or(|q| q == sensor.taxel_quantity)
+        }
+        Requirement::Electrodes(n) => sensor.electrodes_per_finger >= *n,
+        Requirement::Markers(n) => sensor.markers_per_finger >= *n,
+        Requirement::Image => sensor.image.is_some(),
+        Requirement::Fingers(n) => sensor.fingers == *n && gripper.fingers == *n,
+        Requirement::MinFingers(n) => sensor.fingers >= *n && gripper.fingers >= *n,
+        Requirement::CommandMode(m) => gripper.command_mode == *m,
+        Requirement::Wrist => gripper.has_wrist,
+        Requirement::Estimate(p) => provided.contains(p),
+    };
+    if ok {
+        return None;
+    }
+    let have = match req {
+        Requirement::Taxels { .. } => format!(
+            "sensor `{}` has {} taxel(s) per finger measuring {}",
+            sensor.model, sensor.taxels_per_finger, sensor.taxel_quantity
+        ),
+        Requirement::Electrodes(_) => format!(
+            "sensor `{}` has {} electrode(s) per finger",
+            sensor.model, sensor.electrodes_per_finger
+        ),
+        Requirement::Markers(_) => format!(
+            "sensor `{}` tracks {} marker(s) per finger",
+            sensor.model, sensor.markers_per_finger
+        ),
+        Requirement::Image => format!("sensor `{}` delivers no image", sensor.model),
+        Requirement::Fingers(_) | Requirement::MinFingers(_) => format!(
+            "sensor `{}` covers {} finger(s), gripper `{}` has {}",
+            sensor.model, sensor.fingers, gripper.model, gripper.fingers
+        ),
+        Requirement::CommandMode(_) => format!(
+            "gripper `{}` is commanded by {}",
+            gripper.model, gripper.command_mode
+        ),
+        Requirement::Wrist => format!("gripper `{}` has no wrist axis", gripper.model),
+        Requirement::Estimate(_) => "no earlier estimator provides it".to_string(),
+    };
+    Some(have)
+}

@@ -1,0 +1,14 @@
+//! The pipeline: builder, tick, record, configuration files and the fixed-rate runner.
+
+mod builder;
+mod check;
+mod config;
+mod record;
+mod runner;
+mod tick;
+
+pub use builder::{BuildError, PipelineBuilder, StageRole};
+pub use config::{ConfigError, ConfigErrorKind, PipelineConfig};
+pub use record::{FrameStatus, StageFault, TickRecord};
+pub use runner::{FixedRateRunner, RunnerReport};
+pub use tick::Pipeline;

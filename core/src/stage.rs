@@ -1,0 +1,165 @@
+//! The stage traits of the tick.
+//!
+//! `sensor.read → estimators → detector → force target → controller → supervisor → actuator`.
+//!
+//! Every trait shares one [`Lifecycle`] with no-op defaults. Methods marked
+//! **real-time safe** run inside the tick and must not allocate, block on a lock,
+//! do I/O (other than the sensor read and actuator write) or format strings;
+//! the zero-allocation test enforces the first of these for every preset.
+//!
+//! By construction a sensor cannot command: [`TactileSensor`] gets no access to
+//! the actuator or to any command, and only the pipeline (after the supervisor)
+//! calls [`GripperActuator::command`].
+
+use crate::error::StageError;
+use crate::msg::{
+    ActuatorCommand, Estimates, ForceCommand, GripperState, ReadStatus, SlipEstimate,
+    TactileFrame, TaskContext,
+};
+use crate::resources::Resources;
+use crate::spec::{CommandMode, GripperSpec, Provision, Requirement, SensorSpec};
+use crate::time::Time;
+
+/// What a stage may look at when it starts: the specs it is wired to and the host's resources.
+pub struct StartContext<'a> {
+    /// The pipeline's sensor.
+    pub sensor: &'a SensorSpec,
+    /// The pipeline's gripper.
+    pub gripper: &'a GripperSpec,
+    /// The pipeline's control period.
+    pub control_period: Time,
+    /// Values the host offers (simulator ports, buses, models).
+    pub resources: &'a mut Resources,
+}
+
+/// The lifecycle every stage shares. All methods have no-op defaults.
+pub trait Lifecycle {
+    /// Called once after the pipeline is built and before the first tick: open
+    /// devices, take resources, size internal buffers. May allocate; not real-time safe.
+    fn start(&mut self, _ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        Ok(())
+    }
+    /// Forget everything learned about the current object, for a new grasp. Real-time safe.
+    fn reset(&mut self) {}
+    /// Called once when the pipeline stops: release devices. Not real-time safe.
+    fn stop(&mut self) {}
+}
+
+/// What every processing stage sees each tick besides its inputs.
+#[derive(Clone, Copy)]
+pub struct TickContext<'a> {
+    /// The pipeline clock at this tick.
+    pub now: Time,
+    /// The control period (time since the previous tick in a fixed-rate loop).
+    pub period: Time,
+    /// Whether the frame is new this tick (`false`: the previous frame, repeated).
+    pub frame_fresh: bool,
+    /// What the application asks of the grasp.
+    pub task: &'a TaskContext,
+    /// The gripper's latest reported state.
+    pub gripper: &'a GripperState,
+    /// The sensor's spec.
+    pub sensor: &'a SensorSpec,
+    /// The gripper's spec.
+    pub gripper_spec: &'a GripperSpec,
+}
+
+/// A tactile sensor: hardware driver or simulated model. Reads only; cannot command.
+#[typetag::serde(tag = "type")]
+pub trait TactileSensor: Lifecycle + Send {
+    /// What the sensor delivers; the builder sizes the frame from it. Called at build time.
+    fn spec(&self) -> SensorSpec;
+    /// Write the newest sample into `frame` (all buffers are pre-sized from [`Self::spec`]).
+    /// Return [`ReadStatus::NoNewData`] and leave `frame` untouched if nothing new arrived.
+    /// **Real-time safe.**
+    fn read(&mut self, now: Time, frame: &mut TactileFrame) -> Result<ReadStatus, StageError>;
+}
+
+/// Raw frame → contact estimates and object beliefs (calibration, contact regions,
+/// friction and weight, material). Estimators run in order; each sees what earlier
+/// ones wrote.
+#[typetag::serde(tag = "type")]
+pub trait ContactEstimator: Lifecycle + Send {
+    /// What this estimator needs. Called at build time.
+    fn requirements(&self) -> Vec<Requirement> {
+        Vec::new()
+    }
+    /// What this estimator writes for later stages. Called at build time.
+    fn provides(&self) -> Vec<Provision>;
+    /// Labels of the object classes this estimator scores, if it provides
+    /// [`Provision::ObjectClass`]; the builder sizes the belief's probabilities from them.
+    fn class_labels(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Update `estimates` from the frame. **Real-time safe.**
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        frame: &TactileFrame,
+        estimates: &mut Estimates,
+    ) -> Result<(), StageError>;
+}
+
+/// Decides per finger whether the contact slips.
+#[typetag::serde(tag = "type")]
+pub trait SlipDetector: Lifecycle + Send {
+    /// What this detector needs. Called at build time.
+    fn requirements(&self) -> Vec<Requirement> {
+        Vec::new()
+    }
+    /// Write one [`SlipEstimate`] per finger into `slip`. **Real-time safe.**
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        frame: &TactileFrame,
+        estimates: &Estimates,
+        slip: &mut [SlipEstimate],
+    ) -> Result<(), StageError>;
+}
+
+/// Decides how firmly each finger should hold (force search, regulation, minimum force).
+#[typetag::serde(tag = "type")]
+pub trait ForceTarget: Lifecycle + Send {
+    /// What this target needs. Called at build time.
+    fn requirements(&self) -> Vec<Requirement> {
+        Vec::new()
+    }
+    /// Write a setpoint per finger into `out`. **Real-time safe.**
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        estimates: &Estimates,
+        slip: &[SlipEstimate],
+        out: &mut ForceCommand,
+    ) -> Result<(), StageError>;
+}
+
+/// Turns setpoints into gripper commands (admittance, PID, LQR, position pass-through).
+#[typetag::serde(tag = "type")]
+pub trait GripController: Lifecycle + Send {
+    /// What this controller needs. Called at build time.
+    fn requirements(&self) -> Vec<Requirement> {
+        Vec::new()
+    }
+    /// The command modes this controller can produce; the gripper's must be among them.
+    fn command_modes(&self) -> &'static [CommandMode];
+    /// Write a command in `out.mode` per finger. **Real-time safe.**
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        estimates: &Estimates,
+        target: &ForceCommand,
+        out: &mut ActuatorCommand,
+    ) -> Result<(), StageError>;
+}
+
+/// A gripper: hardware driver or simulated model.
+#[typetag::serde(tag = "type")]
+pub trait GripperActuator: Lifecycle + Send {
+    /// What the gripper accepts. Called at build time.
+    fn spec(&self) -> GripperSpec;
+    /// Write the gripper's current state into `state`. **Real-time safe.**
+    fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError>;
+    /// Send a command that the supervisor has already checked. **Real-time safe.**
+    fn command(&mut self, now: Time, command: &ActuatorCommand) -> Result<(), StageError>;
+}

@@ -1,0 +1,386 @@
+//! The safety supervisor: always the last stage before the actuator.
+//!
+//! No plugin can bypass it: the pipeline owns it, calls it every tick between
+//! the controller and [`crate::GripperActuator::command`], and hands the actuator
+//! only the supervisor's output. Every intervention is counted in the tick record.
+
+use crate::msg::{ActuatorCommand, ContactEstimate, GripperState};
+use crate::registry::ParamSpec;
+use crate::spec::{CommandMode, GripperSpec};
+use crate::time::Time;
+use serde::{Deserialize, Serialize};
+
+/// Limits the supervisor enforces. Loaded from a pipeline file's `[supervisor]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SupervisorConfig {
+    /// Hard per-finger normal-force cap in newtons (default 20 N). Force commands are
+    /// clamped to it; for position and torque grippers a finger measured above it may
+    /// not close further and backs off by one slew step per tick.
+    pub max_force_n: f64,
+    /// Largest change of a force command, N/s (default 50 N/s).
+    pub max_force_rate_n_per_s: f64,
+    /// Largest finger speed for position grippers in metres, m/s (default 0.05 m/s).
+    pub max_speed_m_per_s: f64,
+    /// Largest finger speed for position grippers in counts, counts/s (default 500 counts/s).
+    pub max_speed_counts_per_s: f64,
+    /// Largest joint torque magnitude, N·m (default 1 N·m).
+    pub max_torque_nm: f64,
+    /// Largest change of a torque command, N·m/s (default 5 N·m/s).
+    pub max_torque_rate_nm_per_s: f64,
+    /// Largest wrist rotation speed, rad/s (default 1 rad/s).
+    pub max_wrist_rate_rad_per_s: f64,
+    /// A sensor frame older than this, in seconds, is stale: the gripper holds (default 0.1 s).
+    pub stale_after_s: f64,
+}
+
+impl Default for SupervisorConfig {
+    fn default() -> Self {
+        SupervisorConfig {
+            max_force_n: 20.0,
+            max_force_rate_n_per_s: 50.0,
+            max_speed_m_per_s: 0.05,
+            max_speed_counts_per_s: 500.0,
+            max_torque_nm: 1.0,
+            max_torque_rate_nm_per_s: 5.0,
+            max_wrist_rate_rad_per_s: 1.0,
+            stale_after_s: 0.1,
+        }
+    }
+}
+
+impl SupervisorConfig {
+    /// Parameter descriptions with units and allowed ranges (checked when a file is loaded).
+    pub const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::float("max_force_n", "N", 20.0, 0.0, 500.0, "per-finger normal-force cap"),
+        ParamSpec::float("max_force_rate_n_per_s", "N/s", 50.0, 0.0, 1.0e4, "force-command slew limit"),
+        ParamSpec::float("max_speed_m_per_s", "m/s", 0.05, 0.0, 2.0, "finger speed limit (metres)"),
+        ParamSpec::float("max_speed_counts_per_s", "counts/s", 500.0, 0.0, 1.0e5, "finger speed limit (counts)"),
+        ParamSpec::float("max_torque_nm", "N·m", 1.0, 0.0, 100.0, "joint torque cap"),
+        ParamSpec::float("max_torque_rate_nm_per_s", "N·m/s", 5.0, 0.0, 1.0e4, "torque-command slew limit"),
+        ParamSpec::float("max_wrist_rate_rad_per_s", "rad/s", 1.0, 0.0, 20.0, "wrist speed limit"),
+        ParamSpec::float("stale_after_s", "s", 0.1, 0.0, 10.0, "stale-sensor watchdog timeout"),
+    ];
+}
+
+/// Interventions of the supervisor, counted per finger and event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Interventions {
+    /// A finger's command was limited by the force cap.
+    pub force_cap: u64,
+    /// A finger's (or the wrist's) command was slew-limited.
+    pub slew_limit: u64,
+    /// A finger's command was outside the gripper's range and clamped.
+    pub range_clamp: u64,
+    /// The sensor was stale: the gripper held its last safe command.
+    pub stale_hold: u64,
+    /// A sensor frame with NaN/inf was rejected: held.
+    pub non_finite_frame: u64,
+    /// The controller produced NaN/inf: held.
+    pub non_finite_command: u64,
+    /// A stage returned an error: held.
+    pub stage_fault: u64,
+}
+
+impl Interventions {
+    /// Sum of all counts.
+    pub fn total(&self) -> u64 {
+        self.force_cap
+            + self.slew_limit
+            + self.range_clamp
+            + self.stale_hold
+            + self.non_finite_frame
+            + self.non_finite_command
+            + self.stage_fault
+    }
+    /// Add another set of counts into this one.
+    pub fn accumulate(&mut self, other: &Interventions) {
+        self.force_cap += other.force_cap;
+        self.slew_limit += other.slew_limit;
+        self.range_clamp += other.range_clamp;
+        self.stale_hold += other.stale_hold;
+        self.non_finite_frame += other.non_finite_frame;
+        self.non_finite_command += other.non_finite_command;
+        self.stage_fault += other.stage_fault;
+    }
+}
+
+/// Why the supervisor must hold this tick, decided by the pipeline before calling it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HoldReason {
+    /// No fresh sensor frame within `stale_after_s`.
+    StaleSensor,
+    /// The newest frame had NaN/inf and was rejected.
+    NonFiniteFrame,
+    /// A stage failed.
+    StageFault,
+}
+
+/// The supervisor's state: its limits and the last command it let through.
+#[derive(Debug, Clone)]
+pub struct Supervisor {
+    config: SupervisorConfig,
+    last_safe: ActuatorCommand,
+}
+
+impl Supervisor {
+    /// A supervisor whose first hold is `initial` (normally the gripper's current pose).
+    pub fn new(config: SupervisorConfig, initial: ActuatorCommand) -> Self {
+        Supervisor {
+            config,
+            last_safe: initial,
+        }
+    }
+
+    /// The limits in force.
+    pub fn config(&self) -> &SupervisorConfig {
+        &self.config
+    }
+
+    /// The last command let through.
+    pub fn last_safe(&self) -> &ActuatorCommand {
+        &self.last_safe
+    }
+
+    /// Replace the command to hold on (for example after reading the gripper pose at start).
+    pub fn set_last_safe(&mut self, command: &ActuatorCommand) {
+        self.last_safe.copy_from(command);
+    }
+
+    /// Turn the controller's `requested` command into the command sent, `out`.
+    /// `hold` forces the last safe command. `contacts` and `gripper` give measured
+    /// forces for the cap of position and torque grippers. Counts into `counts`.
+    /// **Real-time safe.**
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply(
+        &mut self,
+        period: Time,
+        hold: Option<HoldReason>,
+        requested: &ActuatorCommand,
+        contacts: &[ContactEstimate],
+        gripper: &GripperState,
+        spec: &GripperSpec,
+        out: &mut ActuatorCommand,
+        counts: &mut Interventions,
+    ) {
+        let hold = match hold {
+            Some(r) => Some(r),
+            None if !requested.is_finite() => {
+                counts.non_finite_command += 1;
+                Some(HoldReason::StageFault)
+            }
+            None => None,
+        };
+        if let Some(reason) = hold {
+            match reason {
+                HoldReason::StaleSensor => counts.stale_hold += 1,
+                HoldReason::NonFiniteFrame => counts.non_finite_frame += 1,
+                HoldReason::StageFault => counts.stage_fault += 1,
+            }
+            out.copy_from(&self.last_safe);
+            return;
+        }
+
+        let dt = period.as_secs_f64();
+        let c = &self.config;
+        let (rate, cap) = match spec.command_mode {
+            CommandMode::PositionM => (c.max_speed_m_per_s, None),
+            CommandMode::PositionCounts => (c.max_speed_counts_per_s, None),
+            CommandMode::ForceN => (c.max_force_rate_n_per_s, Some(c.max_force_n)),
+            CommandMode::TorqueNm => (c.max_torque_rate_nm_per_s, Some(c.max_torque_nm)),
+        };
+        let step = rate * dt;
+        out.mode = spec.command_mode;
+        for (i, value) in out.fingers.iter_mut().enumerate() {
+            let last = self.last_safe.fingers[i];
+            let mut v = requested.fingers[i];
+            if v < spec.command_min || v > spec.command_max {
+                v = v.clamp(spec.command_min, spec.command_max);
+                counts.range_clamp += 1;
+            }
+            if let Some(cap) = cap
+                && v.abs() > cap
+            {
+                v = v.clamp(-cap, cap);
+                counts.force_cap += 1;
+            }
+            // Position and torque grippers cannot be capped by value: use the
+            // measured force and forbid closing (closing is positive in every mode).
+            if spec.command_mode != CommandMode::ForceN
+                && measured_force_n(contacts, gripper, i).is_some_and(|f| f > c.max_force_n)
+            {
+                let backed_off = (last - step).max(spec.command_min);
+                if v > backed_off {
+                    v = backed_off;
+                    counts.force_cap += 1;
+                }
+            }
+            if (v - last).abs() > step {
+                v = last + (v - last).clamp(-step, step);
+                counts.slew_limit += 1;
+            }
+            *value = v;
+        }
+        out.wrist_angle_rad = match (spec.has_wrist, requested.wrist_angle_rad) {
+            (true, Some(target)) => {
+                let target = target.clamp(-spec.wrist_limit_rad, spec.wrist_limit_rad);
+                let from = self.last_safe.wrist_angle_rad.unwrap_or(gripper.wrist_angle_rad);
+                let wstep = c.max_wrist_rate_rad_per_s * dt;
+                if (target - from).abs() > wstep {
+                    counts.slew_limit += 1;
+                    Some(from + (target - from).clamp(-wstep, wstep))
+                } else {
+                    Some(target)
+                }
+            }
+            (true, None) => self.last_safe.wrist_angle_rad,
+            (false, _) => None,
+        };
+        self.last_safe.copy_from(out);
+    }
+}
+
+/// The best measured normal force on finger `i`: the estimator's if valid, else the gripper's own.
+fn measured_force_n(contacts: &[ContactEstimate], gripper: &GripperState, i: usize) -> Option<f64> {
+    match contacts.get(i) {
+        Some(c) if c.valid && c.normal_n().is_finite() => Some(c.normal_n()),
+        _ => gripper.forces_n.get(i).copied().filter(|f| f.is_finite()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(mode: CommandMode, max: f64) -> GripperSpec {
+        GripperSpec {
+            model: "test".into(),
+            fingers: 2,
+            command_mode: mode,
+            command_min: 0.0,
+            command_max: max,
+            max_command_rate_hz: 100.0,
+            has_wrist: true,
+            wrist_limit_rad: 1.5,
+        }
+    }
+
+    struct Case {
+        sup: Supervisor,
+        spec: GripperSpec,
+        contacts: Vec<ContactEstimate>,
+        gripper: GripperState,
+        out: ActuatorCommand,
+        counts: Interventions,
+    }
+
+    impl Case {
+        fn new(mode: CommandMode, max: f64, start: [f64; 2]) -> Self {
+            let mut initial = ActuatorCommand::new(mode, 2);
+            initial.fingers.copy_from_slice(&start);
+            Case {
+                sup: Supervisor::new(SupervisorConfig::default(), initial),
+                spec: spec(mode, max),
+                contacts: vec![ContactEstimate::default(); 2],
+                gripper: GripperState::new(2),
+                out: ActuatorCommand::new(mode, 2),
+                counts: Interventions::default(),
+            }
+        }
+        fn run(&mut self, hold: Option<HoldReason>, req: [f64; 2]) -> [f64; 2] {
+            let mut r = ActuatorCommand::new(self.spec.command_mode, 2);
+            r.fingers.copy_from_slice(&req);
+            self.sup.apply(
+                Time::from_millis(20),
+                hold,
+                &r,
+                &self.contacts,
+                &self.gripper,
+                &self.spec,
+                &mut self.out,
+                &mut self.counts,
+            );
+            [self.out.fingers[0], self.out.fingers[1]]
+        }
+    }
+
+    #[test]
+    fn force_commands_are_capped() {
+        let mut c = Case::new(CommandMode::ForceN, 100.0, [19.5, 0.0]);
+        let out = c.run(None, [30.0, 0.5]);
+        assert_eq!(out, [20.0, 0.5]);
+        assert_eq!(c.counts.force_cap, 1);
+    }
+
+    #[test]
+    fn position_gripper_over_the_cap_backs_off() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.010, 0.010]);
+        c.contacts[0].valid = true;
+        c.contacts[0].force_n.z = 25.0; // above the 20 N default cap
+        let out = c.run(None, [0.012, 0.0101]);
+        let step = 0.05 * 0.02;
+        assert!((out[0] - (0.010 - step)).abs() < 1e-12, "{out:?}");
+        assert!((out[1] - 0.0101).abs() < 1e-12);
+        assert_eq!(c.counts.force_cap, 1);
+    }
+
+    #[test]
+    fn slew_is_limited() {
+        let mut c = Case::new(CommandMode::PositionCounts, 255.0, [100.0, 100.0]);
+        let out = c.run(None, [200.0, 101.0]);
+        assert_eq!(out, [110.0, 101.0]); // 500 counts/s × 20 ms
+        assert_eq!(c.counts.slew_limit, 1);
+    }
+
+    #[test]
+    fn out_of_range_is_clamped() {
+        let mut c = Case::new(CommandMode::PositionCounts, 255.0, [250.0, 0.0]);
+        let out = c.run(None, [300.0, -3.0]);
+        assert_eq!(out, [255.0, 0.0]);
+        assert_eq!(c.counts.range_clamp, 2);
+    }
+
+    #[test]
+    fn stale_sensor_holds_the_last_safe_command() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.01, 0.02]);
+        let out = c.run(Some(HoldReason::StaleSensor), [0.03, 0.03]);
+        assert_eq!(out, [0.01, 0.02]);
+        assert_eq!(c.counts.stale_hold, 1);
+    }
+
+    #[test]
+    fn non_finite_frame_and_command_hold() {
+        let mut c = Case::new(CommandMode::ForceN, 100.0, [1.0, 1.0]);
+        assert_eq!(c.run(Some(HoldReason::NonFiniteFrame), [5.0, 5.0]), [1.0, 1.0]);
+        assert_eq!(c.counts.non_finite_frame, 1);
+        assert_eq!(c.run(None, [f64::NAN, 2.0]), [1.0, 1.0]);
+        assert_eq!(c.counts.non_finite_command, 1);
+        assert_eq!(c.run(None, [1.2, 1.2]), [1.2, 1.2]);
+    }
+
+    #[test]
+    fn stage_fault_holds() {
+        let mut c = Case::new(CommandMode::TorqueNm, 1.0, [0.2, 0.2]);
+        assert_eq!(c.run(Some(HoldReason::StageFault), [0.9, 0.9]), [0.2, 0.2]);
+        assert_eq!(c.counts.stage_fault, 1);
+    }
+
+    #[test]
+    fn wrist_is_limited_and_slewed() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.0, 0.0]);
+        let mut r = ActuatorCommand::new(CommandMode::PositionM, 2);
+        r.wrist_angle_rad = Some(3.0);
+        c.sup.apply(
+            Time::from_millis(20),
+            None,
+            &r,
+            &c.contacts,
+            &c.gripper,
+            &c.spec,
+            &mut c.out,
+            &mut c.counts,
+        );
+        assert!((c.out.wrist_angle_rad.unwrap() - 0.02).abs() < 1e-12);
+        assert_eq!(c.counts.slew_limit, 1);
+    }
+}

@@ -1,0 +1,147 @@
+//! The tick's mechanics, with in-test plugins: record contents, supervisor holds, faults.
+
+mod common;
+
+use common::*;
+use gentlegrip_core::*;
+
+fn build(text: &str) -> Pipeline {
+    PipelineConfig::from_toml(text, "<test>")
+        .expect("config parses")
+        .build(&mut Resources::new())
+        .expect("pipeline builds")
+}
+
+fn ms(t: u64) -> Time {
+    Time::from_millis(t)
+}
+
+#[test]
+fn record_carries_every_stage_output() {
+    let mut p = build(BASE);
+    let task = TaskContext::in_phase(TaskPhase::Grasp);
+    let r = p.tick(ms(10), &task);
+    assert_eq!(r.frame_status, FrameStatus::Fresh);
+    assert!(r.estimates.contacts[0].valid);
+    assert_eq!(r.estimates.contacts[0].normal_n(), 1.0);
+    assert_eq!(r.slip[0].state, SlipState::Stable);
+    assert_eq!(r.target.fingers[0], FingerSetpoint::Force(2.0));
+    assert_eq!(r.requested.fingers, vec![2.0, 2.0]);
+    // 50 N/s × 10 ms = 0.5 N per tick from the initial 0 N.
+    assert_eq!(r.commanded.fingers, vec![0.5, 0.5]);
+    assert_eq!(r.interventions.slew_limit, 2);
+    assert!(r.fault.is_none());
+}
+
+#[test]
+fn nan_frame_holds_last_safe_command() {
+    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nnan_at = 2");
+    let mut p = build(&text);
+    let task = TaskContext::in_phase(TaskPhase::Grasp);
+    let a = p.tick(ms(0), &task).commanded.fingers.clone();
+    let b = p.tick(ms(10), &task).commanded.fingers.clone();
+    assert!(b[0] > a[0]);
+    let r = p.tick(ms(20), &task);
+    assert_eq!(r.frame_status, FrameStatus::Rejected);
+    assert_eq!(r.commanded.fingers, b, "held the last safe command");
+    assert_eq!(r.interventions.non_finite_frame, 1);
+    assert!(r.frame.is_finite(), "the stages never see the NaN frame");
+    let r = p.tick(ms(30), &task);
+    assert_eq!(r.frame_status, FrameStatus::Fresh);
+    assert!(r.commanded.fingers[0] > b[0]);
+    assert_eq!(r.total_interventions.non_finite_frame, 1);
+}
+
+#[test]
+fn silent_sensor_goes_stale_and_holds() {
+    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nsilent_after = 1");
+    let mut p = build(&text);
+    let task = TaskContext::in_phase(TaskPhase::Grasp);
+    let first = p.tick(ms(0), &task).commanded.fingers.clone();
+    // Within the default 0.1 s the repeated frame is still used.
+    let r = p.tick(ms(50), &task);
+    assert_eq!(r.frame_status, FrameStatus::Repeated);
+    assert_eq!(r.interventions.stale_hold, 0);
+    let held = r.commanded.fingers.clone();
+    assert!(held[0] > first[0]);
+    let r = p.tick(ms(150), &task);
+    assert_eq!(r.interventions.stale_hold, 1);
+    assert_eq!(r.commanded.fingers, held);
+}
+
+#[test]
+fn failing_stage_is_named_and_the_gripper_holds() {
+    let text = BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nfail_at = 1");
+    let sent: Sent = Default::default();
+    let mut res = Resources::new().with(sent.clone());
+    let mut p = PipelineConfig::from_toml(&text, "<test>").unwrap().build(&mut res).unwrap();
+    let task = TaskContext::in_phase(TaskPhase::Grasp);
+    let a = p.tick(ms(0), &task).commanded.fingers.clone();
+    let r = p.tick(ms(10), &task);
+    let f = r.fault.expect("fault recorded");
+    assert_eq!(f.role, StageRole::Target);
+    assert_eq!(f.kind, ErrorKind::InvalidData);
+    assert_eq!(r.commanded.fingers, a);
+    assert_eq!(r.interventions.stage_fault, 1);
+    assert_eq!(*sent.lock().unwrap(), a, "the actuator received the hold");
+}
+
+#[test]
+fn sensor_error_is_a_fault_not_a_panic() {
+    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nfail_at = 0");
+    let mut p = build(&text);
+    let r = p.tick(ms(0), &TaskContext::default());
+    assert_eq!(r.frame_status, FrameStatus::Failed);
+    assert_eq!(r.fault.unwrap().role, StageRole::Sensor);
+    assert_eq!(r.fault.unwrap().kind, ErrorKind::Bus);
+}
+
+#[test]
+fn builder_from_code_matches_file() {
+    let b = PipelineBuilder::new(
+        Box::new(ScriptedSensor::default()),
+        Box::new(StepTarget::default()),
+        Box::new(ForcePassThrough::default()),
+        Box::new(RecordingGripper::default()),
+    )
+    .name("code")
+    .control_rate_hz(100.0)
+    .estimator(Box::new(TaxelForce::default()))
+    .detector(Box::new(LowForceSlip::default()));
+    let mut p = b.build(&mut Resources::new()).unwrap();
+    let mut q = build(BASE);
+    let task = TaskContext::in_phase(TaskPhase::Grasp);
+    for t in 0..20 {
+        let a = p.tick(ms(10 * t), &task).commanded.fingers.clone();
+        let b = q.tick(ms(10 * t), &task).commanded.fingers.clone();
+        assert_eq!(a, b);
+    }
+    assert_eq!(p.stage_names().len(), 6);
+}
+
+#[test]
+fn slip_raises_the_target() {
+    let text = BASE.replace("force_n = 1.0", "").replace(
+        "type = \"test_scripted_sensor\"",
+        "type = \"test_scripted_sensor\"\nforce_n = 0.1",
+    );
+    let mut p = build(&text);
+    let r = p.tick(ms(0), &TaskContext::in_phase(TaskPhase::Grasp));
+    assert_eq!(r.slip[0].state, SlipState::Slipping);
+    assert_eq!(r.target.fingers[0], FingerSetpoint::Force(2.1));
+}
+
+#[test]
+fn runner_ticks_at_rate_and_stops_cleanly() {
+    let p = build(BASE);
+    let (mut tx, rx) = gentlegrip_core::handoff::handoff(TaskContext::default());
+    tx.publish(Time::ZERO, TaskContext::in_phase(TaskPhase::Grasp));
+    let runner = FixedRateRunner::spawn(p, rx).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(120));
+    assert!(runner.is_running());
+    let (p, report) = runner.stop();
+    // 100 Hz for ~120 ms: at least a few ticks, and never more than the wall time allows.
+    assert!(report.ticks >= 3 && report.ticks <= 14, "{report:?}");
+    assert_eq!(p.ticks(), report.ticks);
+    assert_eq!(report.faulted_ticks, 0);
+}
