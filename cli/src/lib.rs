@@ -1,1 +1,29 @@
-//! placeholder
+//! # gentlegrip-cli
+//!
+//! The `gentlegrip` command-line tool, and the pieces of it that tests and
+//! benchmarks share: the list of preset pipelines and the link to every plugin crate.
+
+use std::path::PathBuf;
+
+// Name every plugin crate so the linker keeps their registrations (inventory
+// entries of an unreferenced crate are dropped); the registry test checks the list.
+use gentlegrip_baseline as _;
+use gentlegrip_sim as _;
+use gentlegrip_taxel_force as _;
+
+pub mod commands;
+
+/// The folder of preset pipelines shipped with the workspace.
+pub fn pipelines_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../pipelines")
+}
+
+/// Every preset pipeline file, sorted by name.
+pub fn presets() -> std::io::Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(pipelines_dir())?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}

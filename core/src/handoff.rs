@@ -87,6 +87,18 @@ pub fn handoff<T: Clone + Send>(initial: T) -> (Publisher<T>, Subscriber<T>) {
     )
 }
 
+impl<T> std::fmt::Debug for Publisher<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Publisher<{}>", std::any::type_name::<T>())
+    }
+}
+
+impl<T> std::fmt::Debug for Subscriber<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Subscriber<{}>", std::any::type_name::<T>())
+    }
+}
+
 impl<T: Send> Publisher<T> {
     /// Fill the write slot in place with `fill` and publish it stamped `stamp`.
     /// The slot holds an older value (not necessarily the last published one): overwrite

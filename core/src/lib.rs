@@ -23,6 +23,7 @@
 //! [`FixedRateRunner`].
 
 pub mod error;
+pub mod feed;
 pub mod handoff;
 pub mod msg;
 pub mod pipeline;
@@ -34,6 +35,7 @@ pub mod supervisor;
 pub mod time;
 
 pub use error::{ErrorKind, StageError};
+pub use feed::ContactFeed;
 pub use msg::*;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,

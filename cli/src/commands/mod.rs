@@ -1,0 +1,5 @@
+//! One module per subcommand.
+
+pub mod check;
+pub mod plugins;
+pub mod run;

@@ -1,0 +1,97 @@
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_core::{
+    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, ForceCommand, GripController,
+    Lifecycle, Provision, Requirement, StageError, TickContext,
+};
+use serde::{Deserialize, Serialize};
+
+/// Integral force control on a position-commanded gripper (metres).
+///
+/// For a finger with a force setpoint f_d:
+/// - not touching: p ← p + v_approach Δt (close at a fixed speed);
+/// - touching: p ← p + k (f_d − f) Δt, with f the estimated normal force.
+///
+/// Fingers without a sensor (a gripper with one sensorised finger, as in
+/// paper 000) use the mean force of the sensed fingers: a symmetric grasp.
+/// Position setpoints pass through; `Open` goes to the open end; `Hold` keeps
+/// the last command. Stable while k · (contact stiffness) · Δt < 2; with the
+/// defaults and a 50 Hz loop that holds up to a contact stiffness of 50 kN/m.
+///
+/// | parameter | unit | default | range |
+/// |---|---|---|---|
+/// | `gain_m_per_n_s` | m/(N·s) | 0.002 | [0, 1] |
+/// | `approach_speed_m_per_s` | m/s | 0.01 | [0, 1] |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ForceToPosition {
+    /// Position rate per newton of force error, m/(N·s) (default 0.002).
+    pub gain_m_per_n_s: f64,
+    /// Closing speed before contact, m/s (default 0.01 m/s).
+    pub approach_speed_m_per_s: f64,
+}
+
+impl Default for ForceToPosition {
+    fn default() -> Self {
+        ForceToPosition {
+            gain_m_per_n_s: 0.002,
+            approach_speed_m_per_s: 0.01,
+        }
+    }
+}
+
+impl ForceToPosition {
+    /// Parameters with units and ranges.
+    pub const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::float("gain_m_per_n_s", "m/(N·s)", 0.002, 0.0, 1.0, "integral gain"),
+        ParamSpec::float("approach_speed_m_per_s", "m/s", 0.01, 0.0, 1.0, "closing speed before contact"),
+    ];
+}
+
+impl Lifecycle for ForceToPosition {}
+
+#[typetag::serde(name = "force_to_position")]
+impl GripController for ForceToPosition {
+    fn requirements(&self) -> Vec<Requirement> {
+        vec![Requirement::Estimate(Provision::ContactForce)]
+    }
+
+    fn command_modes(&self) -> &'static [CommandMode] {
+        &[CommandMode::PositionM]
+    }
+
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        estimates: &Estimates,
+        target: &ForceCommand,
+        out: &mut ActuatorCommand,
+    ) -> Result<(), StageError> {
+        let dt = ctx.period.as_secs_f64();
+        let (mut sum, mut n, mut touching) = (0.0, 0_usize, false);
+        for c in estimates.contacts.iter().filter(|c| c.valid) {
+            sum += c.normal_n();
+            n += 1;
+            touching |= c.in_contact;
+        }
+        let shared = if n > 0 { Some((sum / n as f64, touching)) } else { None };
+        for (i, value) in out.fingers.iter_mut().enumerate() {
+            let own = estimates.contacts.get(i).filter(|c| c.valid).map(|c| (c.normal_n(), c.in_contact));
+            match target.fingers[i] {
+                FingerSetpoint::Hold => {}
+                FingerSetpoint::Open => *value = ctx.gripper_spec.command_min,
+                FingerSetpoint::Position(p) => *value = p,
+                FingerSetpoint::Force(f_d) => match own.or(shared) {
+                    Some((f, true)) => *value += self.gain_m_per_n_s * (f_d - f) * dt,
+                    _ => *value += self.approach_speed_m_per_s * dt,
+                },
+            }
+        }
+        Ok(())
+    }
+}
+
+gentlegrip_core::register_plugin!(ForceToPosition, kind: Controller, name: "force_to_position",
+    paper: "baseline",
+    equation: "p ← p + k (f_d − f) Δt in contact, p ← p + v Δt before",
+    summary: "integral force loop on a position-controlled gripper",
+    params: ForceToPosition::PARAMS);

@@ -1,0 +1,94 @@
+//! # gentlegrip-taxel-force
+//!
+//! A [`ContactEstimator`] that turns calibrated 3-axis force taxels (newtons)
+//! into one contact force per finger: the mean of the finger's taxels (paper 000,
+//! §II-D: "the average feedback value of the tactile sensor points") or their sum
+//! (a pad whose taxels share the load). A finger is in contact when its normal
+//! force exceeds `contact_threshold_n`.
+//!
+//! | parameter | unit | default | meaning |
+//! |---|---|---|---|
+//! | `combine` | – | `"mean"` | `"mean"` or `"sum"` over a finger's taxels |
+//! | `contact_threshold_n` | N | 0.05 | normal force above which the finger touches |
+
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_core::{
+    ContactEstimator, Estimates, Lifecycle, Provision, Requirement, StageError, TactileFrame,
+    TaxelQuantity, TickContext,
+};
+use serde::{Deserialize, Serialize};
+
+/// How a finger's taxels combine into its contact force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Combine {
+    /// Mean of the taxels (paper 000 §II-D).
+    Mean,
+    /// Sum of the taxels.
+    Sum,
+}
+
+/// Contact force per finger from its force taxels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TaxelForceEstimator {
+    /// How taxels combine (default mean).
+    pub combine: Combine,
+    /// Normal force above which the finger is in contact, newtons (default 0.05 N).
+    pub contact_threshold_n: f64,
+}
+
+impl Default for TaxelForceEstimator {
+    fn default() -> Self {
+        TaxelForceEstimator {
+            combine: Combine::Mean,
+            contact_threshold_n: 0.05,
+        }
+    }
+}
+
+impl TaxelForceEstimator {
+    /// Parameters with units and ranges.
+    pub const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::text("combine", "mean", "\"mean\" or \"sum\" over a finger's taxels"),
+        ParamSpec::float("contact_threshold_n", "N", 0.05, 0.0, 100.0, "contact threshold on the normal force"),
+    ];
+}
+
+impl Lifecycle for TaxelForceEstimator {}
+
+#[typetag::serde(name = "taxel_force")]
+impl ContactEstimator for TaxelForceEstimator {
+    fn requirements(&self) -> Vec<Requirement> {
+        vec![Requirement::Taxels {
+            quantity: Some(TaxelQuantity::ForceN),
+            min_per_finger: 1,
+        }]
+    }
+
+    fn provides(&self) -> Vec<Provision> {
+        vec![Provision::ContactForce]
+    }
+
+    fn process(&mut self, _ctx: &TickContext<'_>, frame: &TactileFrame, estimates: &mut Estimates) -> Result<(), StageError> {
+        for finger in 0..frame.fingers() {
+            let taxels = frame.taxels_of(finger);
+            let total = taxels.iter().fold(nalgebra::Vector3::zeros(), |a, b| a + b);
+            let force = match self.combine {
+                Combine::Mean => total / taxels.len() as f64,
+                Combine::Sum => total,
+            };
+            let c = &mut estimates.contacts[finger];
+            c.valid = true;
+            c.force_n = force;
+            c.in_contact = force.z > self.contact_threshold_n;
+        }
+        Ok(())
+    }
+}
+
+gentlegrip_core::register_plugin!(TaxelForceEstimator, kind: Estimator, name: "taxel_force",
+    paper: "gentle-grasping-magnetic-sensors (§II-D finger force = mean of taxels)",
+    equation: "f_finger = mean_k f_k (or Σ_k f_k)",
+    summary: "contact force per finger from calibrated force taxels",
+    params: TaxelForceEstimator::PARAMS);

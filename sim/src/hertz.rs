@@ -1,0 +1,174 @@
+//! Sphere-on-flat Hertz contact and the tangential capacity μF + τA.
+//!
+//! Closed forms (DESIGN.md "The simulated world"; paper 003 eqs 1–2):
+//! - 1/E* = (1 − ν_o²)/E_o + (1 − ν_g²)/E_g,  R* = R_o R_g / (R_o + R_g)
+//! - F = 4/3 · E* · √R* · d^(3/2),  a = √(R* d),  A = π a²
+//! - A(F) = π (3 F R* / (4 E*))^(2/3)
+//! - tangential capacity T = μ F + τ A
+//! - Cattaneo–Mindlin partial slip: tangential displacement
+//!   δ(Q) = δ_max · (1 − (1 − Q/T)^(2/3)) for 0 ≤ Q ≤ T
+
+use std::f64::consts::PI;
+
+/// Effective contact of an object surface against a finger pad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzContact {
+    /// Effective modulus E* in pascals.
+    pub effective_modulus_pa: f64,
+    /// Effective radius R* in metres.
+    pub effective_radius_m: f64,
+}
+
+impl HertzContact {
+    /// From both bodies' moduli (Pa), Poisson ratios and radii of curvature (m).
+    /// A flat body has radius `f64::INFINITY`.
+    pub fn new(e_object_pa: f64, nu_object: f64, r_object_m: f64, e_pad_pa: f64, nu_pad: f64, r_pad_m: f64) -> Self {
+        let inv_e = (1.0 - nu_object * nu_object) / e_object_pa + (1.0 - nu_pad * nu_pad) / e_pad_pa;
+        let r = if r_object_m.is_infinite() {
+            r_pad_m
+        } else if r_pad_m.is_infinite() {
+            r_object_m
+        } else {
+            r_object_m * r_pad_m / (r_object_m + r_pad_m)
+        };
+        HertzContact {
+            effective_modulus_pa: 1.0 / inv_e,
+            effective_radius_m: r,
+        }
+    }
+
+    /// Normal force in newtons at indentation `d_m` (zero for d ≤ 0).
+    pub fn force_n(&self, d_m: f64) -> f64 {
+        if d_m <= 0.0 {
+            return 0.0;
+        }
+        4.0 / 3.0 * self.effective_modulus_pa * self.effective_radius_m.sqrt() * d_m.powf(1.5)
+    }
+
+    /// Indentation in metres that produces `force_n` (inverse of [`Self::force_n`]).
+    pub fn indentation_m(&self, force_n: f64) -> f64 {
+        if force_n <= 0.0 {
+            return 0.0;
+        }
+        (3.0 * force_n / (4.0 * self.effective_modulus_pa * self.effective_radius_m.sqrt())).powf(2.0 / 3.0)
+    }
+
+    /// Contact radius a = √(R* d) in metres.
+    pub fn radius_m(&self, d_m: f64) -> f64 {
+        if d_m <= 0.0 { 0.0 } else { (self.effective_radius_m * d_m).sqrt() }
+    }
+
+    /// Contact area π a² in square metres at indentation `d_m`.
+    pub fn area_at_indentation_m2(&self, d_m: f64) -> f64 {
+        PI * self.effective_radius_m * d_m.max(0.0)
+    }
+
+    /// Contact area in square metres at normal force `force_n` (paper 003 eq 2).
+    pub fn area_at_force_m2(&self, force_n: f64) -> f64 {
+        if force_n <= 0.0 {
+            return 0.0;
+        }
+        PI * (3.0 * force_n * self.effective_radius_m / (4.0 * self.effective_modulus_pa)).powf(2.0 / 3.0)
+    }
+
+    /// Contact stiffness dF/dd in N/m at indentation `d_m`.
+    pub fn stiffness_n_per_m(&self, d_m: f64) -> f64 {
+        2.0 * self.effective_modulus_pa * self.effective_radius_m.sqrt() * d_m.max(0.0).sqrt()
+    }
+}
+
+/// Tangential capacity T = μ F + τ A in newtons (paper 003 eq 1).
+pub fn tangential_capacity_n(mu: f64, force_n: f64, shear_strength_pa: f64, area_m2: f64) -> f64 {
+    mu * force_n.max(0.0) + shear_strength_pa * area_m2.max(0.0)
+}
+
+/// Cattaneo–Mindlin partial-slip shape: the fraction of the full-slip tangential
+/// displacement reached at load ratio `q = Q/T`, that is 1 − (1 − q)^(2/3), for q in [0, 1].
+pub fn mindlin_displacement_fraction(q: f64) -> f64 {
+    let q = q.clamp(0.0, 1.0);
+    1.0 - (1.0 - q).powf(2.0 / 3.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn contact() -> HertzContact {
+        HertzContact::new(2.0e6, 0.45, 0.03, 1.0e6, 0.48, 0.02)
+    }
+
+    #[test]
+    fn effective_values_follow_the_formulas() {
+        let c = contact();
+        let inv = (1.0 - 0.45f64.powi(2)) / 2.0e6 + (1.0 - 0.48f64.powi(2)) / 1.0e6;
+        assert_relative_eq!(c.effective_modulus_pa, 1.0 / inv, max_relative = 1e-12);
+        assert_relative_eq!(c.effective_radius_m, 0.03 * 0.02 / 0.05, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn force_and_area_are_the_closed_forms() {
+        let c = contact();
+        for d in [1e-5, 1e-4, 1e-3, 3e-3] {
+            let f = 4.0 / 3.0 * c.effective_modulus_pa * c.effective_radius_m.sqrt() * d.powf(1.5);
+            assert_relative_eq!(c.force_n(d), f, max_relative = 1e-12);
+            assert_relative_eq!(c.indentation_m(f), d, max_relative = 1e-9);
+            // Paper 003 eq 2 equals π R* d at the same state.
+            assert_relative_eq!(c.area_at_force_m2(f), PI * c.effective_radius_m * d, max_relative = 1e-9);
+            assert_relative_eq!(c.area_at_indentation_m2(d), PI * c.radius_m(d).powi(2), max_relative = 1e-12);
+        }
+        assert_eq!(c.force_n(-1e-3), 0.0);
+    }
+
+    #[test]
+    fn stiffness_is_the_derivative() {
+        let c = contact();
+        let d = 1e-3;
+        let h = 1e-9;
+        let num = (c.force_n(d + h) - c.force_n(d - h)) / (2.0 * h);
+        assert_relative_eq!(c.stiffness_n_per_m(d), num, max_relative = 1e-5);
+    }
+
+    #[test]
+    fn mindlin_shape() {
+        assert_eq!(mindlin_displacement_fraction(0.0), 0.0);
+        assert_eq!(mindlin_displacement_fraction(1.0), 1.0);
+        assert_relative_eq!(mindlin_displacement_fraction(0.5), 1.0 - 0.5f64.powf(2.0 / 3.0));
+    }
+}
+
+/// The smallest per-finger normal force F with `fingers` · (μ F + τ A(F)) ≥ `load_n`,
+/// by bisection (the left side grows monotonically in F). Newtons.
+pub fn minimum_grip_force_n(contact: &HertzContact, mu: f64, shear_strength_pa: f64, fingers: usize, load_n: f64) -> f64 {
+    let k = fingers.max(1) as f64;
+    let holds = |f: f64| k * tangential_capacity_n(mu, f, shear_strength_pa, contact.area_at_force_m2(f)) >= load_n;
+    if load_n <= 0.0 {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, load_n / (k * mu.max(1e-9)));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid) { hi = mid } else { lo = mid }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod minimum_force_tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn without_shear_strength_it_is_the_coulomb_bound() {
+        let c = HertzContact::new(2.0e6, 0.45, 0.03, 1.0e6, 0.48, 0.02);
+        assert_relative_eq!(minimum_grip_force_n(&c, 0.5, 0.0, 2, 1.0), 1.0, max_relative = 1e-9);
+    }
+
+    #[test]
+    fn shear_strength_lowers_it_by_tau_a() {
+        let c = HertzContact::new(2.0e6, 0.45, 0.03, 1.0e6, 0.48, 0.02);
+        let f = minimum_grip_force_n(&c, 0.5, 2.0e3, 2, 1.0);
+        assert!(f < 1.0);
+        assert_relative_eq!(2.0 * (0.5 * f + 2.0e3 * c.area_at_force_m2(f)), 1.0, max_relative = 1e-9);
+    }
+}

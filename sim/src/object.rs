@@ -1,0 +1,111 @@
+//! Object properties the world simulates.
+
+use crate::error::SimError;
+use serde::{Deserialize, Serialize};
+
+fn default_poisson() -> f64 {
+    0.45
+}
+
+/// A graspable object, as written in a catalog. Every value is SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Name used on the command line (`--object`).
+    pub name: String,
+    /// Mass in kilograms.
+    pub mass_kg: f64,
+    /// Distance between the two grasped faces in metres.
+    pub width_m: f64,
+    /// Local radius of curvature at the grasp in metres (`inf` for flat faces).
+    pub radius_m: f64,
+    /// Elastic modulus E in pascals.
+    pub elastic_modulus_pa: f64,
+    /// Poisson ratio ν (default 0.45).
+    #[serde(default = "default_poisson")]
+    pub poisson_ratio: f64,
+    /// Static friction coefficient μ against the finger pad.
+    pub friction_static: f64,
+    /// Kinetic friction coefficient μ_k ≤ μ.
+    pub friction_kinetic: f64,
+    /// Interfacial shear strength τ in pascals (paper 003 eq 1; default 0).
+    #[serde(default)]
+    pub shear_strength_pa: f64,
+    /// Normal force per finger at which the object breaks, newtons (none: unbreakable).
+    #[serde(default)]
+    pub break_force_n: Option<f64>,
+    /// Where the values come from (paper, measurement, assumption).
+    #[serde(default)]
+    pub source: String,
+}
+
+impl ObjectSpec {
+    /// A 150 g apple-like sphere, the simulator's default object.
+    ///
+    /// Values are assumptions of order-of-magnitude realism, not measurements:
+    /// apple flesh moduli of a few MPa and μ ≈ 0.6 against silicone are typical.
+    pub fn default_apple() -> Self {
+        ObjectSpec {
+            name: "apple".into(),
+            mass_kg: 0.15,
+            width_m: 0.07,
+            radius_m: 0.035,
+            elastic_modulus_pa: 3.0e6,
+            poisson_ratio: 0.35,
+            friction_static: 0.6,
+            friction_kinetic: 0.5,
+            shear_strength_pa: 0.0,
+            break_force_n: None,
+            source: "assumption: typical apple size, mass and flesh modulus".into(),
+        }
+    }
+
+    /// Check every property is finite and physically meaningful; `origin` names the file.
+    pub fn validate(&self, origin: &str) -> Result<(), SimError> {
+        let bad = |key: &str, why: String| SimError::InvalidObject {
+            origin: origin.to_string(),
+            object: self.name.clone(),
+            key: key.to_string(),
+            why,
+        };
+        let positive = [
+            ("mass_kg", self.mass_kg, "kg"),
+            ("width_m", self.width_m, "m"),
+            ("elastic_modulus_pa", self.elastic_modulus_pa, "Pa"),
+        ];
+        for (key, v, unit) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(key, format!("{v} must be a positive finite number of {unit}")));
+            }
+        }
+        if self.radius_m.is_nan() || self.radius_m <= 0.0 {
+            return Err(bad("radius_m", format!("{} must be positive (m), or inf for a flat face", self.radius_m)));
+        }
+        if !(0.0..0.5).contains(&self.poisson_ratio) {
+            return Err(bad("poisson_ratio", format!("{} is outside [0, 0.5)", self.poisson_ratio)));
+        }
+        if !(self.friction_static > 0.0 && self.friction_static <= 3.0) {
+            return Err(bad("friction_static", format!("{} is outside (0, 3]", self.friction_static)));
+        }
+        if !(self.friction_kinetic > 0.0 && self.friction_kinetic <= self.friction_static) {
+            return Err(bad(
+                "friction_kinetic",
+                format!("{} must be in (0, friction_static = {}]", self.friction_kinetic, self.friction_static),
+            ));
+        }
+        if !(self.shear_strength_pa.is_finite() && self.shear_strength_pa >= 0.0) {
+            return Err(bad("shear_strength_pa", format!("{} must be ≥ 0 Pa", self.shear_strength_pa)));
+        }
+        if let Some(f) = self.break_force_n
+            && !(f.is_finite() && f > 0.0)
+        {
+            return Err(bad("break_force_n", format!("{f} must be a positive number of N")));
+        }
+        Ok(())
+    }
+
+    /// Weight m g in newtons.
+    pub fn weight_n(&self) -> f64 {
+        self.mass_kg * crate::GRAVITY_M_PER_S2
+    }
+}
