@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "gentlegrip", version, about = "Tactile-sensing robot grasping: pipelines, simulator, experiments")]
+#[command(
+    name = "gentlegrip",
+    version,
+    about = "Tactile-sensing robot grasping: pipelines, simulator, experiments"
+)]
 struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace).
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -95,13 +99,19 @@ fn dispatch(command: Command) -> Result<()> {
             let report = commands::check::check(&pipeline)?;
             print!("{report}");
         }
-        Command::Run { pipeline, seed, hold_s, csv } => {
+        Command::Run {
+            pipeline,
+            seed,
+            hold_s,
+            csv,
+        } => {
             if !(hold_s.is_finite() && hold_s > 0.0 && hold_s <= 3600.0) {
                 bail!("--hold-s {hold_s} is outside (0, 3600] s");
             }
             tracing::info!(pipeline = %pipeline.display(), seed, "running one grasp in the simulator");
             let scenario = Scenario::grasp_lift_hold().with_hold_s(hold_s);
-            let report = commands::run::run(&pipeline, ObjectSpec::default_apple(), scenario, seed, true)?;
+            let report =
+                commands::run::run(&pipeline, ObjectSpec::default_apple(), scenario, seed, true)?;
             print!("{}", report.summary);
             if let Some(path) = csv {
                 commands::run::write_csv(&path, &report.trace)

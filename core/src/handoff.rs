@@ -108,7 +108,10 @@ impl<T: Send> Publisher<T> {
         let slot = unsafe { &mut *self.shared.slots[self.write as usize].get() };
         slot.stamp = stamp;
         fill(&mut slot.value);
-        let previous = self.shared.middle.swap(self.write | FRESH, Ordering::AcqRel);
+        let previous = self
+            .shared
+            .middle
+            .swap(self.write | FRESH, Ordering::AcqRel);
         self.write = previous & INDEX_MASK;
     }
 

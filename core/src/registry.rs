@@ -242,7 +242,10 @@ pub fn check_descriptor(d: &PluginDescriptor) -> Result<(), String> {
     }
     for p in d.params {
         let Some(v) = table.get(p.name) else {
-            return Err(format!("{}: ParamSpec `{}` is not a field", d.type_name, p.name));
+            return Err(format!(
+                "{}: ParamSpec `{}` is not a field",
+                d.type_name, p.name
+            ));
         };
         let same = match (p.default, v) {
             (ParamValue::Float(a), toml::Value::Float(b)) => a == *b,
@@ -261,12 +264,22 @@ pub fn check_descriptor(d: &PluginDescriptor) -> Result<(), String> {
         if let ParamValue::Float(x) = p.default
             && !p.allows(x)
         {
-            return Err(format!("{}: default of `{}` is outside {}", d.type_name, p.name, p.range_text()));
+            return Err(format!(
+                "{}: default of `{}` is outside {}",
+                d.type_name,
+                p.name,
+                p.range_text()
+            ));
         }
         if let ParamValue::Int(x) = p.default
             && !p.allows(x as f64)
         {
-            return Err(format!("{}: default of `{}` is outside {}", d.type_name, p.name, p.range_text()));
+            return Err(format!(
+                "{}: default of `{}` is outside {}",
+                d.type_name,
+                p.name,
+                p.range_text()
+            ));
         }
     }
     Ok(())

@@ -104,7 +104,12 @@ impl SensorSpec {
         self
     }
     /// With electrode, pressure and temperature channels per finger.
-    pub fn with_electrodes(mut self, electrodes: usize, pressures: usize, temperatures: usize) -> Self {
+    pub fn with_electrodes(
+        mut self,
+        electrodes: usize,
+        pressures: usize,
+        temperatures: usize,
+    ) -> Self {
         self.electrodes_per_finger = electrodes;
         self.pressures_per_finger = pressures;
         self.temperatures_per_finger = temperatures;
@@ -237,7 +242,10 @@ impl fmt::Display for Requirement {
             Requirement::Taxels {
                 quantity: Some(q),
                 min_per_finger,
-            } => write!(f, "at least {min_per_finger} taxel(s) per finger measuring {q}"),
+            } => write!(
+                f,
+                "at least {min_per_finger} taxel(s) per finger measuring {q}"
+            ),
             Requirement::Taxels {
                 quantity: None,
                 min_per_finger,

@@ -13,8 +13,8 @@
 
 use crate::error::StageError;
 use crate::msg::{
-    ActuatorCommand, Estimates, ForceCommand, GripperState, ReadStatus, SlipEstimate,
-    TactileFrame, TaskContext,
+    ActuatorCommand, Estimates, ForceCommand, GripperState, ReadStatus, SlipEstimate, TactileFrame,
+    TaskContext,
 };
 use crate::resources::Resources;
 use crate::spec::{CommandMode, GripperSpec, Provision, Requirement, SensorSpec};

@@ -52,14 +52,63 @@ impl Default for SupervisorConfig {
 impl SupervisorConfig {
     /// Parameter descriptions with units and allowed ranges (checked when a file is loaded).
     pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("max_force_n", "N", 20.0, 0.0, 500.0, "per-finger normal-force cap"),
-        ParamSpec::float("max_force_rate_n_per_s", "N/s", 50.0, 0.0, 1.0e4, "force-command slew limit"),
-        ParamSpec::float("max_speed_m_per_s", "m/s", 0.05, 0.0, 2.0, "finger speed limit (metres)"),
-        ParamSpec::float("max_speed_counts_per_s", "counts/s", 500.0, 0.0, 1.0e5, "finger speed limit (counts)"),
+        ParamSpec::float(
+            "max_force_n",
+            "N",
+            20.0,
+            0.0,
+            500.0,
+            "per-finger normal-force cap",
+        ),
+        ParamSpec::float(
+            "max_force_rate_n_per_s",
+            "N/s",
+            50.0,
+            0.0,
+            1.0e4,
+            "force-command slew limit",
+        ),
+        ParamSpec::float(
+            "max_speed_m_per_s",
+            "m/s",
+            0.05,
+            0.0,
+            2.0,
+            "finger speed limit (metres)",
+        ),
+        ParamSpec::float(
+            "max_speed_counts_per_s",
+            "counts/s",
+            500.0,
+            0.0,
+            1.0e5,
+            "finger speed limit (counts)",
+        ),
         ParamSpec::float("max_torque_nm", "N·m", 1.0, 0.0, 100.0, "joint torque cap"),
-        ParamSpec::float("max_torque_rate_nm_per_s", "N·m/s", 5.0, 0.0, 1.0e4, "torque-command slew limit"),
-        ParamSpec::float("max_wrist_rate_rad_per_s", "rad/s", 1.0, 0.0, 20.0, "wrist speed limit"),
-        ParamSpec::float("stale_after_s", "s", 0.1, 0.0, 10.0, "stale-sensor watchdog timeout"),
+        ParamSpec::float(
+            "max_torque_rate_nm_per_s",
+            "N·m/s",
+            5.0,
+            0.0,
+            1.0e4,
+            "torque-command slew limit",
+        ),
+        ParamSpec::float(
+            "max_wrist_rate_rad_per_s",
+            "rad/s",
+            1.0,
+            0.0,
+            20.0,
+            "wrist speed limit",
+        ),
+        ParamSpec::float(
+            "stale_after_s",
+            "s",
+            0.1,
+            0.0,
+            10.0,
+            "stale-sensor watchdog timeout",
+        ),
     ];
 }
 
@@ -224,7 +273,10 @@ impl Supervisor {
         out.wrist_angle_rad = match (spec.has_wrist, requested.wrist_angle_rad) {
             (true, Some(target)) => {
                 let target = target.clamp(-spec.wrist_limit_rad, spec.wrist_limit_rad);
-                let from = self.last_safe.wrist_angle_rad.unwrap_or(gripper.wrist_angle_rad);
+                let from = self
+                    .last_safe
+                    .wrist_angle_rad
+                    .unwrap_or(gripper.wrist_angle_rad);
                 let wstep = c.max_wrist_rate_rad_per_s * dt;
                 if (target - from).abs() > wstep {
                     counts.slew_limit += 1;
@@ -351,7 +403,10 @@ mod tests {
     #[test]
     fn non_finite_frame_and_command_hold() {
         let mut c = Case::new(CommandMode::ForceN, 100.0, [1.0, 1.0]);
-        assert_eq!(c.run(Some(HoldReason::NonFiniteFrame), [5.0, 5.0]), [1.0, 1.0]);
+        assert_eq!(
+            c.run(Some(HoldReason::NonFiniteFrame), [5.0, 5.0]),
+            [1.0, 1.0]
+        );
         assert_eq!(c.counts.non_finite_frame, 1);
         assert_eq!(c.run(None, [f64::NAN, 2.0]), [1.0, 1.0]);
         assert_eq!(c.counts.non_finite_command, 1);

@@ -1,4 +1,5 @@
 //! Small in-test plugins that exercise the pipeline mechanics without any method crate.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 #![allow(missing_docs, dead_code)]
 
 use gentlegrip_core::*;
@@ -35,9 +36,23 @@ impl ScriptedSensor {
     pub const PARAMS: &'static [ParamSpec] = &[
         ParamSpec::int("fingers", "1", 2, 1, 5, "fingers covered"),
         ParamSpec::float("force_n", "N", 1.0, -100.0, 100.0, "normal force reported"),
-        ParamSpec::int("nan_at", "1", -1, -1, i64::MAX, "read index that returns NaN"),
+        ParamSpec::int(
+            "nan_at",
+            "1",
+            -1,
+            -1,
+            i64::MAX,
+            "read index that returns NaN",
+        ),
         ParamSpec::int("fail_at", "1", -1, -1, i64::MAX, "read index that fails"),
-        ParamSpec::int("silent_after", "1", -1, -1, i64::MAX, "reads after which no new data comes"),
+        ParamSpec::int(
+            "silent_after",
+            "1",
+            -1,
+            -1,
+            i64::MAX,
+            "reads after which no new data comes",
+        ),
     ];
 }
 
@@ -59,7 +74,11 @@ impl TactileSensor for ScriptedSensor {
         }
         frame.stamp = now;
         frame.sequence = i as u64;
-        let z = if i == self.nan_at { f64::NAN } else { self.force_n };
+        let z = if i == self.nan_at {
+            f64::NAN
+        } else {
+            self.force_n
+        };
         for t in frame.taxels.iter_mut() {
             *t = nalgebra::Vector3::new(0.0, 0.0, z);
         }
@@ -94,12 +113,20 @@ impl Lifecycle for TaxelForce {}
 #[typetag::serde(name = "test_taxel_force")]
 impl ContactEstimator for TaxelForce {
     fn requirements(&self) -> Vec<Requirement> {
-        vec![Requirement::Taxels { quantity: Some(TaxelQuantity::ForceN), min_per_finger: 1 }]
+        vec![Requirement::Taxels {
+            quantity: Some(TaxelQuantity::ForceN),
+            min_per_finger: 1,
+        }]
     }
     fn provides(&self) -> Vec<Provision> {
         vec![Provision::ContactForce]
     }
-    fn process(&mut self, _ctx: &TickContext<'_>, frame: &TactileFrame, est: &mut Estimates) -> Result<(), StageError> {
+    fn process(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        frame: &TactileFrame,
+        est: &mut Estimates,
+    ) -> Result<(), StageError> {
         for f in 0..frame.fingers() {
             let c = &mut est.contacts[f];
             c.valid = true;
@@ -129,9 +156,19 @@ impl SlipDetector for LowForceSlip {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
     }
-    fn process(&mut self, _ctx: &TickContext<'_>, _f: &TactileFrame, est: &Estimates, slip: &mut [SlipEstimate]) -> Result<(), StageError> {
+    fn process(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        _f: &TactileFrame,
+        est: &Estimates,
+        slip: &mut [SlipEstimate],
+    ) -> Result<(), StageError> {
         for (s, c) in slip.iter_mut().zip(&est.contacts) {
-            s.state = if c.normal_n() < self.min_n { SlipState::Slipping } else { SlipState::Stable };
+            s.state = if c.normal_n() < self.min_n {
+                SlipState::Slipping
+            } else {
+                SlipState::Stable
+            };
         }
         Ok(())
     }
@@ -152,7 +189,12 @@ pub struct StepTarget {
 }
 impl Default for StepTarget {
     fn default() -> Self {
-        StepTarget { force_n: 2.0, step_n: 0.1, fail_at: -1, ticks: 0 }
+        StepTarget {
+            force_n: 2.0,
+            step_n: 0.1,
+            fail_at: -1,
+            ticks: 0,
+        }
     }
 }
 impl Lifecycle for StepTarget {
@@ -162,11 +204,20 @@ impl Lifecycle for StepTarget {
 }
 #[typetag::serde(name = "test_step_target")]
 impl ForceTarget for StepTarget {
-    fn process(&mut self, _ctx: &TickContext<'_>, _e: &Estimates, slip: &[SlipEstimate], out: &mut ForceCommand) -> Result<(), StageError> {
+    fn process(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        _e: &Estimates,
+        slip: &[SlipEstimate],
+        out: &mut ForceCommand,
+    ) -> Result<(), StageError> {
         let t = self.ticks;
         self.ticks += 1;
         if t == self.fail_at {
-            return Err(StageError::new(ErrorKind::InvalidData, "scripted target failure"));
+            return Err(StageError::new(
+                ErrorKind::InvalidData,
+                "scripted target failure",
+            ));
         }
         for (o, s) in out.fingers.iter_mut().zip(slip) {
             let extra = if s.is_slipping() { self.step_n } else { 0.0 };
@@ -191,7 +242,13 @@ impl GripController for ForcePassThrough {
     fn command_modes(&self) -> &'static [CommandMode] {
         &[CommandMode::ForceN]
     }
-    fn process(&mut self, _ctx: &TickContext<'_>, _e: &Estimates, target: &ForceCommand, out: &mut ActuatorCommand) -> Result<(), StageError> {
+    fn process(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        _e: &Estimates,
+        target: &ForceCommand,
+        out: &mut ActuatorCommand,
+    ) -> Result<(), StageError> {
         for (o, t) in out.fingers.iter_mut().zip(&target.fingers) {
             match t {
                 FingerSetpoint::Force(f) => *o = *f,
@@ -215,7 +272,10 @@ pub struct RecordingGripper {
 }
 impl Default for RecordingGripper {
     fn default() -> Self {
-        RecordingGripper { fingers: 2, sent: None }
+        RecordingGripper {
+            fingers: 2,
+            sent: None,
+        }
     }
 }
 /// The test's view of what the gripper received (last command only).

@@ -1,4 +1,5 @@
 //! Every kind of bad pipeline file gives an error naming file, line:column and key.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 mod common;
 
@@ -14,7 +15,10 @@ fn error_of(text: &str) -> ConfigError {
 
 /// 1-based line of the first line containing `needle`.
 fn line_of(text: &str, needle: &str) -> usize {
-    text.lines().position(|l| l.contains(needle)).expect("needle present") + 1
+    text.lines()
+        .position(|l| l.contains(needle))
+        .expect("needle present")
+        + 1
 }
 
 #[test]
@@ -26,7 +30,7 @@ fn the_base_file_is_valid() {
 fn malformed_toml_names_the_position() {
     let text = BASE.replace("control_rate_hz = 100.0", "control_rate_hz = = 100.0");
     let e = error_of(&text);
-    assert!(matches!(e.kind, ConfigErrorKind::Syntax(_)), "{e}");
+    assert!(matches!(*e.kind, ConfigErrorKind::Syntax(_)), "{e}");
     assert_eq!(e.line, line_of(&text, "control_rate_hz"));
     assert!(e.column > 1);
     assert!(e.to_string().starts_with("bad.toml:"), "{e}");
@@ -39,8 +43,14 @@ fn unknown_type_lists_the_known_ones() {
     let msg = e.to_string();
     assert_eq!(e.key, "detector.type");
     assert_eq!(e.line, line_of(&text, "test_no_such_detector"));
-    assert!(msg.contains("unknown slip detector type `test_no_such_detector`"), "{msg}");
-    assert!(msg.contains("test_low_force_slip"), "known types listed: {msg}");
+    assert!(
+        msg.contains("unknown slip detector type `test_no_such_detector`"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("test_low_force_slip"),
+        "known types listed: {msg}"
+    );
 }
 
 #[test]
@@ -61,7 +71,10 @@ fn missing_stage_is_named() {
 
 #[test]
 fn missing_type_field_lists_known_types() {
-    let text = BASE.replace("[target]\ntype = \"test_step_target\"", "[target]\nforce_n = 1.0");
+    let text = BASE.replace(
+        "[target]\ntype = \"test_step_target\"",
+        "[target]\nforce_n = 1.0",
+    );
     let e = error_of(&text);
     let msg = e.to_string();
     assert!(msg.contains("missing field `type`"), "{msg}");
@@ -72,7 +85,10 @@ fn missing_type_field_lists_known_types() {
 
 #[test]
 fn misspelt_parameter_is_rejected() {
-    let text = BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nforce_nn = 3.0");
+    let text = BASE.replace(
+        "type = \"test_step_target\"",
+        "type = \"test_step_target\"\nforce_nn = 3.0",
+    );
     let e = error_of(&text);
     let msg = e.to_string();
     assert!(msg.contains("force_nn"), "{msg}");
@@ -81,7 +97,10 @@ fn misspelt_parameter_is_rejected() {
 
 #[test]
 fn wrong_value_type_is_located() {
-    let text = BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nforce_n = \"lots\"");
+    let text = BASE.replace(
+        "type = \"test_step_target\"",
+        "type = \"test_step_target\"\nforce_n = \"lots\"",
+    );
     let e = error_of(&text);
     assert_eq!(e.key, "target.force_n", "{e}");
     assert_eq!(e.line, line_of(&text, "force_n = \"lots\""), "{e}");
@@ -89,12 +108,18 @@ fn wrong_value_type_is_located() {
 
 #[test]
 fn out_of_range_parameter_gives_range_and_unit() {
-    let text = BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nforce_n = 75.0");
+    let text = BASE.replace(
+        "type = \"test_step_target\"",
+        "type = \"test_step_target\"\nforce_n = 75.0",
+    );
     let e = error_of(&text);
     let msg = e.to_string();
     assert_eq!(e.key, "target.force_n");
     assert_eq!(e.line, line_of(&text, "force_n = 75.0"));
-    assert!(msg.contains("75 is out of range: allowed [0, 50] N"), "{msg}");
+    assert!(
+        msg.contains("75 is out of range: allowed [0, 50] N"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -115,10 +140,16 @@ fn out_of_range_control_rate() {
 
 #[test]
 fn incompatible_stages_name_both_sides() {
-    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_marker_sensor\"");
+    let text = BASE.replace(
+        "type = \"test_scripted_sensor\"",
+        "type = \"test_marker_sensor\"",
+    );
     let e = error_of(&text);
     let msg = e.to_string();
-    assert!(matches!(e.kind, ConfigErrorKind::Build(BuildError::Unmet { .. })), "{msg}");
+    assert!(
+        matches!(*e.kind, ConfigErrorKind::Build(BuildError::Unmet { .. })),
+        "{msg}"
+    );
     assert_eq!(e.key, "estimators[0]");
     assert!(msg.contains("test_taxel_force"), "{msg}");
     assert!(msg.contains("marker-only"), "{msg}");
@@ -131,7 +162,10 @@ fn detector_without_its_estimate_is_refused() {
     let e = error_of(&text);
     let msg = e.to_string();
     assert_eq!(e.key, "detector");
-    assert!(msg.contains("an earlier estimator providing contact force"), "{msg}");
+    assert!(
+        msg.contains("an earlier estimator providing contact force"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -142,13 +176,21 @@ fn controller_mode_mismatch_is_refused() {
     );
     // Sensor has 2 fingers, gripper 1.
     let e = error_of(&text);
-    assert!(matches!(e.kind, ConfigErrorKind::Build(BuildError::FingerMismatch { .. })), "{e}");
+    assert!(
+        matches!(
+            *e.kind,
+            ConfigErrorKind::Build(BuildError::FingerMismatch { .. })
+        ),
+        "{e}"
+    );
 }
 
 #[test]
 fn missing_file_is_an_io_error() {
-    let e = PipelineConfig::load("/nonexistent/pipeline.toml").err().unwrap();
-    assert!(matches!(e.kind, ConfigErrorKind::Io(_)));
+    let e = PipelineConfig::load("/nonexistent/pipeline.toml")
+        .err()
+        .unwrap();
+    assert!(matches!(*e.kind, ConfigErrorKind::Io(_)));
     assert!(e.to_string().contains("/nonexistent/pipeline.toml"));
 }
 
@@ -157,18 +199,45 @@ fn misspelt_supervisor_limit_is_located() {
     let text = format!("{BASE}\n[supervisor]\nmax_forse_n = 3.0\n");
     let e = error_of(&text);
     assert_eq!(e.key, "supervisor.max_forse_n");
-    assert!(e.to_string().contains("max_force_n"), "lists the real names: {e}");
+    assert!(
+        e.to_string().contains("max_force_n"),
+        "lists the real names: {e}"
+    );
 }
 
 #[test]
 fn show_messages() {
     // Not an assertion of wording beyond the other tests: prints what a user sees (`--nocapture`).
     for (what, text) in [
-        ("syntax", BASE.replace("control_rate_hz = 100.0", "control_rate_hz = = 100.0")),
-        ("unknown type", BASE.replace("test_low_force_slip", "test_nope")),
-        ("range", BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nforce_n = 75.0")),
-        ("typo", BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nforce_nn = 3.0")),
-        ("incompatible", BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_marker_sensor\"")),
+        (
+            "syntax",
+            BASE.replace("control_rate_hz = 100.0", "control_rate_hz = = 100.0"),
+        ),
+        (
+            "unknown type",
+            BASE.replace("test_low_force_slip", "test_nope"),
+        ),
+        (
+            "range",
+            BASE.replace(
+                "type = \"test_step_target\"",
+                "type = \"test_step_target\"\nforce_n = 75.0",
+            ),
+        ),
+        (
+            "typo",
+            BASE.replace(
+                "type = \"test_step_target\"",
+                "type = \"test_step_target\"\nforce_nn = 3.0",
+            ),
+        ),
+        (
+            "incompatible",
+            BASE.replace(
+                "type = \"test_scripted_sensor\"",
+                "type = \"test_marker_sensor\"",
+            ),
+        ),
     ] {
         let e = error_of(&text);
         assert!(e.line > 0, "{what}: {e}");

@@ -1,4 +1,5 @@
 //! The tick's mechanics, with in-test plugins: record contents, supervisor holds, faults.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 mod common;
 
@@ -35,7 +36,10 @@ fn record_carries_every_stage_output() {
 
 #[test]
 fn nan_frame_holds_last_safe_command() {
-    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nnan_at = 2");
+    let text = BASE.replace(
+        "type = \"test_scripted_sensor\"",
+        "type = \"test_scripted_sensor\"\nnan_at = 2",
+    );
     let mut p = build(&text);
     let task = TaskContext::in_phase(TaskPhase::Grasp);
     let a = p.tick(ms(0), &task).commanded.fingers.clone();
@@ -54,7 +58,10 @@ fn nan_frame_holds_last_safe_command() {
 
 #[test]
 fn silent_sensor_goes_stale_and_holds() {
-    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nsilent_after = 1");
+    let text = BASE.replace(
+        "type = \"test_scripted_sensor\"",
+        "type = \"test_scripted_sensor\"\nsilent_after = 1",
+    );
     let mut p = build(&text);
     let task = TaskContext::in_phase(TaskPhase::Grasp);
     let first = p.tick(ms(0), &task).commanded.fingers.clone();
@@ -71,10 +78,16 @@ fn silent_sensor_goes_stale_and_holds() {
 
 #[test]
 fn failing_stage_is_named_and_the_gripper_holds() {
-    let text = BASE.replace("type = \"test_step_target\"", "type = \"test_step_target\"\nfail_at = 1");
+    let text = BASE.replace(
+        "type = \"test_step_target\"",
+        "type = \"test_step_target\"\nfail_at = 1",
+    );
     let sent: Sent = Default::default();
     let mut res = Resources::new().with(sent.clone());
-    let mut p = PipelineConfig::from_toml(&text, "<test>").unwrap().build(&mut res).unwrap();
+    let mut p = PipelineConfig::from_toml(&text, "<test>")
+        .unwrap()
+        .build(&mut res)
+        .unwrap();
     let task = TaskContext::in_phase(TaskPhase::Grasp);
     let a = p.tick(ms(0), &task).commanded.fingers.clone();
     let r = p.tick(ms(10), &task);
@@ -88,7 +101,10 @@ fn failing_stage_is_named_and_the_gripper_holds() {
 
 #[test]
 fn sensor_error_is_a_fault_not_a_panic() {
-    let text = BASE.replace("type = \"test_scripted_sensor\"", "type = \"test_scripted_sensor\"\nfail_at = 0");
+    let text = BASE.replace(
+        "type = \"test_scripted_sensor\"",
+        "type = \"test_scripted_sensor\"\nfail_at = 0",
+    );
     let mut p = build(&text);
     let r = p.tick(ms(0), &TaskContext::default());
     assert_eq!(r.frame_status, FrameStatus::Failed);

@@ -56,7 +56,14 @@ impl SimForceSensor {
     pub const PARAMS: &'static [ParamSpec] = &[
         ParamSpec::int("fingers", "1", 2, 1, 5, "fingers covered, from finger 0"),
         ParamSpec::float("rate_hz", "Hz", 100.0, 1.0, 10_000.0, "sample rate"),
-        ParamSpec::float("noise_n", "N", 0.01, 0.0, 10.0, "noise standard deviation per axis"),
+        ParamSpec::float(
+            "noise_n",
+            "N",
+            0.01,
+            0.0,
+            10.0,
+            "noise standard deviation per axis",
+        ),
     ];
 }
 
@@ -98,7 +105,10 @@ impl TactileSensor for SimForceSensor {
         let latest = live.feed.latest(now);
         let state = &latest.item.value;
         if state.fingers.len() < self.fingers {
-            return Err(StageError::new(ErrorKind::InvalidData, "world has fewer fingers than the sensor"));
+            return Err(StageError::new(
+                ErrorKind::InvalidData,
+                "world has fewer fingers than the sensor",
+            ));
         }
         frame.stamp = latest.item.stamp;
         frame.sequence = live.sequence;

@@ -22,8 +22,16 @@ pub struct HertzContact {
 impl HertzContact {
     /// From both bodies' moduli (Pa), Poisson ratios and radii of curvature (m).
     /// A flat body has radius `f64::INFINITY`.
-    pub fn new(e_object_pa: f64, nu_object: f64, r_object_m: f64, e_pad_pa: f64, nu_pad: f64, r_pad_m: f64) -> Self {
-        let inv_e = (1.0 - nu_object * nu_object) / e_object_pa + (1.0 - nu_pad * nu_pad) / e_pad_pa;
+    pub fn new(
+        e_object_pa: f64,
+        nu_object: f64,
+        r_object_m: f64,
+        e_pad_pa: f64,
+        nu_pad: f64,
+        r_pad_m: f64,
+    ) -> Self {
+        let inv_e =
+            (1.0 - nu_object * nu_object) / e_object_pa + (1.0 - nu_pad * nu_pad) / e_pad_pa;
         let r = if r_object_m.is_infinite() {
             r_pad_m
         } else if r_pad_m.is_infinite() {
@@ -50,12 +58,17 @@ impl HertzContact {
         if force_n <= 0.0 {
             return 0.0;
         }
-        (3.0 * force_n / (4.0 * self.effective_modulus_pa * self.effective_radius_m.sqrt())).powf(2.0 / 3.0)
+        (3.0 * force_n / (4.0 * self.effective_modulus_pa * self.effective_radius_m.sqrt()))
+            .powf(2.0 / 3.0)
     }
 
     /// Contact radius a = √(R* d) in metres.
     pub fn radius_m(&self, d_m: f64) -> f64 {
-        if d_m <= 0.0 { 0.0 } else { (self.effective_radius_m * d_m).sqrt() }
+        if d_m <= 0.0 {
+            0.0
+        } else {
+            (self.effective_radius_m * d_m).sqrt()
+        }
     }
 
     /// Contact area π a² in square metres at indentation `d_m`.
@@ -68,7 +81,8 @@ impl HertzContact {
         if force_n <= 0.0 {
             return 0.0;
         }
-        PI * (3.0 * force_n * self.effective_radius_m / (4.0 * self.effective_modulus_pa)).powf(2.0 / 3.0)
+        PI * (3.0 * force_n * self.effective_radius_m / (4.0 * self.effective_modulus_pa))
+            .powf(2.0 / 3.0)
     }
 
     /// Contact stiffness dF/dd in N/m at indentation `d_m`.
@@ -103,19 +117,31 @@ mod tests {
         let c = contact();
         let inv = (1.0 - 0.45f64.powi(2)) / 2.0e6 + (1.0 - 0.48f64.powi(2)) / 1.0e6;
         assert_relative_eq!(c.effective_modulus_pa, 1.0 / inv, max_relative = 1e-12);
-        assert_relative_eq!(c.effective_radius_m, 0.03 * 0.02 / 0.05, max_relative = 1e-12);
+        assert_relative_eq!(
+            c.effective_radius_m,
+            0.03 * 0.02 / 0.05,
+            max_relative = 1e-12
+        );
     }
 
     #[test]
     fn force_and_area_are_the_closed_forms() {
         let c = contact();
-        for d in [1e-5, 1e-4, 1e-3, 3e-3] {
+        for d in [1e-5_f64, 1e-4, 1e-3, 3e-3] {
             let f = 4.0 / 3.0 * c.effective_modulus_pa * c.effective_radius_m.sqrt() * d.powf(1.5);
             assert_relative_eq!(c.force_n(d), f, max_relative = 1e-12);
             assert_relative_eq!(c.indentation_m(f), d, max_relative = 1e-9);
             // Paper 003 eq 2 equals π R* d at the same state.
-            assert_relative_eq!(c.area_at_force_m2(f), PI * c.effective_radius_m * d, max_relative = 1e-9);
-            assert_relative_eq!(c.area_at_indentation_m2(d), PI * c.radius_m(d).powi(2), max_relative = 1e-12);
+            assert_relative_eq!(
+                c.area_at_force_m2(f),
+                PI * c.effective_radius_m * d,
+                max_relative = 1e-9
+            );
+            assert_relative_eq!(
+                c.area_at_indentation_m2(d),
+                PI * c.radius_m(d).powi(2),
+                max_relative = 1e-12
+            );
         }
         assert_eq!(c.force_n(-1e-3), 0.0);
     }
@@ -133,15 +159,26 @@ mod tests {
     fn mindlin_shape() {
         assert_eq!(mindlin_displacement_fraction(0.0), 0.0);
         assert_eq!(mindlin_displacement_fraction(1.0), 1.0);
-        assert_relative_eq!(mindlin_displacement_fraction(0.5), 1.0 - 0.5f64.powf(2.0 / 3.0));
+        assert_relative_eq!(
+            mindlin_displacement_fraction(0.5),
+            1.0 - 0.5f64.powf(2.0 / 3.0)
+        );
     }
 }
 
 /// The smallest per-finger normal force F with `fingers` · (μ F + τ A(F)) ≥ `load_n`,
 /// by bisection (the left side grows monotonically in F). Newtons.
-pub fn minimum_grip_force_n(contact: &HertzContact, mu: f64, shear_strength_pa: f64, fingers: usize, load_n: f64) -> f64 {
+pub fn minimum_grip_force_n(
+    contact: &HertzContact,
+    mu: f64,
+    shear_strength_pa: f64,
+    fingers: usize,
+    load_n: f64,
+) -> f64 {
     let k = fingers.max(1) as f64;
-    let holds = |f: f64| k * tangential_capacity_n(mu, f, shear_strength_pa, contact.area_at_force_m2(f)) >= load_n;
+    let holds = |f: f64| {
+        k * tangential_capacity_n(mu, f, shear_strength_pa, contact.area_at_force_m2(f)) >= load_n
+    };
     if load_n <= 0.0 {
         return 0.0;
     }
@@ -161,7 +198,11 @@ mod minimum_force_tests {
     #[test]
     fn without_shear_strength_it_is_the_coulomb_bound() {
         let c = HertzContact::new(2.0e6, 0.45, 0.03, 1.0e6, 0.48, 0.02);
-        assert_relative_eq!(minimum_grip_force_n(&c, 0.5, 0.0, 2, 1.0), 1.0, max_relative = 1e-9);
+        assert_relative_eq!(
+            minimum_grip_force_n(&c, 0.5, 0.0, 2, 1.0),
+            1.0,
+            max_relative = 1e-9
+        );
     }
 
     #[test]
@@ -169,6 +210,10 @@ mod minimum_force_tests {
         let c = HertzContact::new(2.0e6, 0.45, 0.03, 1.0e6, 0.48, 0.02);
         let f = minimum_grip_force_n(&c, 0.5, 2.0e3, 2, 1.0);
         assert!(f < 1.0);
-        assert_relative_eq!(2.0 * (0.5 * f + 2.0e3 * c.area_at_force_m2(f)), 1.0, max_relative = 1e-9);
+        assert_relative_eq!(
+            2.0 * (0.5 * f + 2.0e3 * c.area_at_force_m2(f)),
+            1.0,
+            max_relative = 1e-9
+        );
     }
 }

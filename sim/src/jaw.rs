@@ -3,8 +3,8 @@
 use gentlegrip_core::handoff::{Publisher, Subscriber};
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, GripperActuator, GripperSpec, GripperState,
-    Lifecycle, StageError, StartContext, Time,
+    ActuatorCommand, CommandMode, ErrorKind, GripperActuator, GripperSpec, GripperState, Lifecycle,
+    StageError, StartContext, Time,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
@@ -58,15 +58,57 @@ impl Default for JawModel {
 impl JawModel {
     /// Parameters with units and ranges.
     pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("open_width_m", "m", 0.10, 0.005, 1.0, "pad distance fully open"),
+        ParamSpec::float(
+            "open_width_m",
+            "m",
+            0.10,
+            0.005,
+            1.0,
+            "pad distance fully open",
+        ),
         ParamSpec::float("stroke_m", "m", 0.05, 0.001, 0.5, "travel per finger"),
-        ParamSpec::float("max_speed_m_per_s", "m/s", 0.05, 1e-4, 2.0, "finger speed limit"),
+        ParamSpec::float(
+            "max_speed_m_per_s",
+            "m/s",
+            0.05,
+            1e-4,
+            2.0,
+            "finger speed limit",
+        ),
         ParamSpec::float("lag_s", "s", 0.02, 1e-4, 1.0, "position-loop time constant"),
         ParamSpec::float("max_force_n", "N", 150.0, 0.1, 2000.0, "stall force"),
-        ParamSpec::float("pad_modulus_pa", "Pa", 1.0e6, 1e3, 1e12, "pad elastic modulus"),
-        ParamSpec::float("pad_poisson_ratio", "1", 0.48, 0.0, 0.4999, "pad Poisson ratio"),
-        ParamSpec::float("pad_radius_m", "m", 0.02, 1e-4, f64::INFINITY, "pad radius of curvature"),
-        ParamSpec::float("max_command_rate_hz", "Hz", 100.0, 1.0, 10_000.0, "command rate limit"),
+        ParamSpec::float(
+            "pad_modulus_pa",
+            "Pa",
+            1.0e6,
+            1e3,
+            1e12,
+            "pad elastic modulus",
+        ),
+        ParamSpec::float(
+            "pad_poisson_ratio",
+            "1",
+            0.48,
+            0.0,
+            0.4999,
+            "pad Poisson ratio",
+        ),
+        ParamSpec::float(
+            "pad_radius_m",
+            "m",
+            0.02,
+            1e-4,
+            f64::INFINITY,
+            "pad radius of curvature",
+        ),
+        ParamSpec::float(
+            "max_command_rate_hz",
+            "Hz",
+            100.0,
+            1.0,
+            10_000.0,
+            "command rate limit",
+        ),
     ];
 }
 
@@ -108,7 +150,10 @@ impl SimParallelJaw {
     }
 }
 
-const NOT_ATTACHED: StageError = StageError::new(ErrorKind::NotStarted, "simulated jaw not attached to a world");
+const NOT_ATTACHED: StageError = StageError::new(
+    ErrorKind::NotStarted,
+    "simulated jaw not attached to a world",
+);
 
 impl Lifecycle for SimParallelJaw {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {

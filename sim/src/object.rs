@@ -75,31 +75,55 @@ impl ObjectSpec {
         ];
         for (key, v, unit) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad(key, format!("{v} must be a positive finite number of {unit}")));
+                return Err(bad(
+                    key,
+                    format!("{v} must be a positive finite number of {unit}"),
+                ));
             }
         }
         if self.radius_m.is_nan() || self.radius_m <= 0.0 {
-            return Err(bad("radius_m", format!("{} must be positive (m), or inf for a flat face", self.radius_m)));
+            return Err(bad(
+                "radius_m",
+                format!(
+                    "{} must be positive (m), or inf for a flat face",
+                    self.radius_m
+                ),
+            ));
         }
         if !(0.0..0.5).contains(&self.poisson_ratio) {
-            return Err(bad("poisson_ratio", format!("{} is outside [0, 0.5)", self.poisson_ratio)));
+            return Err(bad(
+                "poisson_ratio",
+                format!("{} is outside [0, 0.5)", self.poisson_ratio),
+            ));
         }
         if !(self.friction_static > 0.0 && self.friction_static <= 3.0) {
-            return Err(bad("friction_static", format!("{} is outside (0, 3]", self.friction_static)));
+            return Err(bad(
+                "friction_static",
+                format!("{} is outside (0, 3]", self.friction_static),
+            ));
         }
         if !(self.friction_kinetic > 0.0 && self.friction_kinetic <= self.friction_static) {
             return Err(bad(
                 "friction_kinetic",
-                format!("{} must be in (0, friction_static = {}]", self.friction_kinetic, self.friction_static),
+                format!(
+                    "{} must be in (0, friction_static = {}]",
+                    self.friction_kinetic, self.friction_static
+                ),
             ));
         }
         if !(self.shear_strength_pa.is_finite() && self.shear_strength_pa >= 0.0) {
-            return Err(bad("shear_strength_pa", format!("{} must be ≥ 0 Pa", self.shear_strength_pa)));
+            return Err(bad(
+                "shear_strength_pa",
+                format!("{} must be ≥ 0 Pa", self.shear_strength_pa),
+            ));
         }
         if let Some(f) = self.break_force_n
             && !(f.is_finite() && f > 0.0)
         {
-            return Err(bad("break_force_n", format!("{f} must be a positive number of N")));
+            return Err(bad(
+                "break_force_n",
+                format!("{f} must be a positive number of N"),
+            ));
         }
         Ok(())
     }

@@ -101,7 +101,12 @@ pub struct SimRun {
 impl SimRun {
     /// Attach the pipeline in `config` to a new world holding `object`, to play `scenario`.
     /// The pipeline must use the rig's simulated sensor and gripper (`sim_*` types).
-    pub fn new(config: PipelineConfig, object: ObjectSpec, scenario: Scenario, seed: u64) -> Result<Self, SimError> {
+    pub fn new(
+        config: PipelineConfig,
+        object: ObjectSpec,
+        scenario: Scenario,
+        seed: u64,
+    ) -> Result<Self, SimError> {
         object.validate("<object>")?;
         scenario.validate("<scenario>")?;
         let actuator = config.actuator.typetag_name();
@@ -262,7 +267,11 @@ impl SimRun {
             dropped: truth.dropped,
             success: lifted && !truth.broken && !truth.dropped,
             max_grip_force_n: self.max_force_n,
-            mean_hold_force_n: if self.hold_steps > 0 { self.hold_force_sum / self.hold_steps as f64 } else { 0.0 },
+            mean_hold_force_n: if self.hold_steps > 0 {
+                self.hold_force_sum / self.hold_steps as f64
+            } else {
+                0.0
+            },
             max_indentation_m: self.max_indentation_m,
             max_deformation_pct: 100.0 * 2.0 * self.max_indentation_m / object.width_m,
             slip_distance_m: self.world.slip_distance_m(),

@@ -58,16 +58,33 @@ impl Scenario {
         Scenario {
             name: "grasp-lift-hold".into(),
             phases: vec![
-                Phase { kind: PhaseKind::Grasp, duration_s: 2.0, lift_speed_m_per_s: 0.0 },
-                Phase { kind: PhaseKind::Lift, duration_s: 2.0, lift_speed_m_per_s: 0.01 },
-                Phase { kind: PhaseKind::Hold, duration_s: 2.0, lift_speed_m_per_s: 0.0 },
+                Phase {
+                    kind: PhaseKind::Grasp,
+                    duration_s: 2.0,
+                    lift_speed_m_per_s: 0.0,
+                },
+                Phase {
+                    kind: PhaseKind::Lift,
+                    duration_s: 2.0,
+                    lift_speed_m_per_s: 0.01,
+                },
+                Phase {
+                    kind: PhaseKind::Hold,
+                    duration_s: 2.0,
+                    lift_speed_m_per_s: 0.0,
+                },
             ],
         }
     }
 
     /// The same with the hold phase lengthened to `hold_s` seconds.
     pub fn with_hold_s(mut self, hold_s: f64) -> Self {
-        if let Some(p) = self.phases.iter_mut().rev().find(|p| p.kind == PhaseKind::Hold) {
+        if let Some(p) = self
+            .phases
+            .iter_mut()
+            .rev()
+            .find(|p| p.kind == PhaseKind::Hold)
+        {
             p.duration_s = hold_s;
         }
         self
@@ -85,7 +102,10 @@ impl Scenario {
         }
         for (i, p) in self.phases.iter().enumerate() {
             if !(p.duration_s.is_finite() && p.duration_s > 0.0) {
-                return Err(bad(format!("phases[{i}].duration_s = {} must be positive (s)", p.duration_s)));
+                return Err(bad(format!(
+                    "phases[{i}].duration_s = {} must be positive (s)",
+                    p.duration_s
+                )));
             }
             if !(p.lift_speed_m_per_s.is_finite() && p.lift_speed_m_per_s.abs() <= 1.0) {
                 return Err(bad(format!(

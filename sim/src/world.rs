@@ -83,7 +83,12 @@ pub struct World {
 
 impl World {
     /// A world with the object resting on the table between open fingers.
-    pub fn new(object: ObjectSpec, jaw: JawModel, dt: Time, ports: WorldPorts) -> Result<Self, SimError> {
+    pub fn new(
+        object: ObjectSpec,
+        jaw: JawModel,
+        dt: Time,
+        ports: WorldPorts,
+    ) -> Result<Self, SimError> {
         object.validate("<world>")?;
         if object.width_m >= jaw.open_width_m {
             return Err(SimError::InvalidObject {
@@ -168,12 +173,18 @@ impl World {
             let mut candidate = p;
             candidate[i] = (p[i] + v * dt).clamp(0.0, self.jaw.stroke_m);
             let closing = candidate[i] > p[i];
-            if !(closing && self.hertz.force_n(self.indentation_at(candidate)) > self.jaw.max_force_n) {
+            if !(closing
+                && self.hertz.force_n(self.indentation_at(candidate)) > self.jaw.max_force_n)
+            {
                 p = candidate;
             }
         }
 
-        let d = if self.truth.dropped { 0.0 } else { self.indentation_at(p) };
+        let d = if self.truth.dropped {
+            0.0
+        } else {
+            self.indentation_at(p)
+        };
         let f = self.hertz.force_n(d);
         let area = self.hertz.area_at_indentation_m2(d);
         let broken = self.truth.broken || self.object.break_force_n.is_some_and(|fb| f > fb);
@@ -187,7 +198,8 @@ impl World {
 
         // The arm follows the asked speed with bounded acceleration.
         let dv_max = self.arm_max_accel_m_per_s2 * dt;
-        let arm_speed = self.arm_speed_m_per_s + (arm_speed_m_per_s - self.arm_speed_m_per_s).clamp(-dv_max, dv_max);
+        let arm_speed = self.arm_speed_m_per_s
+            + (arm_speed_m_per_s - self.arm_speed_m_per_s).clamp(-dv_max, dv_max);
         let arm_accel = (arm_speed - self.arm_speed_m_per_s) / dt;
         self.arm_speed_m_per_s = arm_speed;
 
@@ -208,12 +220,17 @@ impl World {
                 let rel = v_o - arm_speed;
                 // Kinetic friction opposes the object's motion relative to the pads;
                 // at breakaway (rel = 0) gravity pulls it down, so friction acts up.
-                let fr = if rel <= 0.0 { capacity_kinetic } else { -capacity_kinetic };
+                let fr = if rel <= 0.0 {
+                    capacity_kinetic
+                } else {
+                    -capacity_kinetic
+                };
                 let mut v_new = v_o + (fr / m - g) * dt;
                 if on_table && v_new < 0.0 {
                     v_new = 0.0;
                 }
-                let crossed = (rel <= 0.0 && v_new - arm_speed >= 0.0) || (rel > 0.0 && v_new - arm_speed <= 0.0);
+                let crossed = (rel <= 0.0 && v_new - arm_speed >= 0.0)
+                    || (rel > 0.0 && v_new - arm_speed <= 0.0);
                 if crossed && need <= capacity {
                     stuck = true;
                     v_new = arm_speed;

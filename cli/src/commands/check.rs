@@ -23,7 +23,11 @@ pub fn check(path: &Path) -> Result<String, ConfigError> {
         sensor.taxel_quantity,
         sensor.electrodes_per_finger,
         sensor.markers_per_finger,
-        if sensor.image.is_some() { ", image" } else { "" }
+        if sensor.image.is_some() {
+            ", image"
+        } else {
+            ""
+        }
     );
     for (i, e) in config.estimators.iter().enumerate() {
         let _ = writeln!(out, "  estimator {i}   {}", e.typetag_name());
@@ -31,7 +35,10 @@ pub fn check(path: &Path) -> Result<String, ConfigError> {
     let _ = writeln!(
         out,
         "  detector      {}",
-        config.detector.as_ref().map_or("(none)", |d| d.typetag_name())
+        config
+            .detector
+            .as_ref()
+            .map_or("(none)", |d| d.typetag_name())
     );
     let _ = writeln!(out, "  target        {}", config.target.typetag_name());
     let _ = writeln!(out, "  controller    {}", config.controller.typetag_name());

@@ -21,7 +21,13 @@ pub struct RunReport {
 
 /// Run the pipeline at `path` once on `object` through `scenario`, with a progress bar
 /// when `progress` is set (it draws only on a terminal).
-pub fn run(path: &Path, object: ObjectSpec, scenario: Scenario, seed: u64, progress: bool) -> Result<RunReport> {
+pub fn run(
+    path: &Path,
+    object: ObjectSpec,
+    scenario: Scenario,
+    seed: u64,
+    progress: bool,
+) -> Result<RunReport> {
     let config = PipelineConfig::load(path)?;
     let pipeline_name = config.name.clone();
     let minimum = {
@@ -34,22 +40,34 @@ pub fn run(path: &Path, object: ObjectSpec, scenario: Scenario, seed: u64, progr
             jaw.pad_poisson_ratio,
             jaw.pad_radius_m,
         );
-        minimum_grip_force_n(&c, object.friction_static, object.shear_strength_pa, 2, object.weight_n())
+        minimum_grip_force_n(
+            &c,
+            object.friction_static,
+            object.shear_strength_pa,
+            2,
+            object.weight_n(),
+        )
     };
     let mut sim = SimRun::new(config, object.clone(), scenario.clone(), seed)
         .with_context(|| format!("cannot attach {} to the simulator", path.display()))?;
     let total_ms = scenario.duration().as_nanos() / 1_000_000;
-    let bar = if progress { ProgressBar::new(total_ms) } else { ProgressBar::hidden() };
+    let bar = if progress {
+        ProgressBar::new(total_ms)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(
-        ProgressStyle::with_template("{spinner} simulating {bar:40} {pos}/{len} ms simulated ({eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "{spinner} simulating {bar:40} {pos}/{len} ms simulated ({eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let started = Instant::now();
     let mut steps = 0_u64;
     while !sim.finished() {
         sim.step();
         steps += 1;
-        if steps % 100 == 0 {
+        if steps.is_multiple_of(100) {
             bar.set_position(steps);
         }
     }
@@ -118,7 +136,11 @@ pub fn run(path: &Path, object: ObjectSpec, scenario: Scenario, seed: u64, progr
         outcome.sim_time_s / wall.max(1e-9),
         outcome.ticks
     );
-    Ok(RunReport { outcome, trace, summary: s })
+    Ok(RunReport {
+        outcome,
+        trace,
+        summary: s,
+    })
 }
 
 /// Write the time series as CSV.

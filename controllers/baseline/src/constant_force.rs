@@ -49,7 +49,9 @@ impl ForceTarget for ConstantForce {
     ) -> Result<(), StageError> {
         let setpoint = match ctx.task.phase {
             TaskPhase::Idle => FingerSetpoint::Hold,
-            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => FingerSetpoint::Force(self.force_n),
+            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {
+                FingerSetpoint::Force(self.force_n)
+            }
             TaskPhase::Release => FingerSetpoint::Open,
         };
         out.set_all(setpoint);

@@ -42,8 +42,22 @@ impl Default for ForceToPosition {
 impl ForceToPosition {
     /// Parameters with units and ranges.
     pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("gain_m_per_n_s", "m/(N·s)", 0.002, 0.0, 1.0, "integral gain"),
-        ParamSpec::float("approach_speed_m_per_s", "m/s", 0.01, 0.0, 1.0, "closing speed before contact"),
+        ParamSpec::float(
+            "gain_m_per_n_s",
+            "m/(N·s)",
+            0.002,
+            0.0,
+            1.0,
+            "integral gain",
+        ),
+        ParamSpec::float(
+            "approach_speed_m_per_s",
+            "m/s",
+            0.01,
+            0.0,
+            1.0,
+            "closing speed before contact",
+        ),
     ];
 }
 
@@ -73,9 +87,17 @@ impl GripController for ForceToPosition {
             n += 1;
             touching |= c.in_contact;
         }
-        let shared = if n > 0 { Some((sum / n as f64, touching)) } else { None };
+        let shared = if n > 0 {
+            Some((sum / n as f64, touching))
+        } else {
+            None
+        };
         for (i, value) in out.fingers.iter_mut().enumerate() {
-            let own = estimates.contacts.get(i).filter(|c| c.valid).map(|c| (c.normal_n(), c.in_contact));
+            let own = estimates
+                .contacts
+                .get(i)
+                .filter(|c| c.valid)
+                .map(|c| (c.normal_n(), c.in_contact));
             match target.fingers[i] {
                 FingerSetpoint::Hold => {}
                 FingerSetpoint::Open => *value = ctx.gripper_spec.command_min,

@@ -66,7 +66,8 @@ impl ActuatorCommand {
     }
     /// Whether every value is finite.
     pub fn is_finite(&self) -> bool {
-        self.fingers.iter().all(|v| v.is_finite()) && self.wrist_angle_rad.is_none_or(f64::is_finite)
+        self.fingers.iter().all(|v| v.is_finite())
+            && self.wrist_angle_rad.is_none_or(f64::is_finite)
     }
 }
 

@@ -129,7 +129,10 @@ impl TactileFrame {
             && self.pressures.iter().all(|x| x.is_finite())
             && self.temperatures.iter().all(|x| x.is_finite())
             && self.markers.iter().all(|m| {
-                m.position_m.iter().chain(m.displacement_m.iter()).all(|x| x.is_finite())
+                m.position_m
+                    .iter()
+                    .chain(m.displacement_m.iter())
+                    .all(|x| x.is_finite())
             })
     }
 

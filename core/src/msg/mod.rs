@@ -12,6 +12,8 @@ mod task;
 
 pub use command::{ActuatorCommand, FingerSetpoint, ForceCommand, GripperState};
 pub use contact::{ContactState, FingerContact};
-pub use estimate::{BeliefValue, ContactEstimate, Estimates, ObjectBelief, SlipEstimate, SlipState};
+pub use estimate::{
+    BeliefValue, ContactEstimate, Estimates, ObjectBelief, SlipEstimate, SlipState,
+};
 pub use frame::{MarkerSample, ReadStatus, TactileFrame};
 pub use task::{TaskContext, TaskPhase};

@@ -1,5 +1,7 @@
 use crate::error::StageError;
-use crate::msg::{ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame};
+use crate::msg::{
+    ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame,
+};
 use crate::pipeline::check::unmet;
 use crate::pipeline::tick::Pipeline;
 use crate::resources::Resources;
@@ -65,7 +67,9 @@ pub enum BuildError {
         why: String,
     },
     /// The sensor covers more fingers than the gripper has, or none.
-    #[error("sensor `{sensor}` covers {sensor_fingers} finger(s) but gripper `{gripper}` has {gripper_fingers}; a sensor must cover 1 to {gripper_fingers} fingers")]
+    #[error(
+        "sensor `{sensor}` covers {sensor_fingers} finger(s) but gripper `{gripper}` has {gripper_fingers}; a sensor must cover 1 to {gripper_fingers} fingers"
+    )]
     FingerMismatch {
         /// Sensor model.
         sensor: String,
@@ -89,7 +93,9 @@ pub enum BuildError {
         have: String,
     },
     /// The controller cannot produce the gripper's command mode.
-    #[error("controller `{controller}` produces {modes}, but gripper `{gripper}` is commanded by {mode}")]
+    #[error(
+        "controller `{controller}` produces {modes}, but gripper `{gripper}` is commanded by {mode}"
+    )]
     CommandMode {
         /// Controller type name.
         controller: String,
@@ -215,15 +221,27 @@ impl PipelineBuilder {
                 source,
             })
         };
-        started(StageRole::Sensor, self.sensor.typetag_name(), self.sensor.start(&mut ctx))?;
-        started(StageRole::Actuator, self.actuator.typetag_name(), self.actuator.start(&mut ctx))?;
+        started(
+            StageRole::Sensor,
+            self.sensor.typetag_name(),
+            self.sensor.start(&mut ctx),
+        )?;
+        started(
+            StageRole::Actuator,
+            self.actuator.typetag_name(),
+            self.actuator.start(&mut ctx),
+        )?;
         for (i, e) in self.estimators.iter_mut().enumerate() {
             started(StageRole::Estimator(i), e.typetag_name(), e.start(&mut ctx))?;
         }
         if let Some(d) = self.detector.as_mut() {
             started(StageRole::Detector, d.typetag_name(), d.start(&mut ctx))?;
         }
-        started(StageRole::Target, self.target.typetag_name(), self.target.start(&mut ctx))?;
+        started(
+            StageRole::Target,
+            self.target.typetag_name(),
+            self.target.start(&mut ctx),
+        )?;
         started(
             StageRole::Controller,
             self.controller.typetag_name(),
@@ -243,7 +261,12 @@ impl PipelineBuilder {
             initial.fingers.copy_from_slice(&gripper_state.positions);
         }
         let mut estimates = Estimates::new(fingers);
-        if let Some(labels) = self.estimators.iter().map(|e| e.class_labels()).find(|l| !l.is_empty()) {
+        if let Some(labels) = self
+            .estimators
+            .iter()
+            .map(|e| e.class_labels())
+            .find(|l| !l.is_empty())
+        {
             estimates.belief.class_probabilities = vec![0.0; labels.len()];
             estimates.belief.class_labels = labels;
         }
@@ -329,13 +352,28 @@ pub(crate) fn validate_parts(
     };
     let mut provided: Vec<Provision> = Vec::new();
     for (i, e) in estimators.iter().enumerate() {
-        check(StageRole::Estimator(i), e.typetag_name(), e.requirements(), &provided)?;
+        check(
+            StageRole::Estimator(i),
+            e.typetag_name(),
+            e.requirements(),
+            &provided,
+        )?;
         provided.extend(e.provides());
     }
     if let Some(d) = detector {
-        check(StageRole::Detector, d.typetag_name(), d.requirements(), &provided)?;
+        check(
+            StageRole::Detector,
+            d.typetag_name(),
+            d.requirements(),
+            &provided,
+        )?;
     }
-    check(StageRole::Target, target.typetag_name(), target.requirements(), &provided)?;
+    check(
+        StageRole::Target,
+        target.typetag_name(),
+        target.requirements(),
+        &provided,
+    )?;
     check(
         StageRole::Controller,
         controller.typetag_name(),
@@ -346,7 +384,11 @@ pub(crate) fn validate_parts(
     if !modes.contains(&gripper.command_mode) {
         return Err(BuildError::CommandMode {
             controller: controller.typetag_name().to_string(),
-            modes: modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(" or "),
+            modes: modes
+                .iter()
+                .map(|m| m.to_string())
+                .collect::<Vec<_>>()
+                .join(" or "),
             gripper: gripper.model.clone(),
             mode: gripper.command_mode,
         });

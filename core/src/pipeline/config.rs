@@ -123,9 +123,9 @@ pub struct ConfigError {
     pub column: usize,
     /// Dotted key path (`detector.threshold`, `estimators[1].type`), empty if none.
     pub key: String,
-    /// What is wrong.
+    /// What is wrong (boxed: keeps `Result<_, ConfigError>` small).
     #[source]
-    pub kind: ConfigErrorKind,
+    pub kind: Box<ConfigErrorKind>,
 }
 
 impl fmt::Display for ConfigError {
@@ -215,7 +215,11 @@ fn check_keys(
         here.push(Seg::Key(key.to_string()));
         let Some(p) = params.iter().find(|p| p.name == key) else {
             let known: Vec<&str> = params.iter().map(|p| p.name).collect();
-            let known = if known.is_empty() { "none".to_string() } else { known.join(", ") };
+            let known = if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            };
             return Err((
                 value.span().start,
                 here,
@@ -238,7 +242,11 @@ fn check_keys(
                 ParamValue::Bool(_) => "true or false",
                 ParamValue::Str(_) => "a string",
             };
-            let unit = if p.unit.is_empty() || p.unit == "1" { String::new() } else { format!(" in {}", p.unit) };
+            let unit = if p.unit.is_empty() || p.unit == "1" {
+                String::new()
+            } else {
+                format!(" in {}", p.unit)
+            };
             return Err((
                 value.span().start,
                 here,
@@ -271,7 +279,7 @@ impl PipelineConfig {
             line: 0,
             column: 0,
             key: String::new(),
-            kind: ConfigErrorKind::Io(e),
+            kind: Box::new(ConfigErrorKind::Io(e)),
         })?;
         Self::from_toml(&text, &origin)
     }
@@ -285,7 +293,7 @@ impl PipelineConfig {
                 line,
                 column,
                 key: path_text(path),
-                kind,
+                kind: Box::new(kind),
             }
         };
         let root = parse_document(text).map_err(|e| {
@@ -296,13 +304,19 @@ impl PipelineConfig {
             )
         })?;
         if !root.get_ref().is_table() {
-            return Err(err(Some(0), &[], ConfigErrorKind::Syntax("expected a table".into())));
+            return Err(err(
+                Some(0),
+                &[],
+                ConfigErrorKind::Syntax("expected a table".into()),
+            ));
         }
 
         // Unknown types first: the message lists the registered names for the role.
         for role in PluginKind::ALL {
             let key = role.config_key();
-            let Some(section) = root.get_ref().get(key) else { continue };
+            let Some(section) = root.get_ref().get(key) else {
+                continue;
+            };
             let tables: Vec<(Vec<Seg>, &toml::Spanned<DeValue<'_>>)> = match section.get_ref() {
                 DeValue::Array(items) => items
                     .iter()
@@ -312,7 +326,9 @@ impl PipelineConfig {
                 _ => vec![(vec![Seg::Key(key.into())], section)],
             };
             for (mut path, table) in tables {
-                let Some(ty) = table.get_ref().get("type") else { continue };
+                let Some(ty) = table.get_ref().get("type") else {
+                    continue;
+                };
                 path.push(Seg::Key("type".into()));
                 let Some(name) = ty.get_ref().as_str() else {
                     return Err(err(
@@ -333,13 +349,19 @@ impl PipelineConfig {
                     ));
                 };
                 path.pop();
-                check_keys(table, desc.type_name, desc.params, &path).map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
+                check_keys(table, desc.type_name, desc.params, &path)
+                    .map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
             }
         }
 
         if let Some(sup) = root.get_ref().get("supervisor") {
-            check_keys(sup, "supervisor", SupervisorConfig::PARAMS, &[Seg::Key("supervisor".into())])
-                .map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
+            check_keys(
+                sup,
+                "supervisor",
+                SupervisorConfig::PARAMS,
+                &[Seg::Key("supervisor".into())],
+            )
+            .map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
         }
 
         let de = toml::Deserializer::parse(text).map_err(|e| {
@@ -360,7 +382,10 @@ impl PipelineConfig {
                 })
                 .collect();
             let inner = e.into_inner();
-            let offset = inner.span().map(|s| s.start).unwrap_or_else(|| span_at(&root, &path).start);
+            let offset = inner
+                .span()
+                .map(|s| s.start)
+                .unwrap_or_else(|| span_at(&root, &path).start);
             let mut message = inner.message().to_string();
             if let Some(role) = role_of(&path)
                 && message.contains("missing field `type`")
@@ -399,7 +424,11 @@ impl PipelineConfig {
             Ok(())
         };
         if let Some(toml::Value::Table(t)) = table.get("supervisor") {
-            check(vec![Seg::Key("supervisor".into())], t, SupervisorConfig::PARAMS)?;
+            check(
+                vec![Seg::Key("supervisor".into())],
+                t,
+                SupervisorConfig::PARAMS,
+            )?;
         }
         for role in PluginKind::ALL {
             let key = role.config_key();
@@ -408,12 +437,18 @@ impl PipelineConfig {
                 Some(toml::Value::Array(a)) => a
                     .iter()
                     .enumerate()
-                    .filter_map(|(i, v)| v.as_table().map(|t| (vec![Seg::Key(key.into()), Seg::Index(i)], t)))
+                    .filter_map(|(i, v)| {
+                        v.as_table()
+                            .map(|t| (vec![Seg::Key(key.into()), Seg::Index(i)], t))
+                    })
                     .collect(),
                 _ => Vec::new(),
             };
             for (path, t) in sections {
-                let Some(desc) = t.get("type").and_then(|v| v.as_str()).and_then(|n| registry::find(role, n))
+                let Some(desc) = t
+                    .get("type")
+                    .and_then(|v| v.as_str())
+                    .and_then(|n| registry::find(role, n))
                 else {
                     continue;
                 };
@@ -421,8 +456,12 @@ impl PipelineConfig {
             }
         }
         if let Some(v) = table.get("control_rate_hz") {
-            let rate = v.as_float().or(v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN);
-            let spec = ParamSpec::float("control_rate_hz", "Hz", 50.0, 0.1, 10_000.0, "control rate");
+            let rate = v
+                .as_float()
+                .or(v.as_integer().map(|i| i as f64))
+                .unwrap_or(f64::NAN);
+            let spec =
+                ParamSpec::float("control_rate_hz", "Hz", 50.0, 0.1, 10_000.0, "control rate");
             if !spec.allows(rate) {
                 let path = [Seg::Key("control_rate_hz".into())];
                 return Err(err(
@@ -514,6 +553,6 @@ fn locate(source: Option<&Source>, e: BuildError) -> ConfigError {
         line,
         column,
         key: path_text(&path),
-        kind: ConfigErrorKind::Build(e),
+        kind: Box::new(ConfigErrorKind::Build(e)),
     }
 }

@@ -1,5 +1,7 @@
 use crate::error::ErrorKind;
-use crate::msg::{ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame};
+use crate::msg::{
+    ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame,
+};
 use crate::pipeline::StageRole;
 use crate::supervisor::Interventions;
 use crate::time::Time;

@@ -35,7 +35,10 @@ pub struct FixedRateRunner {
 
 impl FixedRateRunner {
     /// Start the loop on a new thread named after the pipeline.
-    pub fn spawn(mut pipeline: Pipeline, mut task: Subscriber<TaskContext>) -> std::io::Result<Self> {
+    pub fn spawn(
+        mut pipeline: Pipeline,
+        mut task: Subscriber<TaskContext>,
+    ) -> std::io::Result<Self> {
         let stop = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&stop);
         let name = format!("gentlegrip-{}", pipeline.name());

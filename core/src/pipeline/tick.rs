@@ -83,8 +83,13 @@ impl Pipeline {
                 FrameStatus::Failed
             }
         };
-        let newest = if self.frame_accepted { self.frame.stamp } else { started_at };
-        let stale = now.saturating_sub(newest).as_secs_f64() > self.supervisor.config().stale_after_s;
+        let newest = if self.frame_accepted {
+            self.frame.stamp
+        } else {
+            started_at
+        };
+        let stale =
+            now.saturating_sub(newest).as_secs_f64() > self.supervisor.config().stale_after_s;
 
         let mut hold = if self.fault.is_some() {
             Some(HoldReason::StageFault)
@@ -96,11 +101,11 @@ impl Pipeline {
             None
         };
 
-        if hold.is_none() {
-            if let Err(f) = self.run_chain(now, task, frame_status == FrameStatus::Fresh) {
-                self.fault = Some(f);
-                hold = Some(HoldReason::StageFault);
-            }
+        if hold.is_none()
+            && let Err(f) = self.run_chain(now, task, frame_status == FrameStatus::Fresh)
+        {
+            self.fault = Some(f);
+            hold = Some(HoldReason::StageFault);
         }
 
         self.supervisor.apply(
@@ -138,7 +143,12 @@ impl Pipeline {
     }
 
     /// Estimators → detector → target → controller, writing into the pipeline's buffers.
-    fn run_chain(&mut self, now: Time, task: &TaskContext, frame_fresh: bool) -> Result<(), StageFault> {
+    fn run_chain(
+        &mut self,
+        now: Time,
+        task: &TaskContext,
+        frame_fresh: bool,
+    ) -> Result<(), StageFault> {
         let ctx = TickContext {
             now,
             period: self.period,

@@ -50,8 +50,19 @@ impl Default for TaxelForceEstimator {
 impl TaxelForceEstimator {
     /// Parameters with units and ranges.
     pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::text("combine", "mean", "\"mean\" or \"sum\" over a finger's taxels"),
-        ParamSpec::float("contact_threshold_n", "N", 0.05, 0.0, 100.0, "contact threshold on the normal force"),
+        ParamSpec::text(
+            "combine",
+            "mean",
+            "\"mean\" or \"sum\" over a finger's taxels",
+        ),
+        ParamSpec::float(
+            "contact_threshold_n",
+            "N",
+            0.05,
+            0.0,
+            100.0,
+            "contact threshold on the normal force",
+        ),
     ];
 }
 
@@ -70,7 +81,12 @@ impl ContactEstimator for TaxelForceEstimator {
         vec![Provision::ContactForce]
     }
 
-    fn process(&mut self, _ctx: &TickContext<'_>, frame: &TactileFrame, estimates: &mut Estimates) -> Result<(), StageError> {
+    fn process(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        frame: &TactileFrame,
+        estimates: &mut Estimates,
+    ) -> Result<(), StageError> {
         for finger in 0..frame.fingers() {
             let taxels = frame.taxels_of(finger);
             let total = taxels.iter().fold(nalgebra::Vector3::zeros(), |a, b| a + b);

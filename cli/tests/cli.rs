@@ -1,0 +1,185 @@
+//! The `gentlegrip` binary end to end: commands work, bad input exits non-zero with a located message.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn gentlegrip(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gentlegrip"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn preset(name: &str) -> String {
+    gentlegrip_cli::pipelines_dir()
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn plugins_lists_the_registry() {
+    let o = gentlegrip(&["plugins"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    assert!(
+        out.contains("sim_parallel_jaw") && out.contains("constant_force"),
+        "{out}"
+    );
+    let o = gentlegrip(&["plugins", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        v.as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["type_name"] == "taxel_force")
+    );
+}
+
+#[test]
+fn check_prints_the_resolved_pipeline() {
+    let o = gentlegrip(&["check", &preset("baseline-constant-force.toml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("ok — pipeline `baseline-constant-force`"),
+        "{out}"
+    );
+    // Defaults the file does not write appear resolved.
+    assert!(out.contains("max_torque_nm = 1.0"), "{out}");
+}
+
+#[test]
+fn run_holds_the_apple_with_the_baseline() {
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--seed",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("SUCCESS"), "{}", stdout(&o));
+}
+
+#[test]
+fn run_writes_a_csv_time_series() {
+    let csv = std::env::temp_dir().join(format!("gentlegrip-trace-{}.csv", std::process::id()));
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t_s,true_force_n"));
+    // 6 s at 50 Hz.
+    assert!(text.lines().count() > 290, "{} lines", text.lines().count());
+}
+
+fn assert_located_failure(o: &Output, file: &std::path::Path, needles: &[&str]) {
+    assert!(!o.status.success(), "expected failure");
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "panicked: {err}");
+    assert!(
+        err.contains(&file.display().to_string()),
+        "names the file: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "expected `{n}` in: {err}");
+    }
+}
+
+fn base() -> String {
+    std::fs::read_to_string(gentlegrip_cli::pipelines_dir().join("baseline-constant-force.toml"))
+        .unwrap()
+}
+
+#[test]
+fn malformed_toml_fails_with_position() {
+    let f = temp_file("malformed.toml", &base().replace("[target]", "[target"));
+    for cmd in ["check", "run"] {
+        let o = gentlegrip(&[cmd, f.to_str().unwrap()]);
+        assert_located_failure(&o, &f, &["invalid TOML"]);
+    }
+}
+
+#[test]
+fn unknown_type_fails_listing_known_types() {
+    let f = temp_file(
+        "unknown.toml",
+        &base().replace("\"constant_force\"", "\"constnat_force\""),
+    );
+    let o = gentlegrip(&["check", f.to_str().unwrap()]);
+    assert_located_failure(
+        &o,
+        &f,
+        &[
+            "target.type",
+            "constnat_force",
+            "known force target types: constant_force",
+        ],
+    );
+}
+
+#[test]
+fn missing_field_fails() {
+    let f = temp_file(
+        "missing.toml",
+        &base().replace("name = \"baseline-constant-force\"\n", ""),
+    );
+    let o = gentlegrip(&["check", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["missing field `name`"]);
+}
+
+#[test]
+fn out_of_range_fails_with_range_and_unit() {
+    let f = temp_file(
+        "range.toml",
+        &base().replace("force_n = 2.0", "force_n = 500.0"),
+    );
+    let o = gentlegrip(&["check", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["target.force_n", "allowed [0, 200] N"]);
+}
+
+#[test]
+fn incompatible_stages_fail() {
+    // A force-taxel estimator needs force taxels; a 0-finger sensor is refused before anything runs.
+    let f = temp_file(
+        "incompatible.toml",
+        &base().replace("fingers = 2\n", "fingers = 3\n"),
+    );
+    let o = gentlegrip(&["check", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["sensor", "covers 3 finger(s)", "has 2"]);
+}
+
+#[test]
+fn missing_file_fails() {
+    let f = PathBuf::from("/nonexistent/pipeline.toml");
+    let o = gentlegrip(&["run", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["cannot read file"]);
+}
+
+#[test]
+fn experiment_group_exists() {
+    let o = gentlegrip(&["experiment", "list"]);
+    assert!(o.status.success());
+}
