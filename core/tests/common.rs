@@ -184,6 +184,8 @@ pub struct StepTarget {
     pub force_n: f64,
     pub step_n: f64,
     pub fail_at: i64,
+    /// Busy time per tick in microseconds (to provoke deadline misses).
+    pub delay_us: i64,
     #[serde(skip)]
     ticks: i64,
 }
@@ -193,6 +195,7 @@ impl Default for StepTarget {
             force_n: 2.0,
             step_n: 0.1,
             fail_at: -1,
+            delay_us: 0,
             ticks: 0,
         }
     }
@@ -213,6 +216,9 @@ impl ForceTarget for StepTarget {
     ) -> Result<(), StageError> {
         let t = self.ticks;
         self.ticks += 1;
+        if self.delay_us > 0 {
+            std::thread::sleep(std::time::Duration::from_micros(self.delay_us as u64));
+        }
         if t == self.fail_at {
             return Err(StageError::new(
                 ErrorKind::InvalidData,
@@ -230,7 +236,8 @@ gentlegrip_core::register_plugin!(StepTarget, kind: Target, name: "test_step_tar
     paper: "test", equation: "-", summary: "constant force", params: &[
         ParamSpec::float("force_n", "N", 2.0, 0.0, 50.0, "grip force"),
         ParamSpec::float("step_n", "N", 0.1, 0.0, 5.0, "slip step"),
-        ParamSpec::int("fail_at", "1", -1, -1, i64::MAX, "tick that fails")]);
+        ParamSpec::int("fail_at", "1", -1, -1, i64::MAX, "tick that fails"),
+        ParamSpec::int("delay_us", "us", 0, 0, 1_000_000, "busy time per tick")]);
 
 /// Passes force setpoints through to a force-commanded gripper.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]

@@ -161,3 +161,19 @@ fn runner_ticks_at_rate_and_stops_cleanly() {
     assert_eq!(p.ticks(), report.ticks);
     assert_eq!(report.faulted_ticks, 0);
 }
+
+#[test]
+fn runner_counts_deadline_misses() {
+    // A target that takes 3 ms per tick cannot keep a 1 kHz loop: every tick overruns.
+    let text = BASE
+        .replace("control_rate_hz = 100.0", "control_rate_hz = 1000.0")
+        .replace("type = \"test_step_target\"", "type = \"test_step_target\"\ndelay_us = 3000");
+    let p = build(&text);
+    let (_tx, rx) = gentlegrip_core::handoff::handoff(TaskContext::in_phase(TaskPhase::Grasp));
+    let runner = FixedRateRunner::spawn(p, rx).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(60));
+    let (_p, report) = runner.stop();
+    assert!(report.ticks >= 2, "{report:?}");
+    assert_eq!(report.deadline_misses, report.ticks, "{report:?}");
+    assert!(report.worst_overrun >= Time::from_millis(1), "{report:?}");
+}
