@@ -33,6 +33,7 @@ pub mod spec;
 pub mod stage;
 pub mod supervisor;
 pub mod time;
+pub mod toml_file;
 
 pub use error::{ErrorKind, StageError};
 pub use feed::ContactFeed;

@@ -9,6 +9,7 @@ use crate::supervisor::SupervisorConfig;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
+use crate::toml_file::{KeySegment as Seg, line_col, parse_document, path_text, serde_path, span_at};
 use toml::de::DeValue;
 
 fn default_rate() -> f64 {
@@ -139,60 +140,6 @@ impl fmt::Display for ConfigError {
         }
         write!(f, ": {}", self.kind)
     }
-}
-
-/// 1-based (line, column) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(offset, |i| offset - i - 1) + 1;
-    (line, column)
-}
-
-#[derive(Debug, Clone)]
-enum Seg {
-    Key(String),
-    Index(usize),
-}
-
-fn path_text(path: &[Seg]) -> String {
-    let mut s = String::new();
-    for seg in path {
-        match seg {
-            Seg::Key(k) => {
-                if !s.is_empty() {
-                    s.push('.');
-                }
-                s.push_str(k);
-            }
-            Seg::Index(i) => s.push_str(&format!("[{i}]")),
-        }
-    }
-    s
-}
-
-/// Parse a whole document into a spanned value tree (the root is a table).
-fn parse_document(text: &str) -> Result<toml::Spanned<DeValue<'_>>, toml::de::Error> {
-    let table = toml::de::DeTable::parse(text)?;
-    let span = table.span();
-    Ok(toml::Spanned::new(span, DeValue::Table(table.into_inner())))
-}
-
-/// Byte span of the value at `path`, or of the deepest prefix of it that exists.
-fn span_at(root: &toml::Spanned<DeValue<'_>>, path: &[Seg]) -> std::ops::Range<usize> {
-    let mut cur = root;
-    for seg in path {
-        let next = match seg {
-            Seg::Key(k) => cur.get_ref().get(k.as_str()),
-            Seg::Index(i) => cur.get_ref().get(*i),
-        };
-        match next {
-            Some(n) => cur = n,
-            None => break,
-        }
-    }
-    cur.span()
 }
 
 /// Every key of a stage table must be a described parameter of a matching scalar type,
@@ -372,15 +319,7 @@ impl PipelineConfig {
             )
         })?;
         let mut config: PipelineConfig = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path: Vec<Seg> = e
-                .path()
-                .iter()
-                .filter_map(|s| match s {
-                    serde_path_to_error::Segment::Map { key } => Some(Seg::Key(key.clone())),
-                    serde_path_to_error::Segment::Seq { index } => Some(Seg::Index(*index)),
-                    _ => None,
-                })
-                .collect();
+            let path = serde_path(e.path());
             let inner = e.into_inner();
             let offset = inner
                 .span()
