@@ -1,15 +1,20 @@
-//! Errors of the simulator's inputs (objects, scenarios) and setup.
+//! Errors of the simulator's inputs (objects, catalogs, scenarios) and setup.
 
 use gentlegrip_core::ConfigError;
+use gentlegrip_core::toml_file::FileError;
 
 /// What is wrong with a simulation input or setup.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// An object's property is missing, not finite or out of its physical range.
+    /// A catalog or scenario file is malformed or has a value out of range
+    /// (names the file, line:column and key).
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// An object built in code has a property out of its physical range.
     #[error("{origin}: object `{object}`: key `{key}`: {why}")]
     InvalidObject {
-        /// File or other origin of the object.
+        /// Where the object came from.
         origin: String,
         /// Object name.
         object: String,
@@ -18,22 +23,30 @@ pub enum SimError {
         /// What is wrong, with the allowed range.
         why: String,
     },
-    /// A scenario is malformed.
-    #[error("{origin}: scenario `{scenario}`: {why}")]
+    /// A scenario built in code has a value out of range.
+    #[error("scenario `{scenario}`: key `{key}`: {why}")]
     InvalidScenario {
-        /// File or other origin.
-        origin: String,
         /// Scenario name.
         scenario: String,
-        /// What is wrong.
+        /// The offending key path.
+        key: String,
+        /// What is wrong, with the allowed range.
         why: String,
+    },
+    /// A name (object, catalog, scenario) that is not known.
+    #[error("unknown {what} `{name}`; known: {known}")]
+    Unknown {
+        /// What kind of thing.
+        what: &'static str,
+        /// The name asked for.
+        name: String,
+        /// The known names.
+        known: String,
     },
     /// The pipeline file or its build failed.
     #[error(transparent)]
     Pipeline(#[from] ConfigError),
     /// The pipeline's actuator is not one the simulator can drive.
-    #[error(
-        "the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator"
-    )]
+    #[error("the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator")]
     NotSimulated(String),
 }

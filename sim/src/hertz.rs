@@ -17,6 +17,8 @@ pub struct HertzContact {
     pub effective_modulus_pa: f64,
     /// Effective radius R* in metres.
     pub effective_radius_m: f64,
+    /// Effective shear modulus G* in pascals, 1/G* = (2 − ν_o)/G_o + (2 − ν_g)/G_g.
+    pub effective_shear_modulus_pa: f64,
 }
 
 impl HertzContact {
@@ -39,9 +41,13 @@ impl HertzContact {
         } else {
             r_object_m * r_pad_m / (r_object_m + r_pad_m)
         };
+        let g_o = e_object_pa / (2.0 * (1.0 + nu_object));
+        let g_g = e_pad_pa / (2.0 * (1.0 + nu_pad));
+        let inv_g = (2.0 - nu_object) / g_o + (2.0 - nu_pad) / g_g;
         HertzContact {
             effective_modulus_pa: 1.0 / inv_e,
             effective_radius_m: r,
+            effective_shear_modulus_pa: 1.0 / inv_g,
         }
     }
 
@@ -83,6 +89,18 @@ impl HertzContact {
         }
         PI * (3.0 * force_n * self.effective_radius_m / (4.0 * self.effective_modulus_pa))
             .powf(2.0 / 3.0)
+    }
+
+    /// Tangential displacement in metres under tangential load `q_n` against capacity
+    /// `capacity_n` at contact radius `a_m`: Cattaneo–Mindlin,
+    /// δ = 3 T / (16 G* a) · (1 − (1 − Q/T)^(2/3)), with the capacity T = μF + τA in
+    /// place of μF. Saturates at Q = T (gross slip). Sign follows `q_n`.
+    pub fn mindlin_displacement_m(&self, q_n: f64, capacity_n: f64, a_m: f64) -> f64 {
+        if capacity_n <= 0.0 || a_m <= 0.0 {
+            return 0.0;
+        }
+        let full = 3.0 * capacity_n / (16.0 * self.effective_shear_modulus_pa * a_m);
+        full * mindlin_displacement_fraction(q_n.abs() / capacity_n) * q_n.signum()
     }
 
     /// Contact stiffness dF/dd in N/m at indentation `d_m`.

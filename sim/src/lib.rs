@@ -15,6 +15,7 @@
 //! Deterministic for a seed: the only randomness is the sensor noise, drawn from
 //! a ChaCha stream seeded from the trial seed; the wall clock is never read.
 
+mod catalog;
 mod error;
 mod force_sensor;
 pub mod hertz;
@@ -24,10 +25,11 @@ mod run;
 mod scenario;
 mod world;
 
+pub use catalog::Catalog;
 pub use error::SimError;
 pub use force_sensor::SimForceSensor;
 pub use jaw::{JawLink, JawModel, SimParallelJaw};
 pub use object::ObjectSpec;
 pub use run::{PHYSICS_STEP, SimRun, TraceRow, TrialOutcome};
 pub use scenario::{Phase, PhaseKind, Scenario};
-pub use world::{GRAVITY_M_PER_S2, Truth, World, WorldPorts};
+pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts};

@@ -34,6 +34,10 @@ pub struct ObjectSpec {
     /// Normal force per finger at which the object breaks, newtons (none: unbreakable).
     #[serde(default)]
     pub break_force_n: Option<f64>,
+    /// Normal force per finger above which the object deforms permanently, newtons
+    /// (perfectly plastic; none: elastic).
+    #[serde(default)]
+    pub yield_force_n: Option<f64>,
     /// Where the values come from (paper, measurement, assumption).
     #[serde(default)]
     pub source: String,
@@ -56,18 +60,26 @@ impl ObjectSpec {
             friction_kinetic: 0.5,
             shear_strength_pa: 0.0,
             break_force_n: None,
+            yield_force_n: None,
             source: "assumption: typical apple size, mass and flesh modulus".into(),
         }
     }
 
-    /// Check every property is finite and physically meaningful; `origin` names the file.
+    /// Check every property is finite and physically meaningful; `origin` names where it came from.
     pub fn validate(&self, origin: &str) -> Result<(), SimError> {
-        let bad = |key: &str, why: String| SimError::InvalidObject {
+        self.check().map_err(|(key, why)| SimError::InvalidObject {
             origin: origin.to_string(),
             object: self.name.clone(),
             key: key.to_string(),
             why,
-        };
+        })
+    }
+
+    /// The offending key and why, if a property is not finite or out of its physical range.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        if self.name.trim().is_empty() {
+            return Err(("name", "must not be empty".into()));
+        }
         let positive = [
             ("mass_kg", self.mass_kg, "kg"),
             ("width_m", self.width_m, "m"),
@@ -75,55 +87,33 @@ impl ObjectSpec {
         ];
         for (key, v, unit) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad(
-                    key,
-                    format!("{v} must be a positive finite number of {unit}"),
-                ));
+                return Err((key, format!("{v} must be a positive finite number of {unit}")));
             }
         }
         if self.radius_m.is_nan() || self.radius_m <= 0.0 {
-            return Err(bad(
-                "radius_m",
-                format!(
-                    "{} must be positive (m), or inf for a flat face",
-                    self.radius_m
-                ),
-            ));
+            return Err(("radius_m", format!("{} must be positive (m), or inf for a flat face", self.radius_m)));
         }
         if !(0.0..0.5).contains(&self.poisson_ratio) {
-            return Err(bad(
-                "poisson_ratio",
-                format!("{} is outside [0, 0.5)", self.poisson_ratio),
-            ));
+            return Err(("poisson_ratio", format!("{} is outside [0, 0.5)", self.poisson_ratio)));
         }
         if !(self.friction_static > 0.0 && self.friction_static <= 3.0) {
-            return Err(bad(
-                "friction_static",
-                format!("{} is outside (0, 3]", self.friction_static),
-            ));
+            return Err(("friction_static", format!("{} is outside (0, 3]", self.friction_static)));
         }
         if !(self.friction_kinetic > 0.0 && self.friction_kinetic <= self.friction_static) {
-            return Err(bad(
+            return Err((
                 "friction_kinetic",
-                format!(
-                    "{} must be in (0, friction_static = {}]",
-                    self.friction_kinetic, self.friction_static
-                ),
+                format!("{} must be in (0, friction_static = {}]", self.friction_kinetic, self.friction_static),
             ));
         }
         if !(self.shear_strength_pa.is_finite() && self.shear_strength_pa >= 0.0) {
-            return Err(bad(
-                "shear_strength_pa",
-                format!("{} must be ≥ 0 Pa", self.shear_strength_pa),
-            ));
+            return Err(("shear_strength_pa", format!("{} must be ≥ 0 Pa", self.shear_strength_pa)));
         }
-        if let Some(f) = self.break_force_n
-            && !(f.is_finite() && f > 0.0)
-        {
-            return Err(bad(
-                "break_force_n",
-                format!("{f} must be a positive number of N"),
-            ));
+        for (key, v) in [("break_force_n", self.break_force_n), ("yield_force_n", self.yield_force_n)] {
+            if let Some(f) = v
+                && !(f.is_finite() && f > 0.0)
+            {
+                return Err((key, format!("{f} must be a positive number of N")));
+            }
         }
         Ok(())
     }

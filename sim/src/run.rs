@@ -3,8 +3,9 @@
 use crate::error::SimError;
 use crate::jaw::JawLink;
 use crate::object::ObjectSpec;
-use crate::scenario::Scenario;
-use crate::world::{Truth, World, WorldPorts};
+use crate::hertz::minimum_grip_force_n;
+use crate::scenario::{PhaseKind, Scenario};
+use crate::world::{GRAVITY_M_PER_S2, Truth, World, WorldPorts};
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
     ActuatorCommand, CommandMode, ContactFeed, ContactState, FingerSetpoint, GripperState,
@@ -59,10 +60,24 @@ pub struct TrialOutcome {
     pub success: bool,
     /// Largest true grip force, newtons.
     pub max_grip_force_n: f64,
-    /// Mean true grip force over the final hold phase, newtons.
+    /// f_g: mean true grip force over the final hold phase, newtons.
     pub mean_hold_force_n: f64,
+    /// t_g: time from first contact (true force above 0.05 N) until the true grip
+    /// force first comes within 5 % of f_g, seconds (NaN without a trace or contact).
+    pub time_to_grip_s: f64,
+    /// The true minimum per-finger force that holds the object at its final mass:
+    /// the F solving 2 (μF + τA(F)) = m g, newtons.
+    pub minimum_force_n: f64,
+    /// f_g minus the true minimum force, newtons (positive: squeezing harder than needed).
+    pub overload_n: f64,
+    /// Work done squeezing, Σ ∫ F dd over loading, joules.
+    pub squeeze_work_j: f64,
+    /// ∫ max(0, F − F_min) dt from the lift on, newton-seconds.
+    pub excess_impulse_n_s: f64,
     /// Largest indentation, metres.
     pub max_indentation_m: f64,
+    /// Permanent indentation at the end, metres.
+    pub permanent_indentation_m: f64,
     /// Largest deformation as a share of the object width, percent (2d / w).
     pub max_deformation_pct: f64,
     /// Total gross-slip distance, metres.
@@ -95,6 +110,12 @@ pub struct SimRun {
     hold_force_sum: f64,
     hold_steps: u64,
     hold_start: Time,
+    lift_start: Time,
+    min_force_start_n: f64,
+    min_force_end_n: f64,
+    mass_start_kg: f64,
+    mass_end_kg: f64,
+    excess_impulse_n_s: f64,
     faulted_ticks: u64,
 }
 
@@ -108,7 +129,11 @@ impl SimRun {
         seed: u64,
     ) -> Result<Self, SimError> {
         object.validate("<object>")?;
-        scenario.validate("<scenario>")?;
+        scenario.validate().map_err(|(path, why)| SimError::InvalidScenario {
+            scenario: scenario.name.clone(),
+            key: gentlegrip_core::toml_file::path_text(&path),
+            why,
+        })?;
         let actuator = config.actuator.typetag_name();
         if actuator != "sim_parallel_jaw" {
             return Err(SimError::NotSimulated(actuator.to_string()));
@@ -141,15 +166,16 @@ impl SimRun {
         )?;
         let end = scenario.duration();
         let ticks = end.as_nanos() / pipeline.period().as_nanos().max(1) + 2;
-        let hold_start = Time::from_secs_f64(
-            scenario
-                .phases
-                .iter()
-                .rev()
-                .skip(1)
-                .map(|p| p.duration_s)
-                .sum(),
-        );
+        let hold_start = scenario.start_of_last(PhaseKind::Hold).unwrap_or(end);
+        let lift_start = scenario.start_of_last(PhaseKind::Lift).unwrap_or(Time::ZERO);
+        let mass_start_kg = world.object().mass_kg;
+        let poured: f64 = scenario.phases.iter().map(|p| p.pour_rate_kg_per_s * p.duration_s).sum();
+        let mass_end_kg = mass_start_kg + poured;
+        let min_force = |m: f64| {
+            let o = world.object();
+            minimum_grip_force_n(world.hertz(), o.friction_static, o.shear_strength_pa, 2, m * GRAVITY_M_PER_S2)
+        };
+        let (min_force_start_n, min_force_end_n) = (min_force(mass_start_kg), min_force(mass_end_kg));
         Ok(SimRun {
             world,
             pipeline,
@@ -165,8 +191,25 @@ impl SimRun {
             hold_force_sum: 0.0,
             hold_steps: 0,
             hold_start,
+            lift_start,
+            min_force_start_n,
+            min_force_end_n,
+            mass_start_kg,
+            mass_end_kg,
+            excess_impulse_n_s: 0.0,
             faulted_ticks: 0,
         })
+    }
+
+    /// The true minimum per-finger force at mass `m`, interpolated between the
+    /// start and end masses (exact when τ = 0, where it is linear in m).
+    fn minimum_force_at(&self, mass_kg: f64) -> f64 {
+        let span = self.mass_end_kg - self.mass_start_kg;
+        if span <= 0.0 {
+            return self.min_force_start_n;
+        }
+        let s = ((mass_kg - self.mass_start_kg) / span).clamp(0.0, 1.0);
+        self.min_force_start_n + s * (self.min_force_end_n - self.min_force_start_n)
     }
 
     /// Stop recording the time series (for long runs and benchmarks).
@@ -204,15 +247,20 @@ impl SimRun {
     /// Advance the world by one physics step; returns whether a control tick is now due.
     /// Real-time safe.
     pub fn advance_world(&mut self) -> bool {
-        let speed = self.scenario.phase_at(self.now).lift_speed_m_per_s;
-        self.world.step(speed);
+        let drive = self.scenario.drive_at(self.now);
+        self.world.step(drive);
         self.now = self.world.truth().now;
-        let truth = self.world.truth();
-        self.max_force_n = self.max_force_n.max(truth.grip_force_n[0]);
+        let truth = *self.world.truth();
+        let force = truth.grip_force_n[0];
+        self.max_force_n = self.max_force_n.max(force);
         self.max_indentation_m = self.max_indentation_m.max(truth.indentation_m);
-        if self.now >= self.hold_start {
-            self.hold_force_sum += truth.grip_force_n[0];
+        if self.now > self.hold_start {
+            self.hold_force_sum += force;
             self.hold_steps += 1;
+        }
+        if self.now > self.lift_start {
+            let excess = force - self.minimum_force_at(truth.mass_kg);
+            self.excess_impulse_n_s += excess.max(0.0) * PHYSICS_STEP.as_secs_f64();
         }
         self.now >= self.next_tick
     }
@@ -258,6 +306,7 @@ impl SimRun {
             && truth.arm_height_m > 0.0
             && truth.object_height_m >= 0.8 * truth.arm_height_m;
         let object = self.world.object();
+        let f_g = if self.hold_steps > 0 { self.hold_force_sum / self.hold_steps as f64 } else { 0.0 };
         let outcome = TrialOutcome {
             object: object.name.clone(),
             pipeline: self.pipeline.name().to_string(),
@@ -267,12 +316,14 @@ impl SimRun {
             dropped: truth.dropped,
             success: lifted && !truth.broken && !truth.dropped,
             max_grip_force_n: self.max_force_n,
-            mean_hold_force_n: if self.hold_steps > 0 {
-                self.hold_force_sum / self.hold_steps as f64
-            } else {
-                0.0
-            },
+            mean_hold_force_n: f_g,
+            time_to_grip_s: time_to_grip_s(&self.trace, f_g),
+            minimum_force_n: self.min_force_end_n,
+            overload_n: f_g - self.min_force_end_n,
+            squeeze_work_j: self.world.squeeze_work_j(),
+            excess_impulse_n_s: self.excess_impulse_n_s,
             max_indentation_m: self.max_indentation_m,
+            permanent_indentation_m: truth.permanent_indentation_m,
             max_deformation_pct: 100.0 * 2.0 * self.max_indentation_m / object.width_m,
             slip_distance_m: self.world.slip_distance_m(),
             final_height_m: truth.object_height_m,
@@ -283,4 +334,18 @@ impl SimRun {
         };
         (outcome, self.trace)
     }
+}
+
+/// Force above which a finger counts as touching for t_g, newtons.
+pub const CONTACT_FORCE_N: f64 = 0.05;
+
+/// t_g from a trace: first contact to the first row within 5 % of `f_g`.
+fn time_to_grip_s(trace: &[TraceRow], f_g: f64) -> f64 {
+    let Some(first) = trace.iter().find(|r| r.true_force_n > CONTACT_FORCE_N) else {
+        return f64::NAN;
+    };
+    trace
+        .iter()
+        .find(|r| r.t_s >= first.t_s && (r.true_force_n - f_g).abs() <= 0.05 * f_g)
+        .map_or(f64::NAN, |r| r.t_s - first.t_s)
 }

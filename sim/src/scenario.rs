@@ -1,29 +1,39 @@
-//! Scenario scripts: what the task asks, and how the arm moves, over time.
+//! Scenario scripts: what the task asks, and how the arm and the world move, over time.
 
 use crate::error::SimError;
+use crate::world::Drive;
+use gentlegrip_core::toml_file::{self, KeySegment};
 use gentlegrip_core::{TaskContext, TaskPhase, Time};
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 /// A phase name as written in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PhaseKind {
-    /// Close onto the object; the arm is still.
-    Grasp,
-    /// The arm lifts at `lift_speed_m_per_s`.
+    /// The arm approaches; the gripper does nothing (task phase `Idle`).
+    Approach,
+    /// Close onto the object; the arm is still (task phase `Grasp`).
+    Close,
+    /// The arm lifts at `lift_speed_m_per_s` (task phase `Lift`).
     Lift,
-    /// The arm holds still.
+    /// The arm holds still (task phase `Hold`).
     Hold,
-    /// The gripper opens.
+    /// Mass is added at `pour_rate_kg_per_s` while the arm holds (task phase `Hold`).
+    Pour,
+    /// An external vertical force `push_force_n` acts on the object (task phase `Hold`).
+    Push,
+    /// The gripper opens (task phase `Release`).
     Release,
 }
 
 impl From<PhaseKind> for TaskPhase {
     fn from(k: PhaseKind) -> Self {
         match k {
-            PhaseKind::Grasp => TaskPhase::Grasp,
+            PhaseKind::Approach => TaskPhase::Idle,
+            PhaseKind::Close => TaskPhase::Grasp,
             PhaseKind::Lift => TaskPhase::Lift,
-            PhaseKind::Hold => TaskPhase::Hold,
+            PhaseKind::Hold | PhaseKind::Pour | PhaseKind::Push => TaskPhase::Hold,
             PhaseKind::Release => TaskPhase::Release,
         }
     }
@@ -37,9 +47,28 @@ pub struct Phase {
     pub kind: PhaseKind,
     /// How long, in seconds.
     pub duration_s: f64,
-    /// Arm vertical speed during the phase, m/s (up positive; default 0).
+    /// Arm vertical speed, m/s (up positive; default 0).
     #[serde(default)]
     pub lift_speed_m_per_s: f64,
+    /// Mass added per second, kg/s (pour phases; default 0).
+    #[serde(default)]
+    pub pour_rate_kg_per_s: f64,
+    /// External vertical force on the object, newtons (up positive; push phases; default 0).
+    #[serde(default)]
+    pub push_force_n: f64,
+}
+
+impl Phase {
+    /// A phase of `kind` lasting `duration_s` seconds with nothing else set.
+    pub fn new(kind: PhaseKind, duration_s: f64) -> Self {
+        Phase {
+            kind,
+            duration_s,
+            lift_speed_m_per_s: 0.0,
+            pour_rate_kg_per_s: 0.0,
+            push_force_n: 0.0,
+        }
+    }
 }
 
 /// A timed script of phases.
@@ -48,73 +77,96 @@ pub struct Phase {
 pub struct Scenario {
     /// Name for messages.
     pub name: String,
+    /// Free text: the protocol it follows.
+    #[serde(default)]
+    pub description: String,
     /// Phases in order.
     pub phases: Vec<Phase>,
 }
 
+/// Scenario files shipped with the simulator, by name.
+const BUILTIN: &[(&str, &str)] = &[
+    ("grasp-lift-hold", include_str!("../scenarios/grasp-lift-hold.toml")),
+    ("gentle-grasping", include_str!("../scenarios/gentle-grasping.toml")),
+    ("pour-and-push", include_str!("../scenarios/pour-and-push.toml")),
+];
+
 impl Scenario {
-    /// Grasp for 2 s, lift 2 cm at 10 mm/s, hold for 2 s.
+    /// Close for 2 s, lift 2 cm at 10 mm/s, hold for 2 s.
     pub fn grasp_lift_hold() -> Self {
+        let mut lift = Phase::new(PhaseKind::Lift, 2.0);
+        lift.lift_speed_m_per_s = 0.01;
         Scenario {
             name: "grasp-lift-hold".into(),
-            phases: vec![
-                Phase {
-                    kind: PhaseKind::Grasp,
-                    duration_s: 2.0,
-                    lift_speed_m_per_s: 0.0,
-                },
-                Phase {
-                    kind: PhaseKind::Lift,
-                    duration_s: 2.0,
-                    lift_speed_m_per_s: 0.01,
-                },
-                Phase {
-                    kind: PhaseKind::Hold,
-                    duration_s: 2.0,
-                    lift_speed_m_per_s: 0.0,
-                },
-            ],
+            description: "close 2 s, lift 20 mm at 10 mm/s, hold 2 s".into(),
+            phases: vec![Phase::new(PhaseKind::Close, 2.0), lift, Phase::new(PhaseKind::Hold, 2.0)],
         }
     }
 
-    /// The same with the hold phase lengthened to `hold_s` seconds.
-    pub fn with_hold_s(mut self, hold_s: f64) -> Self {
-        if let Some(p) = self
-            .phases
-            .iter_mut()
-            .rev()
-            .find(|p| p.kind == PhaseKind::Hold)
-        {
-            p.duration_s = hold_s;
-        }
-        self
+    /// Names of the built-in scenarios.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
     }
 
-    /// Check durations and speeds; `origin` names the file.
-    pub fn validate(&self, origin: &str) -> Result<(), SimError> {
-        let bad = |why: String| SimError::InvalidScenario {
-            origin: origin.to_string(),
-            scenario: self.name.clone(),
-            why,
-        };
+    /// A built-in scenario by name.
+    pub fn builtin(name: &str) -> Result<Self, SimError> {
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| SimError::Unknown {
+            what: "scenario",
+            name: name.to_string(),
+            known: Self::builtin_names().join(", "),
+        })?;
+        Self::from_toml(text, &format!("<built-in scenario {name}>"))
+    }
+
+    /// Read a scenario file; errors name the file, line and key.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
+        let (scenario, text): (Scenario, String) = toml_file::read(path.as_ref())?;
+        scenario.check(&text, &path.as_ref().display().to_string())?;
+        Ok(scenario)
+    }
+
+    /// Parse scenario text; `origin` names it in messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
+        let scenario: Scenario = toml_file::from_str(text, origin)?;
+        scenario.check(text, origin)?;
+        Ok(scenario)
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        self.validate().map_err(|(path, why)| toml_file::FileError::at(text, origin, &path, why).into())
+    }
+
+    /// Check durations, speeds, rates and forces; returns the offending key path and why.
+    pub fn validate(&self) -> Result<(), (Vec<KeySegment>, String)> {
         if self.phases.is_empty() {
-            return Err(bad("has no phases".into()));
+            return Err((vec![KeySegment::Key("phases".into())], "a scenario needs at least one phase".into()));
         }
         for (i, p) in self.phases.iter().enumerate() {
-            if !(p.duration_s.is_finite() && p.duration_s > 0.0) {
-                return Err(bad(format!(
-                    "phases[{i}].duration_s = {} must be positive (s)",
-                    p.duration_s
-                )));
+            let at = |key: &str| {
+                vec![KeySegment::Key("phases".into()), KeySegment::Index(i), KeySegment::Key(key.into())]
+            };
+            if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= 1.0e6) {
+                return Err((at("duration_s"), format!("{} is outside (0, 1e6] s", p.duration_s)));
             }
             if !(p.lift_speed_m_per_s.is_finite() && p.lift_speed_m_per_s.abs() <= 1.0) {
-                return Err(bad(format!(
-                    "phases[{i}].lift_speed_m_per_s = {} is outside [-1, 1] m/s",
-                    p.lift_speed_m_per_s
-                )));
+                return Err((at("lift_speed_m_per_s"), format!("{} is outside [-1, 1] m/s", p.lift_speed_m_per_s)));
+            }
+            if !(p.pour_rate_kg_per_s.is_finite() && (0.0..=10.0).contains(&p.pour_rate_kg_per_s)) {
+                return Err((at("pour_rate_kg_per_s"), format!("{} is outside [0, 10] kg/s", p.pour_rate_kg_per_s)));
+            }
+            if !(p.push_force_n.is_finite() && p.push_force_n.abs() <= 1000.0) {
+                return Err((at("push_force_n"), format!("{} is outside [-1000, 1000] N", p.push_force_n)));
             }
         }
         Ok(())
+    }
+
+    /// The same scenario with its last hold phase lengthened to `hold_s` seconds.
+    pub fn with_hold_s(mut self, hold_s: f64) -> Self {
+        if let Some(p) = self.phases.iter_mut().rev().find(|p| p.kind == PhaseKind::Hold) {
+            p.duration_s = hold_s;
+        }
+        self
     }
 
     /// Total duration.
@@ -122,22 +174,78 @@ impl Scenario {
         Time::from_secs_f64(self.phases.iter().map(|p| p.duration_s).sum())
     }
 
-    /// The phase in force at `t` (the last one after the end).
-    pub fn phase_at(&self, t: Time) -> &Phase {
+    /// The phase in force at `t` (the last one after the end; `None` only for no phases).
+    pub fn phase_at(&self, t: Time) -> Option<&Phase> {
         let mut end = 0.0;
         let s = t.as_secs_f64();
         for p in &self.phases {
             end += p.duration_s;
             if s < end {
-                return p;
+                return Some(p);
             }
         }
-        // validate() guarantees at least one phase.
-        &self.phases[self.phases.len() - 1]
+        self.phases.last()
+    }
+
+    /// When the last phase of `kind` starts, if there is one.
+    pub fn start_of_last(&self, kind: PhaseKind) -> Option<Time> {
+        let mut start = 0.0;
+        let mut found = None;
+        for p in &self.phases {
+            if p.kind == kind {
+                found = Some(start);
+            }
+            start += p.duration_s;
+        }
+        found.map(Time::from_secs_f64)
     }
 
     /// The task context at `t`.
     pub fn task_at(&self, t: Time) -> TaskContext {
-        TaskContext::in_phase(self.phase_at(t).kind.into())
+        TaskContext::in_phase(self.phase_at(t).map_or(TaskPhase::Idle, |p| p.kind.into()))
+    }
+
+    /// What the world is driven by at `t`.
+    pub fn drive_at(&self, t: Time) -> Drive {
+        self.phase_at(t).map_or(Drive::default(), |p| Drive {
+            arm_speed_m_per_s: p.lift_speed_m_per_s,
+            pour_rate_kg_per_s: p.pour_rate_kg_per_s,
+            external_force_n: p.push_force_n,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_parse() {
+        for name in Scenario::builtin_names() {
+            Scenario::builtin(name).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn bad_values_are_located() {
+        let text = "name = \"x\"\n[[phases]]\nkind = \"close\"\nduration_s = 1.0\n[[phases]]\nkind = \"pour\"\nduration_s = 2.0\npour_rate_kg_per_s = -0.1\n";
+        let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
+        assert!(e.starts_with("s.toml:8:"), "{e}");
+        assert!(e.contains("phases[1].pour_rate_kg_per_s") && e.contains("[0, 10] kg/s"), "{e}");
+        let text = "name = \"x\"\n[[phases]]\nkind = \"squeeze\"\nduration_s = 1.0\n";
+        let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("phases[0].kind") && e.contains("squeeze"), "{e}");
+        let e = Scenario::from_toml("name = \"x\"\nphases = []\n", "s.toml").unwrap_err().to_string();
+        assert!(e.contains("at least one phase"), "{e}");
+    }
+
+    #[test]
+    fn phases_and_drive_follow_the_clock() {
+        let s = Scenario::grasp_lift_hold();
+        assert_eq!(s.task_at(Time::from_millis(100)).phase, TaskPhase::Grasp);
+        assert_eq!(s.drive_at(Time::from_millis(2500)).arm_speed_m_per_s, 0.01);
+        assert_eq!(s.task_at(Time::from_millis(5000)).phase, TaskPhase::Hold);
+        assert_eq!(s.start_of_last(PhaseKind::Hold), Some(Time::from_secs_f64(4.0)));
+        assert_eq!(s.duration(), Time::from_millis(6000));
     }
 }

@@ -2,14 +2,18 @@
 //!
 //! Quasi-static laterally, dynamic vertically, at a fixed step (1 kHz default):
 //! - The object centres between the pads, so both fingers share one indentation
-//!   d = max(0, (p₁ + p₂)/2 − (W_open − w)/2) and one Hertz force F(d).
+//!   d = max(0, (p₁ + p₂)/2 − (W_open − w)/2) and one Hertz force F(d); above the
+//!   yield force the excess indentation becomes permanent (perfectly plastic).
 //! - Tangential capacity T = Σᵢ μ Fᵢ + τ Aᵢ (kinetic: μ_k in place of μ).
 //! - Stick: the object moves with the arm while the friction it needs,
-//!   m (g + a_arm), is within T; on the table with the arm not rising, the table
-//!   carries the weight. Gross slip: kinetic friction T_k opposes the relative
-//!   motion until the relative velocity crosses zero with T ≥ m (g + a_arm).
+//!   Q = m (g + a_arm) − F_ext, is within ±T; on the table with the arm not rising
+//!   the table carries the weight. Below capacity each pad's surface shears by the
+//!   Cattaneo–Mindlin displacement (the incipient-slip signal).
+//! - Gross slip: kinetic friction opposes the relative motion until the relative
+//!   velocity crosses zero with |Q| ≤ T.
 //! - An object slid by more than its contact length 2a while airborne is dropped;
 //!   one pressed above its break force is broken for good.
+//! - Mass may grow (pouring) and an external vertical force may push the object.
 
 use crate::error::SimError;
 use crate::hertz::{HertzContact, tangential_capacity_n};
@@ -31,8 +35,10 @@ pub struct Truth {
     pub now: Time,
     /// Normal force per finger, newtons.
     pub grip_force_n: [f64; FINGERS],
-    /// Indentation per finger, metres.
+    /// Total indentation per finger, metres (elastic plus permanent).
     pub indentation_m: f64,
+    /// Permanent (plastic) indentation per finger, metres.
+    pub permanent_indentation_m: f64,
     /// Friction force the pads exert on the object, up positive, newtons.
     pub friction_n: f64,
     /// Static tangential capacity Σ μF + τA, newtons.
@@ -41,6 +47,10 @@ pub struct Truth {
     pub slip_velocity_m_per_s: f64,
     /// Whether the contact sticks.
     pub stuck: bool,
+    /// Object mass now (it grows while pouring), kilograms.
+    pub mass_kg: f64,
+    /// External vertical force on the object, up positive, newtons.
+    pub external_force_n: f64,
     /// Object height above its resting place, metres.
     pub object_height_m: f64,
     /// Arm (gripper) height above its start, metres.
@@ -65,6 +75,28 @@ pub struct WorldPorts {
     pub commands: Subscriber<ActuatorCommand>,
 }
 
+/// The far ends of a world's links, for driving it without a pipeline
+/// (tests, calibration sessions, custom rigs).
+pub struct WorldHandles {
+    /// Send jaw commands (position, metres).
+    pub commands: Publisher<ActuatorCommand>,
+    /// The newest contact state.
+    pub contacts: Subscriber<ContactState>,
+    /// The newest jaw state.
+    pub gripper: Subscriber<GripperState>,
+}
+
+/// What the scenario asks of the world for one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Drive {
+    /// Arm vertical speed, m/s (up positive).
+    pub arm_speed_m_per_s: f64,
+    /// Mass added per second (pouring), kg/s.
+    pub pour_rate_kg_per_s: f64,
+    /// External vertical force on the object, newtons (up positive).
+    pub external_force_n: f64,
+}
+
 /// One object in a parallel jaw on an arm above a table.
 pub struct World {
     object: ObjectSpec,
@@ -78,17 +110,13 @@ pub struct World {
     object_speed_m_per_s: f64,
     airborne_slip_m: f64,
     slip_distance_m: f64,
+    squeeze_work_j: f64,
     truth: Truth,
 }
 
 impl World {
     /// A world with the object resting on the table between open fingers.
-    pub fn new(
-        object: ObjectSpec,
-        jaw: JawModel,
-        dt: Time,
-        ports: WorldPorts,
-    ) -> Result<Self, SimError> {
+    pub fn new(object: ObjectSpec, jaw: JawModel, dt: Time, ports: WorldPorts) -> Result<Self, SimError> {
         object.validate("<world>")?;
         if object.width_m >= jaw.open_width_m {
             return Err(SimError::InvalidObject {
@@ -109,6 +137,7 @@ impl World {
             jaw.pad_poisson_ratio,
             jaw.pad_radius_m,
         );
+        let mass_kg = object.mass_kg;
         Ok(World {
             object,
             jaw,
@@ -121,11 +150,50 @@ impl World {
             object_speed_m_per_s: 0.0,
             airborne_slip_m: 0.0,
             slip_distance_m: 0.0,
+            squeeze_work_j: 0.0,
             truth: Truth {
                 stuck: true,
+                mass_kg,
                 ..Truth::default()
             },
         })
+    }
+
+    /// A world with its links created, returning the far ends.
+    pub fn standalone(object: ObjectSpec, jaw: JawModel, dt: Time) -> Result<(Self, WorldHandles), SimError> {
+        use gentlegrip_core::handoff::handoff;
+        let (contacts_tx, contacts_rx) = handoff(ContactState::new(FINGERS));
+        let (state_tx, state_rx) = handoff(GripperState::new(FINGERS));
+        let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(CommandMode::PositionM, FINGERS));
+        let world = World::new(
+            object,
+            jaw,
+            dt,
+            WorldPorts {
+                contacts: contacts_tx,
+                gripper: state_tx,
+                commands: cmd_rx,
+            },
+        )?;
+        Ok((
+            world,
+            WorldHandles {
+                commands: cmd_tx,
+                contacts: contacts_rx,
+                gripper: state_rx,
+            },
+        ))
+    }
+
+    /// Limit the arm's acceleration, m/s² (default 1 m/s²).
+    pub fn set_arm_accel_limit(&mut self, accel_m_per_s2: f64) {
+        self.arm_max_accel_m_per_s2 = accel_m_per_s2.max(0.0);
+    }
+
+    /// The finger position (metres from open) at which both pads press with `force_n`
+    /// on the undeformed object: the inverse of the contact law, for tests and rigs.
+    pub fn position_for_force_m(&self, force_n: f64) -> f64 {
+        0.5 * (self.jaw.open_width_m - self.object.width_m) + self.hertz.indentation_m(force_n)
     }
 
     /// The object simulated.
@@ -144,19 +212,27 @@ impl World {
     pub fn slip_distance_m(&self) -> f64 {
         self.slip_distance_m
     }
+    /// Work done squeezing the object, Σ ∫ F dd over loading, joules.
+    pub fn squeeze_work_j(&self) -> f64 {
+        self.squeeze_work_j
+    }
 
     fn indentation_at(&self, p: [f64; FINGERS]) -> f64 {
         let reach = 0.5 * (p[0] + p[1]);
         (reach - 0.5 * (self.jaw.open_width_m - self.object.width_m)).max(0.0)
     }
 
-    /// Advance one step with the arm asked to move at `arm_speed_m_per_s` (up positive).
-    /// Real-time safe: no allocation.
-    pub fn step(&mut self, arm_speed_m_per_s: f64) {
+    /// Normal force at total indentation `d` given permanent indentation `perm`.
+    fn force_at(&self, d: f64, perm: f64) -> f64 {
+        self.hertz.force_n(d - perm)
+    }
+
+    /// Advance one step under `drive`. Real-time safe: no allocation.
+    pub fn step(&mut self, drive: Drive) {
         let dt = self.dt.as_secs_f64();
         let now = self.truth.now + self.dt;
         let g = GRAVITY_M_PER_S2;
-        let m = self.object.mass_kg;
+        let m = self.truth.mass_kg + drive.pour_rate_kg_per_s.max(0.0) * dt;
 
         let latest = self.ports.commands.latest(now);
         if latest.ever_received && latest.item.value.mode == CommandMode::PositionM {
@@ -166,6 +242,7 @@ impl World {
         }
 
         // Fingers: first-order lag with a speed limit; stall at the force limit.
+        let perm_before = self.truth.permanent_indentation_m;
         let mut p = self.truth.finger_pos_m;
         for i in 0..FINGERS {
             let v = ((self.finger_cmd_m[i] - p[i]) / self.jaw.lag_s)
@@ -173,20 +250,25 @@ impl World {
             let mut candidate = p;
             candidate[i] = (p[i] + v * dt).clamp(0.0, self.jaw.stroke_m);
             let closing = candidate[i] > p[i];
-            if !(closing
-                && self.hertz.force_n(self.indentation_at(candidate)) > self.jaw.max_force_n)
-            {
+            let f = self.force_at(self.indentation_at(candidate), perm_before);
+            if !(closing && f > self.jaw.max_force_n) {
                 p = candidate;
             }
         }
 
-        let d = if self.truth.dropped {
-            0.0
-        } else {
-            self.indentation_at(p)
-        };
-        let f = self.hertz.force_n(d);
-        let area = self.hertz.area_at_indentation_m2(d);
+        let d = if self.truth.dropped { 0.0 } else { self.indentation_at(p) };
+        // Perfectly plastic above the yield force: the excess indentation stays.
+        let mut perm = perm_before;
+        if let Some(fy) = self.object.yield_force_n {
+            perm = perm.max(d - self.hertz.indentation_m(fy));
+        }
+        let f = self.force_at(d, perm);
+        if d > self.truth.indentation_m {
+            self.squeeze_work_j += FINGERS as f64 * 0.5 * (f + self.truth.grip_force_n[0]) * (d - self.truth.indentation_m);
+        }
+        let elastic = (d - perm).max(0.0);
+        let area = self.hertz.area_at_indentation_m2(elastic);
+        let radius = self.hertz.radius_m(elastic);
         let broken = self.truth.broken || self.object.break_force_n.is_some_and(|fb| f > fb);
         let (mu, mu_k, tau) = (
             self.object.friction_static,
@@ -199,43 +281,43 @@ impl World {
         // The arm follows the asked speed with bounded acceleration.
         let dv_max = self.arm_max_accel_m_per_s2 * dt;
         let arm_speed = self.arm_speed_m_per_s
-            + (arm_speed_m_per_s - self.arm_speed_m_per_s).clamp(-dv_max, dv_max);
+            + (drive.arm_speed_m_per_s - self.arm_speed_m_per_s).clamp(-dv_max, dv_max);
         let arm_accel = (arm_speed - self.arm_speed_m_per_s) / dt;
         self.arm_speed_m_per_s = arm_speed;
 
+        let f_ext = drive.external_force_n;
         let on_table = self.truth.object_height_m <= 0.0;
-        let need = m * (g + arm_accel);
+        // Friction the pads must supply for the object to move with the arm.
+        let need = m * (g + arm_accel) - f_ext;
         let mut stuck = self.truth.stuck;
         let mut v_o = self.object_speed_m_per_s;
         let friction;
         if f > 0.0 {
-            if stuck && on_table && arm_speed <= 0.0 {
+            if stuck && on_table && arm_speed <= 0.0 && need >= 0.0 {
+                // The table carries the weight; the pads need supply nothing.
                 friction = 0.0;
                 v_o = 0.0;
-            } else if stuck && need <= capacity {
+            } else if stuck && need.abs() <= capacity {
                 friction = need;
                 v_o = arm_speed;
             } else {
-                stuck = false;
                 let rel = v_o - arm_speed;
-                // Kinetic friction opposes the object's motion relative to the pads;
-                // at breakaway (rel = 0) gravity pulls it down, so friction acts up.
-                let fr = if rel <= 0.0 {
-                    capacity_kinetic
-                } else {
-                    -capacity_kinetic
-                };
-                let mut v_new = v_o + (fr / m - g) * dt;
+                // Kinetic friction opposes the motion relative to the pads; at
+                // breakaway (rel = 0) it acts the way the object needed it.
+                let up = if rel == 0.0 { need > 0.0 } else { rel < 0.0 };
+                let fr = if up { capacity_kinetic } else { -capacity_kinetic };
+                let mut v_new = v_o + ((fr + f_ext) / m - g) * dt;
                 if on_table && v_new < 0.0 {
                     v_new = 0.0;
                 }
-                let crossed = (rel <= 0.0 && v_new - arm_speed >= 0.0)
-                    || (rel > 0.0 && v_new - arm_speed <= 0.0);
-                if crossed && need <= capacity {
+                let rel_new = v_new - arm_speed;
+                let crossed = if up { rel_new >= 0.0 } else { rel_new <= 0.0 };
+                if crossed && need.abs() <= capacity {
                     stuck = true;
                     v_new = arm_speed;
                     friction = need;
                 } else {
+                    stuck = false;
                     friction = fr;
                 }
                 v_o = v_new;
@@ -243,7 +325,7 @@ impl World {
         } else {
             stuck = false;
             friction = 0.0;
-            v_o -= g * dt;
+            v_o += (f_ext / m - g) * dt;
         }
         let mut h = self.truth.object_height_m + v_o * dt;
         if h <= 0.0 {
@@ -263,7 +345,7 @@ impl World {
                 self.airborne_slip_m = 0.0;
             } else {
                 self.airborne_slip_m += slip_v.abs() * dt;
-                if self.airborne_slip_m > 2.0 * self.hertz.radius_m(d) {
+                if self.airborne_slip_m > 2.0 * radius {
                     dropped = true;
                 }
             }
@@ -273,10 +355,13 @@ impl World {
             now,
             grip_force_n: [f; FINGERS],
             indentation_m: d,
+            permanent_indentation_m: perm,
             friction_n: friction,
             capacity_n: capacity,
             slip_velocity_m_per_s: slip_v,
             stuck,
+            mass_kg: m,
+            external_force_n: f_ext,
             object_height_m: h,
             arm_height_m: self.truth.arm_height_m + arm_speed * dt,
             finger_pos_m: p,
@@ -285,18 +370,24 @@ impl World {
             dropped,
         };
 
-        let radius = self.hertz.radius_m(d);
+        // Per pad: its share of the friction and its share of the capacity.
+        let q = friction / FINGERS as f64;
+        let t = capacity / FINGERS as f64;
+        let load_ratio = if stuck && t > 0.0 { (q.abs() / t).min(1.0) } else if f > 0.0 { 1.0 } else { 0.0 };
+        let shear_disp = self.hertz.mindlin_displacement_m(if stuck { q } else { t * q.signum() }, t, radius);
         self.ports.contacts.publish_with(now, |state| {
             state.stamp = now;
             for c in state.fingers.iter_mut() {
                 c.in_contact = f > 0.0;
                 c.normal_force_n = f;
                 // The object pulls each pad down by its share of the friction.
-                c.shear_force_n = Vector2::new(0.0, -friction / FINGERS as f64);
+                c.shear_force_n = Vector2::new(0.0, -q);
                 c.contact_radius_m = radius;
                 c.location_m = Vector2::zeros();
                 c.slip_velocity_m_per_s = Vector2::new(0.0, slip_v);
                 c.indentation_m = d;
+                c.shear_displacement_m = Vector2::new(0.0, -shear_disp);
+                c.load_ratio = load_ratio;
             }
         });
         self.ports.gripper.publish_with(now, |s| {

@@ -23,6 +23,13 @@ pub struct FingerContact {
     pub slip_velocity_m_per_s: Vector2<f64>,
     /// Normal indentation in metres.
     pub indentation_m: f64,
+    /// Tangential displacement of the pad surface relative to the pad base,
+    /// metres (x lateral, y along lift). Below capacity it follows
+    /// Cattaneo–Mindlin partial slip, so it grows faster as the load nears
+    /// capacity: the incipient-slip signal shear-sensitive sensors see.
+    pub shear_displacement_m: Vector2<f64>,
+    /// Tangential load over tangential capacity, Q/T in [0, 1] (1 in gross slip).
+    pub load_ratio: f64,
 }
 
 /// All fingers' physical contact at one instant.

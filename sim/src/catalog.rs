@@ -1,0 +1,160 @@
+//! Object catalogs: TOML files of objects with their properties and sources.
+
+use crate::error::SimError;
+use crate::object::ObjectSpec;
+use gentlegrip_core::toml_file::{self, FileError, KeySegment};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A named list of objects.
+///
+/// ```toml
+/// name = "my-objects"
+/// source = "where the numbers come from"
+///
+/// [[objects]]
+/// name = "apple"
+/// mass_kg = 0.15
+/// width_m = 0.07
+/// radius_m = 0.035
+/// elastic_modulus_pa = 3.0e6
+/// friction_static = 0.6
+/// friction_kinetic = 0.5
+/// source = "assumption"
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Catalog {
+    /// Catalog name.
+    pub name: String,
+    /// Where the values come from, for the catalog as a whole.
+    #[serde(default)]
+    pub source: String,
+    /// The objects.
+    pub objects: Vec<ObjectSpec>,
+}
+
+/// Catalogs shipped with the simulator, by name.
+const BUILTIN: &[(&str, &str)] = &[
+    ("default", include_str!("../catalogs/default.toml")),
+    ("gentle-grasping", include_str!("../catalogs/gentle-grasping.toml")),
+];
+
+impl Catalog {
+    /// Names of the built-in catalogs.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A built-in catalog by name.
+    pub fn builtin(name: &str) -> Result<Self, SimError> {
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| SimError::Unknown {
+            what: "catalog",
+            name: name.to_string(),
+            known: Self::builtin_names().join(", "),
+        })?;
+        Self::from_toml(text, &format!("<built-in catalog {name}>"))
+    }
+
+    /// Read a catalog file; errors name the file, line:column and key.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
+        let origin = path.as_ref().display().to_string();
+        let (catalog, text): (Catalog, String) = toml_file::read(path.as_ref())?;
+        catalog.check(&text, &origin)?;
+        Ok(catalog)
+    }
+
+    /// Parse catalog text; `origin` names it in messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
+        let catalog: Catalog = toml_file::from_str(text, origin)?;
+        catalog.check(text, origin)?;
+        Ok(catalog)
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        if self.objects.is_empty() {
+            return Err(FileError::at(text, origin, &[KeySegment::Key("objects".into())], "a catalog needs at least one object").into());
+        }
+        for (i, o) in self.objects.iter().enumerate() {
+            let at = |key: &str| vec![KeySegment::Key("objects".into()), KeySegment::Index(i), KeySegment::Key(key.into())];
+            if let Err((key, why)) = o.check() {
+                return Err(FileError::at(text, origin, &at(key), format!("object `{}`: {why}", o.name)).into());
+            }
+            if self.objects[..i].iter().any(|p| p.name == o.name) {
+                return Err(FileError::at(text, origin, &at("name"), format!("object `{}` appears twice", o.name)).into());
+            }
+        }
+        Ok(())
+    }
+
+    /// The object called `name`.
+    pub fn get(&self, name: &str) -> Result<&ObjectSpec, SimError> {
+        self.objects.iter().find(|o| o.name == name).ok_or_else(|| SimError::Unknown {
+            what: "object",
+            name: name.to_string(),
+            known: self.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>().join(", "),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_parse() {
+        for name in Catalog::builtin_names() {
+            let c = Catalog::builtin(name).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!c.objects.is_empty());
+        }
+    }
+
+    const ONE: &str = "name = \"t\"\n\n[[objects]]\nname = \"a\"\nmass_kg = 0.1\nwidth_m = 0.05\nradius_m = 0.02\nelastic_modulus_pa = 1e6\nfriction_static = 0.5\nfriction_kinetic = 0.4\n";
+
+    #[test]
+    fn a_valid_catalog_loads_and_finds_objects() {
+        let c = Catalog::from_toml(ONE, "t.toml").unwrap();
+        assert_eq!(c.get("a").unwrap().mass_kg, 0.1);
+        let e = c.get("b").unwrap_err().to_string();
+        assert!(e.contains("unknown object `b`; known: a"), "{e}");
+    }
+
+    fn error(text: &str) -> String {
+        Catalog::from_toml(text, "t.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn negative_mass_names_line_and_key() {
+        let e = error(&ONE.replace("mass_kg = 0.1", "mass_kg = -0.1"));
+        assert!(e.starts_with("t.toml:5:"), "{e}");
+        assert!(e.contains("objects[0].mass_kg"), "{e}");
+    }
+
+    #[test]
+    fn nan_is_refused() {
+        let e = error(&ONE.replace("width_m = 0.05", "width_m = nan"));
+        assert!(e.contains("objects[0].width_m"), "{e}");
+    }
+
+    #[test]
+    fn friction_out_of_range_is_refused() {
+        let e = error(&ONE.replace("friction_static = 0.5", "friction_static = 7.0"));
+        assert!(e.contains("objects[0].friction_static") && e.contains("(0, 3]"), "{e}");
+        let e = error(&ONE.replace("friction_kinetic = 0.4", "friction_kinetic = 0.9"));
+        assert!(e.contains("friction_kinetic"), "{e}");
+    }
+
+    #[test]
+    fn unknown_and_missing_keys_are_refused() {
+        let e = error(&ONE.replace("mass_kg", "mass_g"));
+        assert!(e.contains("mass_g") && e.starts_with("t.toml:"), "{e}");
+        let e = error(&ONE.replace("radius_m = 0.02\n", ""));
+        assert!(e.contains("radius_m"), "{e}");
+    }
+
+    #[test]
+    fn duplicate_names_are_refused() {
+        let twice = format!("{ONE}{}", &ONE[ONE.find("[[objects]]").unwrap()..]);
+        assert!(error(&twice).contains("appears twice"));
+    }
+}

@@ -1,0 +1,202 @@
+//! The simulated world against closed forms, not against itself.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use gentlegrip_core::{ActuatorCommand, CommandMode, Time};
+use gentlegrip_sim::hertz::{HertzContact, mindlin_displacement_fraction};
+use gentlegrip_sim::{Drive, GRAVITY_M_PER_S2, JawModel, ObjectSpec, World, WorldHandles};
+
+const DT: Time = Time::from_millis(1);
+
+fn rigid(mu: f64, tau: f64) -> ObjectSpec {
+    ObjectSpec {
+        name: "block".into(),
+        mass_kg: 0.2,
+        width_m: 0.05,
+        radius_m: 0.03,
+        elastic_modulus_pa: 1.0e9,
+        poisson_ratio: 0.3,
+        friction_static: mu,
+        friction_kinetic: mu,
+        shear_strength_pa: tau,
+        break_force_n: None,
+        yield_force_n: None,
+        source: "test".into(),
+    }
+}
+
+/// Squeeze to `force_n` per finger and let the fingers settle (no lift).
+fn squeezed(object: ObjectSpec, force_n: f64) -> (World, WorldHandles) {
+    let (mut w, mut h) = World::standalone(object, JawModel::default(), DT).unwrap();
+    let p = w.position_for_force_m(force_n);
+    let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
+    cmd.fingers.fill(p);
+    h.commands.publish(Time::ZERO, cmd);
+    for _ in 0..2000 {
+        w.step(Drive::default());
+    }
+    (w, h)
+}
+
+/// Accelerate the arm upward at `accel` for 0.3 s; returns the slip distance it caused.
+fn slip_while_accelerating(w: &mut World, accel: f64) -> f64 {
+    w.set_arm_accel_limit(accel);
+    let before = w.slip_distance_m();
+    for _ in 0..300 {
+        w.step(Drive {
+            arm_speed_m_per_s: 10.0,
+            ..Drive::default()
+        });
+    }
+    w.slip_distance_m() - before
+}
+
+#[test]
+fn settled_grip_force_is_the_commanded_hertz_force() {
+    let (w, _) = squeezed(rigid(0.5, 0.0), 3.0);
+    let f = w.truth().grip_force_n[0];
+    assert!((f - 3.0).abs() < 1e-6, "{f}");
+}
+
+#[test]
+fn holds_iff_two_mu_f_covers_m_g_plus_a() {
+    let (mu, m, a) = (0.5, 0.2, 2.0);
+    let threshold = m * (GRAVITY_M_PER_S2 + a) / (2.0 * mu);
+    let (mut w, _) = squeezed(rigid(mu, 0.0), 1.01 * threshold);
+    assert_eq!(slip_while_accelerating(&mut w, a), 0.0, "1 % above the threshold holds");
+    assert!(w.truth().object_height_m > 0.0);
+    let (mut w, _) = squeezed(rigid(mu, 0.0), 0.99 * threshold);
+    assert!(slip_while_accelerating(&mut w, a) > 1e-4, "1 % below the threshold slips");
+}
+
+#[test]
+fn shear_strength_moves_the_threshold_by_tau_a() {
+    let (mu, tau, m, a) = (0.5, 2.0e4, 0.2, 2.0);
+    let object = rigid(mu, tau);
+    let jaw = JawModel::default();
+    let c = HertzContact::new(1.0e9, 0.3, 0.03, jaw.pad_modulus_pa, jaw.pad_poisson_ratio, jaw.pad_radius_m);
+    // Solve 2 (μF + τ A(F)) = m (g + a) by bisection on the closed form.
+    let need = m * (GRAVITY_M_PER_S2 + a);
+    let (mut lo, mut hi) = (0.0, need / (2.0 * mu));
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if 2.0 * (mu * mid + tau * c.area_at_force_m2(mid)) >= need { hi = mid } else { lo = mid }
+    }
+    let threshold = hi;
+    assert!(threshold < need / (2.0 * mu) * 0.95, "τA lowers the threshold noticeably");
+    let (mut w, _) = squeezed(object.clone(), 1.01 * threshold);
+    assert_eq!(slip_while_accelerating(&mut w, a), 0.0);
+    let (mut w, _) = squeezed(object, 0.99 * threshold);
+    assert!(slip_while_accelerating(&mut w, a) > 1e-4);
+}
+
+#[test]
+fn partial_slip_follows_cattaneo_mindlin() {
+    let mu = 0.5;
+    let force = 3.0;
+    let (mut w, mut h) = squeezed(rigid(mu, 0.0), force);
+    w.set_arm_accel_limit(0.5);
+    for _ in 0..100 {
+        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+    }
+    for _ in 0..100 {
+        w.step(Drive::default());
+    }
+    let c = h.contacts.latest(Time::MAX).item.value.fingers[0];
+    // Hold at rest: each pad carries Q = m g / 2 against T = μ F.
+    let q = 0.2 * GRAVITY_M_PER_S2 / 2.0;
+    let t = mu * force;
+    assert!((c.load_ratio - q / t).abs() < 1e-9, "{}", c.load_ratio);
+    let jaw = JawModel::default();
+    let (e_o, nu_o, e_g, nu_g) = (1.0e9, 0.3, jaw.pad_modulus_pa, jaw.pad_poisson_ratio);
+    let g_star = 1.0 / ((2.0 - nu_o) / (e_o / (2.0 * (1.0 + nu_o))) + (2.0 - nu_g) / (e_g / (2.0 * (1.0 + nu_g))));
+    let a = c.contact_radius_m;
+    let expected = 3.0 * t / (16.0 * g_star * a) * (1.0 - (1.0 - q / t).powf(2.0 / 3.0));
+    assert!((c.shear_displacement_m.y.abs() - expected).abs() < 1e-9 * expected.max(1e-12), "{} vs {expected}", c.shear_displacement_m.y);
+    let f = mindlin_displacement_fraction;
+    assert!(f(0.9) - f(0.8) > 1.5 * (f(0.2) - f(0.1)), "stiffness falls as the load nears capacity");
+}
+
+#[test]
+fn fragile_object_breaks_exactly_above_its_break_force_and_stays_broken() {
+    let mut chip = rigid(0.5, 0.0);
+    chip.break_force_n = Some(0.5);
+    let (mut w, mut h) = World::standalone(chip, JawModel::default(), DT).unwrap();
+    let start = w.position_for_force_m(0.0);
+    let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
+    let mut p = start;
+    let mut broke_at = None;
+    for i in 0..20_000 {
+        p += 1e-8; // 10 µm/s: a slow, fine ramp of the force
+        cmd.fingers.fill(p);
+        h.commands.publish(Time::ZERO, cmd.clone());
+        w.step(Drive::default());
+        let t = w.truth();
+        if t.broken && broke_at.is_none() {
+            broke_at = Some(i);
+            assert!(t.grip_force_n[0] > 0.5, "broke at {} N", t.grip_force_n[0]);
+        }
+        if broke_at.is_none() {
+            assert!(t.grip_force_n[0] <= 0.5 || t.broken, "unbroken above f_b at {} N", t.grip_force_n[0]);
+        }
+    }
+    assert!(broke_at.is_some(), "never reached the break force");
+    cmd.fingers.fill(0.0);
+    h.commands.publish(Time::ZERO, cmd);
+    for _ in 0..2000 {
+        w.step(Drive::default());
+    }
+    assert!(w.truth().broken && w.truth().grip_force_n[0] == 0.0, "stays broken after release");
+}
+
+#[test]
+fn yield_leaves_the_excess_indentation() {
+    let mut cake = rigid(0.7, 0.0);
+    cake.elastic_modulus_pa = 3.0e4;
+    cake.yield_force_n = Some(0.3);
+    let (mut w, mut h) = World::standalone(cake, JawModel::default(), DT).unwrap();
+    let closed = w.position_for_force_m(0.0);
+    let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
+    cmd.fingers.fill(closed + 0.004);
+    h.commands.publish(Time::ZERO, cmd.clone());
+    for _ in 0..2000 {
+        w.step(Drive::default());
+    }
+    let t = *w.truth();
+    assert!((t.grip_force_n[0] - 0.3).abs() < 1e-9, "perfectly plastic: force capped at yield, {}", t.grip_force_n[0]);
+    let d_yield = w.hertz().indentation_m(0.3);
+    assert!((t.permanent_indentation_m - (0.004 - d_yield)).abs() < 1e-9);
+    cmd.fingers.fill(closed + 0.001);
+    h.commands.publish(Time::ZERO, cmd);
+    for _ in 0..2000 {
+        w.step(Drive::default());
+    }
+    assert_eq!(w.truth().grip_force_n[0], 0.0, "the dent stays: the pads no longer touch");
+}
+
+#[test]
+fn pouring_past_capacity_makes_it_slip() {
+    let (mu, force) = (0.5, 1.2);
+    let (mut w, _) = squeezed(rigid(mu, 0.0), force);
+    w.set_arm_accel_limit(0.5);
+    for _ in 0..500 {
+        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+    }
+    let capacity_mass = 2.0 * mu * force / GRAVITY_M_PER_S2; // ≈ 0.122 kg per 1.2 N
+    assert!(0.2 > capacity_mass || w.truth().stuck);
+    // Start a fresh grip that just holds 0.2 kg, then pour.
+    let (mut w, _) = squeezed(rigid(mu, 0.0), 2.1);
+    for _ in 0..300 {
+        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+    }
+    assert!(w.truth().stuck);
+    let mut slipped_at_mass = None;
+    for _ in 0..3000 {
+        w.step(Drive { pour_rate_kg_per_s: 0.05, ..Drive::default() });
+        if !w.truth().stuck && slipped_at_mass.is_none() {
+            slipped_at_mass = Some(w.truth().mass_kg);
+        }
+    }
+    let m = slipped_at_mass.expect("slips once the mass exceeds 2 μ F / g");
+    let limit = 2.0 * mu * 2.1 / GRAVITY_M_PER_S2;
+    assert!((m - limit).abs() / limit < 0.01, "slipped at {m} kg, limit {limit} kg");
+}
