@@ -3,7 +3,6 @@
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use gentlegrip_cli::commands;
-use gentlegrip_sim::{ObjectSpec, Scenario};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -38,15 +37,54 @@ enum Command {
     Run {
         /// The pipeline file (TOML).
         pipeline: PathBuf,
+        /// The object to grasp, by name in the catalog.
+        #[arg(long, default_value = "apple")]
+        object: String,
+        /// A catalog file, or a built-in catalog name (default, gentle-grasping).
+        #[arg(long, default_value = "default")]
+        catalog: String,
+        /// A scenario file, or a built-in scenario name (grasp-lift-hold, gentle-grasping, pour-and-push).
+        #[arg(long, default_value = "grasp-lift-hold")]
+        scenario: String,
         /// Seed of the sensor noise.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Length of the final hold phase in seconds.
-        #[arg(long, default_value_t = 2.0)]
-        hold_s: f64,
+        /// Lengthen the scenario's final hold phase to this many seconds.
+        #[arg(long)]
+        hold_s: Option<f64>,
         /// Write the time series (one row per tick) to this CSV file.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Draw forces and heights over time into this SVG file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Run pipelines × objects × trials in parallel; print a summary, write CSV and JSON.
+    Batch {
+        /// Pipeline files (one or more).
+        #[arg(long = "pipeline", required = true)]
+        pipelines: Vec<PathBuf>,
+        /// A catalog file, or a built-in catalog name.
+        #[arg(long, default_value = "default")]
+        catalog: String,
+        /// Only these objects (comma-separated); all of the catalog by default.
+        #[arg(long, value_delimiter = ',')]
+        objects: Vec<String>,
+        /// A scenario file, or a built-in scenario name.
+        #[arg(long, default_value = "grasp-lift-hold")]
+        scenario: String,
+        /// Repetitions per pipeline and object.
+        #[arg(long, default_value_t = 5)]
+        trials: u64,
+        /// Seed of the batch (each trial's seed derives from it).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Folder for trials.csv, trials.json, summary.csv, summary.json.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Reproduce a paper's evaluation (the paper issues add experiments here).
     #[command(subcommand)]
@@ -57,6 +95,25 @@ enum Command {
 enum Experiment {
     /// List the experiments this build can run.
     List,
+}
+
+/// Write to stdout; a closed pipe (`| head`) ends output quietly instead of panicking.
+fn write_out(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush())
+        && e.kind() != std::io::ErrorKind::BrokenPipe
+    {
+        eprintln!("error: cannot write output: {e}");
+    }
+}
+
+macro_rules! emit {
+    ($($t:tt)*) => { write_out(&format!($($t)*)) };
+}
+
+macro_rules! emitln {
+    ($($t:tt)*) => { write_out(&format!("{}\n", format!($($t)*))) };
 }
 
 fn init_logging(verbose: u8) {
@@ -90,37 +147,93 @@ fn dispatch(command: Command) -> Result<()> {
     match command {
         Command::Plugins { json } => {
             if json {
-                println!("{}", commands::plugins::json()?);
+                emitln!("{}", commands::plugins::json()?);
             } else {
-                print!("{}", commands::plugins::table());
+                emit!("{}", commands::plugins::table());
             }
         }
         Command::Check { pipeline } => {
             let report = commands::check::check(&pipeline)?;
-            print!("{report}");
+            emit!("{report}");
         }
         Command::Run {
             pipeline,
+            object,
+            catalog,
+            scenario,
             seed,
             hold_s,
             csv,
+            plot,
         } => {
-            if !(hold_s.is_finite() && hold_s > 0.0 && hold_s <= 3600.0) {
-                bail!("--hold-s {hold_s} is outside (0, 3600] s");
+            let catalog = commands::inputs::catalog(&catalog)?;
+            let object = catalog.get(&object)?.clone();
+            let mut scenario = commands::inputs::scenario(&scenario)?;
+            if let Some(hold_s) = hold_s {
+                if !(hold_s.is_finite() && hold_s > 0.0 && hold_s <= 3600.0) {
+                    bail!("--hold-s {hold_s} is outside (0, 3600] s");
+                }
+                scenario = scenario.with_hold_s(hold_s);
             }
-            tracing::info!(pipeline = %pipeline.display(), seed, "running one grasp in the simulator");
-            let scenario = Scenario::grasp_lift_hold().with_hold_s(hold_s);
-            let report =
-                commands::run::run(&pipeline, ObjectSpec::default_apple(), scenario, seed, true)?;
-            print!("{}", report.summary);
+            tracing::info!(pipeline = %pipeline.display(), object = %object.name, seed, "running one grasp in the simulator");
+            let report = commands::run::run(&pipeline, object, scenario, seed, true)?;
+            emit!("{}", report.summary);
             if let Some(path) = csv {
                 commands::run::write_csv(&path, &report.trace)
                     .with_context(|| "writing the time series")?;
-                println!("  time series      {}", path.display());
+                emitln!("  time series      {}", path.display());
+            }
+            if let Some(path) = plot {
+                let title = format!("{} on {}", report.outcome.pipeline, report.outcome.object);
+                commands::run::write_plot(&path, &title, &report.trace)?;
+                emitln!("  plot             {}", path.display());
+            }
+        }
+        Command::Batch {
+            pipelines,
+            catalog,
+            objects,
+            scenario,
+            trials,
+            seed,
+            threads,
+            out,
+        } => {
+            if trials == 0 {
+                bail!("--trials must be at least 1");
+            }
+            if let Some(n) = threads {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n.max(1))
+                    .build_global()
+                    .context("configuring worker threads")?;
+            }
+            let catalog = commands::inputs::catalog(&catalog)?;
+            let chosen = if objects.is_empty() {
+                catalog.objects.clone()
+            } else {
+                objects
+                    .iter()
+                    .map(|n| catalog.get(n).cloned())
+                    .collect::<Result<Vec<_>, _>>()?
+            };
+            let scenario = commands::inputs::scenario(&scenario)?;
+            let paths: Vec<&std::path::Path> = pipelines.iter().map(|p| p.as_path()).collect();
+            let report = commands::batch::run(&paths, &chosen, scenario, trials, seed, true)?;
+            emit!("{}", commands::batch::table(&report.summary));
+            emitln!(
+                "{} trial(s) in {:.2} s wall on {} thread(s)",
+                report.outcomes.len(),
+                report.wall_s,
+                rayon::current_num_threads()
+            );
+            if let Some(dir) = out {
+                commands::batch::write(&dir, &report)?;
+                emitln!("results in {}", dir.display());
             }
         }
         Command::Experiment(Experiment::List) => {
-            println!("no experiments are built in yet: each paper's issue adds its own");
+            emitln!("no experiments are built in yet: each paper's issue adds its own");
         }
     }
     Ok(())

@@ -183,3 +183,86 @@ fn experiment_group_exists() {
     let o = gentlegrip(&["experiment", "list"]);
     assert!(o.status.success());
 }
+
+#[test]
+fn run_takes_object_catalog_scenario_and_plots() {
+    let svg = std::env::temp_dir().join(format!("gentlegrip-plot-{}.svg", std::process::id()));
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--catalog",
+        "gentle-grasping",
+        "--object",
+        "potato-chip",
+        "--scenario",
+        "gentle-grasping",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // A constant 2 N crushes a chip that breaks at 0.5 N.
+    assert!(
+        stdout(&o).contains("FAILED: the object broke"),
+        "{}",
+        stdout(&o)
+    );
+    let doc = std::fs::read_to_string(&svg).unwrap();
+    assert!(doc.starts_with("<svg") && doc.contains("finger 0 normal force"));
+}
+
+#[test]
+fn unknown_object_lists_the_catalog() {
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--object",
+        "durian",
+    ]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("unknown object `durian`") && err.contains("apple"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_catalog_file_is_located() {
+    let f = temp_file(
+        "bad-catalog.toml",
+        "name = \"x\"\n[[objects]]\nname = \"a\"\nmass_kg = -1.0\nwidth_m = 0.05\nradius_m = 0.02\nelastic_modulus_pa = 1e6\nfriction_static = 0.5\nfriction_kinetic = 0.4\n",
+    );
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--catalog",
+        f.to_str().unwrap(),
+        "--object",
+        "a",
+    ]);
+    assert_located_failure(&o, &f, &[":4:", "objects[0].mass_kg"]);
+}
+
+#[test]
+fn batch_writes_tables() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-batch-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "batch",
+        "--pipeline",
+        &preset("baseline-constant-force.toml"),
+        "--objects",
+        "apple,potato-chip",
+        "--trials",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("apple") && out.contains("4 trial(s)"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(json.as_array().unwrap().len(), 2);
+}

@@ -113,7 +113,7 @@ impl SupervisorConfig {
 }
 
 /// Interventions of the supervisor, counted per finger and event.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct Interventions {
     /// A finger's command was limited by the force cap.
     pub force_cap: u64,

@@ -143,14 +143,27 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, File
             message,
         }
     };
-    let root = parse_document(text)
-        .map_err(|e| located(e.span().map(|s| s.start), &[], format!("invalid TOML: {}", e.message())))?;
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| located(e.span().map(|s| s.start), &[], format!("invalid TOML: {}", e.message())))?;
+    let root = parse_document(text).map_err(|e| {
+        located(
+            e.span().map(|s| s.start),
+            &[],
+            format!("invalid TOML: {}", e.message()),
+        )
+    })?;
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        located(
+            e.span().map(|s| s.start),
+            &[],
+            format!("invalid TOML: {}", e.message()),
+        )
+    })?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = serde_path(e.path());
         let inner = e.into_inner();
-        let offset = inner.span().map(|s| s.start).unwrap_or_else(|| span_at(&root, &path).start);
+        let offset = inner
+            .span()
+            .map(|s| s.start)
+            .unwrap_or_else(|| span_at(&root, &path).start);
         located(Some(offset), &path, inner.message().to_string())
     })
 }
@@ -189,7 +202,8 @@ mod tests {
 
     #[test]
     fn type_errors_are_located() {
-        let text = "[[items]]\nname = \"a\"\nmass_kg = 1.0\n\n[[items]]\nname = \"b\"\nmass_kg = \"x\"\n";
+        let text =
+            "[[items]]\nname = \"a\"\nmass_kg = 1.0\n\n[[items]]\nname = \"b\"\nmass_kg = \"x\"\n";
         let e = from_str::<Doc>(text, "cat.toml").unwrap_err();
         assert_eq!(e.key, "items[1].mass_kg");
         assert_eq!(e.line, 7);

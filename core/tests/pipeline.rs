@@ -167,7 +167,10 @@ fn runner_counts_deadline_misses() {
     // A target that takes 3 ms per tick cannot keep a 1 kHz loop: every tick overruns.
     let text = BASE
         .replace("control_rate_hz = 100.0", "control_rate_hz = 1000.0")
-        .replace("type = \"test_step_target\"", "type = \"test_step_target\"\ndelay_us = 3000");
+        .replace(
+            "type = \"test_step_target\"",
+            "type = \"test_step_target\"\ndelay_us = 3000",
+        );
     let p = build(&text);
     let (_tx, rx) = gentlegrip_core::handoff::handoff(TaskContext::in_phase(TaskPhase::Grasp));
     let runner = FixedRateRunner::spawn(p, rx).unwrap();

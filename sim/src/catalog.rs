@@ -37,7 +37,10 @@ pub struct Catalog {
 /// Catalogs shipped with the simulator, by name.
 const BUILTIN: &[(&str, &str)] = &[
     ("default", include_str!("../catalogs/default.toml")),
-    ("gentle-grasping", include_str!("../catalogs/gentle-grasping.toml")),
+    (
+        "gentle-grasping",
+        include_str!("../catalogs/gentle-grasping.toml"),
+    ),
 ];
 
 impl Catalog {
@@ -48,11 +51,15 @@ impl Catalog {
 
     /// A built-in catalog by name.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| SimError::Unknown {
-            what: "catalog",
-            name: name.to_string(),
-            known: Self::builtin_names().join(", "),
-        })?;
+        let (_, text) =
+            BUILTIN
+                .iter()
+                .find(|(n, _)| *n == name)
+                .ok_or_else(|| SimError::Unknown {
+                    what: "catalog",
+                    name: name.to_string(),
+                    known: Self::builtin_names().join(", "),
+                })?;
         Self::from_toml(text, &format!("<built-in catalog {name}>"))
     }
 
@@ -73,15 +80,39 @@ impl Catalog {
 
     fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
         if self.objects.is_empty() {
-            return Err(FileError::at(text, origin, &[KeySegment::Key("objects".into())], "a catalog needs at least one object").into());
+            return Err(FileError::at(
+                text,
+                origin,
+                &[KeySegment::Key("objects".into())],
+                "a catalog needs at least one object",
+            )
+            .into());
         }
         for (i, o) in self.objects.iter().enumerate() {
-            let at = |key: &str| vec![KeySegment::Key("objects".into()), KeySegment::Index(i), KeySegment::Key(key.into())];
+            let at = |key: &str| {
+                vec![
+                    KeySegment::Key("objects".into()),
+                    KeySegment::Index(i),
+                    KeySegment::Key(key.into()),
+                ]
+            };
             if let Err((key, why)) = o.check() {
-                return Err(FileError::at(text, origin, &at(key), format!("object `{}`: {why}", o.name)).into());
+                return Err(FileError::at(
+                    text,
+                    origin,
+                    &at(key),
+                    format!("object `{}`: {why}", o.name),
+                )
+                .into());
             }
             if self.objects[..i].iter().any(|p| p.name == o.name) {
-                return Err(FileError::at(text, origin, &at("name"), format!("object `{}` appears twice", o.name)).into());
+                return Err(FileError::at(
+                    text,
+                    origin,
+                    &at("name"),
+                    format!("object `{}` appears twice", o.name),
+                )
+                .into());
             }
         }
         Ok(())
@@ -89,11 +120,19 @@ impl Catalog {
 
     /// The object called `name`.
     pub fn get(&self, name: &str) -> Result<&ObjectSpec, SimError> {
-        self.objects.iter().find(|o| o.name == name).ok_or_else(|| SimError::Unknown {
-            what: "object",
-            name: name.to_string(),
-            known: self.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>().join(", "),
-        })
+        self.objects
+            .iter()
+            .find(|o| o.name == name)
+            .ok_or_else(|| SimError::Unknown {
+                what: "object",
+                name: name.to_string(),
+                known: self
+                    .objects
+                    .iter()
+                    .map(|o| o.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
     }
 }
 
@@ -139,7 +178,10 @@ mod tests {
     #[test]
     fn friction_out_of_range_is_refused() {
         let e = error(&ONE.replace("friction_static = 0.5", "friction_static = 7.0"));
-        assert!(e.contains("objects[0].friction_static") && e.contains("(0, 3]"), "{e}");
+        assert!(
+            e.contains("objects[0].friction_static") && e.contains("(0, 3]"),
+            "{e}"
+        );
         let e = error(&ONE.replace("friction_kinetic = 0.4", "friction_kinetic = 0.9"));
         assert!(e.contains("friction_kinetic"), "{e}");
     }

@@ -47,6 +47,8 @@ pub enum SimError {
     #[error(transparent)]
     Pipeline(#[from] ConfigError),
     /// The pipeline's actuator is not one the simulator can drive.
-    #[error("the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator")]
+    #[error(
+        "the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator"
+    )]
     NotSimulated(String),
 }

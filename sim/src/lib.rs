@@ -15,6 +15,7 @@
 //! Deterministic for a seed: the only randomness is the sensor noise, drawn from
 //! a ChaCha stream seeded from the trial seed; the wall clock is never read.
 
+pub mod batch;
 mod catalog;
 mod error;
 mod force_sensor;

@@ -87,28 +87,52 @@ impl ObjectSpec {
         ];
         for (key, v, unit) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err((key, format!("{v} must be a positive finite number of {unit}")));
+                return Err((
+                    key,
+                    format!("{v} must be a positive finite number of {unit}"),
+                ));
             }
         }
         if self.radius_m.is_nan() || self.radius_m <= 0.0 {
-            return Err(("radius_m", format!("{} must be positive (m), or inf for a flat face", self.radius_m)));
+            return Err((
+                "radius_m",
+                format!(
+                    "{} must be positive (m), or inf for a flat face",
+                    self.radius_m
+                ),
+            ));
         }
         if !(0.0..0.5).contains(&self.poisson_ratio) {
-            return Err(("poisson_ratio", format!("{} is outside [0, 0.5)", self.poisson_ratio)));
+            return Err((
+                "poisson_ratio",
+                format!("{} is outside [0, 0.5)", self.poisson_ratio),
+            ));
         }
         if !(self.friction_static > 0.0 && self.friction_static <= 3.0) {
-            return Err(("friction_static", format!("{} is outside (0, 3]", self.friction_static)));
+            return Err((
+                "friction_static",
+                format!("{} is outside (0, 3]", self.friction_static),
+            ));
         }
         if !(self.friction_kinetic > 0.0 && self.friction_kinetic <= self.friction_static) {
             return Err((
                 "friction_kinetic",
-                format!("{} must be in (0, friction_static = {}]", self.friction_kinetic, self.friction_static),
+                format!(
+                    "{} must be in (0, friction_static = {}]",
+                    self.friction_kinetic, self.friction_static
+                ),
             ));
         }
         if !(self.shear_strength_pa.is_finite() && self.shear_strength_pa >= 0.0) {
-            return Err(("shear_strength_pa", format!("{} must be ≥ 0 Pa", self.shear_strength_pa)));
+            return Err((
+                "shear_strength_pa",
+                format!("{} must be ≥ 0 Pa", self.shear_strength_pa),
+            ));
         }
-        for (key, v) in [("break_force_n", self.break_force_n), ("yield_force_n", self.yield_force_n)] {
+        for (key, v) in [
+            ("break_force_n", self.break_force_n),
+            ("yield_force_n", self.yield_force_n),
+        ] {
             if let Some(f) = v
                 && !(f.is_finite() && f > 0.0)
             {

@@ -1,9 +1,9 @@
 //! One simulated trial: a world, a pipeline and a scenario stepped together.
 
 use crate::error::SimError;
+use crate::hertz::minimum_grip_force_n;
 use crate::jaw::JawLink;
 use crate::object::ObjectSpec;
-use crate::hertz::minimum_grip_force_n;
 use crate::scenario::{PhaseKind, Scenario};
 use crate::world::{GRAVITY_M_PER_S2, Truth, World, WorldPorts};
 use gentlegrip_core::handoff::handoff;
@@ -17,7 +17,7 @@ use std::sync::{Arc, OnceLock};
 pub const PHYSICS_STEP: Time = Time::from_millis(1);
 
 /// One row of a trial's time series, taken at every control tick.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TraceRow {
     /// Time, seconds.
     pub t_s: f64,
@@ -42,7 +42,7 @@ pub struct TraceRow {
 }
 
 /// What happened in a trial, scored against ground truth.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TrialOutcome {
     /// Object name.
     pub object: String,
@@ -129,11 +129,13 @@ impl SimRun {
         seed: u64,
     ) -> Result<Self, SimError> {
         object.validate("<object>")?;
-        scenario.validate().map_err(|(path, why)| SimError::InvalidScenario {
-            scenario: scenario.name.clone(),
-            key: gentlegrip_core::toml_file::path_text(&path),
-            why,
-        })?;
+        scenario
+            .validate()
+            .map_err(|(path, why)| SimError::InvalidScenario {
+                scenario: scenario.name.clone(),
+                key: gentlegrip_core::toml_file::path_text(&path),
+                why,
+            })?;
         let actuator = config.actuator.typetag_name();
         if actuator != "sim_parallel_jaw" {
             return Err(SimError::NotSimulated(actuator.to_string()));
@@ -167,15 +169,28 @@ impl SimRun {
         let end = scenario.duration();
         let ticks = end.as_nanos() / pipeline.period().as_nanos().max(1) + 2;
         let hold_start = scenario.start_of_last(PhaseKind::Hold).unwrap_or(end);
-        let lift_start = scenario.start_of_last(PhaseKind::Lift).unwrap_or(Time::ZERO);
+        let lift_start = scenario
+            .start_of_last(PhaseKind::Lift)
+            .unwrap_or(Time::ZERO);
         let mass_start_kg = world.object().mass_kg;
-        let poured: f64 = scenario.phases.iter().map(|p| p.pour_rate_kg_per_s * p.duration_s).sum();
+        let poured: f64 = scenario
+            .phases
+            .iter()
+            .map(|p| p.pour_rate_kg_per_s * p.duration_s)
+            .sum();
         let mass_end_kg = mass_start_kg + poured;
         let min_force = |m: f64| {
             let o = world.object();
-            minimum_grip_force_n(world.hertz(), o.friction_static, o.shear_strength_pa, 2, m * GRAVITY_M_PER_S2)
+            minimum_grip_force_n(
+                world.hertz(),
+                o.friction_static,
+                o.shear_strength_pa,
+                2,
+                m * GRAVITY_M_PER_S2,
+            )
         };
-        let (min_force_start_n, min_force_end_n) = (min_force(mass_start_kg), min_force(mass_end_kg));
+        let (min_force_start_n, min_force_end_n) =
+            (min_force(mass_start_kg), min_force(mass_end_kg));
         Ok(SimRun {
             world,
             pipeline,
@@ -306,7 +321,11 @@ impl SimRun {
             && truth.arm_height_m > 0.0
             && truth.object_height_m >= 0.8 * truth.arm_height_m;
         let object = self.world.object();
-        let f_g = if self.hold_steps > 0 { self.hold_force_sum / self.hold_steps as f64 } else { 0.0 };
+        let f_g = if self.hold_steps > 0 {
+            self.hold_force_sum / self.hold_steps as f64
+        } else {
+            0.0
+        };
         let outcome = TrialOutcome {
             object: object.name.clone(),
             pipeline: self.pipeline.name().to_string(),

@@ -86,9 +86,18 @@ pub struct Scenario {
 
 /// Scenario files shipped with the simulator, by name.
 const BUILTIN: &[(&str, &str)] = &[
-    ("grasp-lift-hold", include_str!("../scenarios/grasp-lift-hold.toml")),
-    ("gentle-grasping", include_str!("../scenarios/gentle-grasping.toml")),
-    ("pour-and-push", include_str!("../scenarios/pour-and-push.toml")),
+    (
+        "grasp-lift-hold",
+        include_str!("../scenarios/grasp-lift-hold.toml"),
+    ),
+    (
+        "gentle-grasping",
+        include_str!("../scenarios/gentle-grasping.toml"),
+    ),
+    (
+        "pour-and-push",
+        include_str!("../scenarios/pour-and-push.toml"),
+    ),
 ];
 
 impl Scenario {
@@ -99,7 +108,11 @@ impl Scenario {
         Scenario {
             name: "grasp-lift-hold".into(),
             description: "close 2 s, lift 20 mm at 10 mm/s, hold 2 s".into(),
-            phases: vec![Phase::new(PhaseKind::Close, 2.0), lift, Phase::new(PhaseKind::Hold, 2.0)],
+            phases: vec![
+                Phase::new(PhaseKind::Close, 2.0),
+                lift,
+                Phase::new(PhaseKind::Hold, 2.0),
+            ],
         }
     }
 
@@ -110,11 +123,15 @@ impl Scenario {
 
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| SimError::Unknown {
-            what: "scenario",
-            name: name.to_string(),
-            known: Self::builtin_names().join(", "),
-        })?;
+        let (_, text) =
+            BUILTIN
+                .iter()
+                .find(|(n, _)| *n == name)
+                .ok_or_else(|| SimError::Unknown {
+                    what: "scenario",
+                    name: name.to_string(),
+                    known: Self::builtin_names().join(", "),
+                })?;
         Self::from_toml(text, &format!("<built-in scenario {name}>"))
     }
 
@@ -133,29 +150,49 @@ impl Scenario {
     }
 
     fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
-        self.validate().map_err(|(path, why)| toml_file::FileError::at(text, origin, &path, why).into())
+        self.validate()
+            .map_err(|(path, why)| toml_file::FileError::at(text, origin, &path, why).into())
     }
 
     /// Check durations, speeds, rates and forces; returns the offending key path and why.
     pub fn validate(&self) -> Result<(), (Vec<KeySegment>, String)> {
         if self.phases.is_empty() {
-            return Err((vec![KeySegment::Key("phases".into())], "a scenario needs at least one phase".into()));
+            return Err((
+                vec![KeySegment::Key("phases".into())],
+                "a scenario needs at least one phase".into(),
+            ));
         }
         for (i, p) in self.phases.iter().enumerate() {
             let at = |key: &str| {
-                vec![KeySegment::Key("phases".into()), KeySegment::Index(i), KeySegment::Key(key.into())]
+                vec![
+                    KeySegment::Key("phases".into()),
+                    KeySegment::Index(i),
+                    KeySegment::Key(key.into()),
+                ]
             };
             if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= 1.0e6) {
-                return Err((at("duration_s"), format!("{} is outside (0, 1e6] s", p.duration_s)));
+                return Err((
+                    at("duration_s"),
+                    format!("{} is outside (0, 1e6] s", p.duration_s),
+                ));
             }
             if !(p.lift_speed_m_per_s.is_finite() && p.lift_speed_m_per_s.abs() <= 1.0) {
-                return Err((at("lift_speed_m_per_s"), format!("{} is outside [-1, 1] m/s", p.lift_speed_m_per_s)));
+                return Err((
+                    at("lift_speed_m_per_s"),
+                    format!("{} is outside [-1, 1] m/s", p.lift_speed_m_per_s),
+                ));
             }
             if !(p.pour_rate_kg_per_s.is_finite() && (0.0..=10.0).contains(&p.pour_rate_kg_per_s)) {
-                return Err((at("pour_rate_kg_per_s"), format!("{} is outside [0, 10] kg/s", p.pour_rate_kg_per_s)));
+                return Err((
+                    at("pour_rate_kg_per_s"),
+                    format!("{} is outside [0, 10] kg/s", p.pour_rate_kg_per_s),
+                ));
             }
             if !(p.push_force_n.is_finite() && p.push_force_n.abs() <= 1000.0) {
-                return Err((at("push_force_n"), format!("{} is outside [-1000, 1000] N", p.push_force_n)));
+                return Err((
+                    at("push_force_n"),
+                    format!("{} is outside [-1000, 1000] N", p.push_force_n),
+                ));
             }
         }
         Ok(())
@@ -163,7 +200,12 @@ impl Scenario {
 
     /// The same scenario with its last hold phase lengthened to `hold_s` seconds.
     pub fn with_hold_s(mut self, hold_s: f64) -> Self {
-        if let Some(p) = self.phases.iter_mut().rev().find(|p| p.kind == PhaseKind::Hold) {
+        if let Some(p) = self
+            .phases
+            .iter_mut()
+            .rev()
+            .find(|p| p.kind == PhaseKind::Hold)
+        {
             p.duration_s = hold_s;
         }
         self
@@ -231,11 +273,16 @@ mod tests {
         let text = "name = \"x\"\n[[phases]]\nkind = \"close\"\nduration_s = 1.0\n[[phases]]\nkind = \"pour\"\nduration_s = 2.0\npour_rate_kg_per_s = -0.1\n";
         let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
         assert!(e.starts_with("s.toml:8:"), "{e}");
-        assert!(e.contains("phases[1].pour_rate_kg_per_s") && e.contains("[0, 10] kg/s"), "{e}");
+        assert!(
+            e.contains("phases[1].pour_rate_kg_per_s") && e.contains("[0, 10] kg/s"),
+            "{e}"
+        );
         let text = "name = \"x\"\n[[phases]]\nkind = \"squeeze\"\nduration_s = 1.0\n";
         let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
         assert!(e.contains("phases[0].kind") && e.contains("squeeze"), "{e}");
-        let e = Scenario::from_toml("name = \"x\"\nphases = []\n", "s.toml").unwrap_err().to_string();
+        let e = Scenario::from_toml("name = \"x\"\nphases = []\n", "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("at least one phase"), "{e}");
     }
 
@@ -245,7 +292,10 @@ mod tests {
         assert_eq!(s.task_at(Time::from_millis(100)).phase, TaskPhase::Grasp);
         assert_eq!(s.drive_at(Time::from_millis(2500)).arm_speed_m_per_s, 0.01);
         assert_eq!(s.task_at(Time::from_millis(5000)).phase, TaskPhase::Hold);
-        assert_eq!(s.start_of_last(PhaseKind::Hold), Some(Time::from_secs_f64(4.0)));
+        assert_eq!(
+            s.start_of_last(PhaseKind::Hold),
+            Some(Time::from_secs_f64(4.0))
+        );
         assert_eq!(s.duration(), Time::from_millis(6000));
     }
 }

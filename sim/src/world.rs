@@ -116,7 +116,12 @@ pub struct World {
 
 impl World {
     /// A world with the object resting on the table between open fingers.
-    pub fn new(object: ObjectSpec, jaw: JawModel, dt: Time, ports: WorldPorts) -> Result<Self, SimError> {
+    pub fn new(
+        object: ObjectSpec,
+        jaw: JawModel,
+        dt: Time,
+        ports: WorldPorts,
+    ) -> Result<Self, SimError> {
         object.validate("<world>")?;
         if object.width_m >= jaw.open_width_m {
             return Err(SimError::InvalidObject {
@@ -160,7 +165,11 @@ impl World {
     }
 
     /// A world with its links created, returning the far ends.
-    pub fn standalone(object: ObjectSpec, jaw: JawModel, dt: Time) -> Result<(Self, WorldHandles), SimError> {
+    pub fn standalone(
+        object: ObjectSpec,
+        jaw: JawModel,
+        dt: Time,
+    ) -> Result<(Self, WorldHandles), SimError> {
         use gentlegrip_core::handoff::handoff;
         let (contacts_tx, contacts_rx) = handoff(ContactState::new(FINGERS));
         let (state_tx, state_rx) = handoff(GripperState::new(FINGERS));
@@ -256,7 +265,11 @@ impl World {
             }
         }
 
-        let d = if self.truth.dropped { 0.0 } else { self.indentation_at(p) };
+        let d = if self.truth.dropped {
+            0.0
+        } else {
+            self.indentation_at(p)
+        };
         // Perfectly plastic above the yield force: the excess indentation stays.
         let mut perm = perm_before;
         if let Some(fy) = self.object.yield_force_n {
@@ -264,7 +277,10 @@ impl World {
         }
         let f = self.force_at(d, perm);
         if d > self.truth.indentation_m {
-            self.squeeze_work_j += FINGERS as f64 * 0.5 * (f + self.truth.grip_force_n[0]) * (d - self.truth.indentation_m);
+            self.squeeze_work_j += FINGERS as f64
+                * 0.5
+                * (f + self.truth.grip_force_n[0])
+                * (d - self.truth.indentation_m);
         }
         let elastic = (d - perm).max(0.0);
         let area = self.hertz.area_at_indentation_m2(elastic);
@@ -305,7 +321,11 @@ impl World {
                 // Kinetic friction opposes the motion relative to the pads; at
                 // breakaway (rel = 0) it acts the way the object needed it.
                 let up = if rel == 0.0 { need > 0.0 } else { rel < 0.0 };
-                let fr = if up { capacity_kinetic } else { -capacity_kinetic };
+                let fr = if up {
+                    capacity_kinetic
+                } else {
+                    -capacity_kinetic
+                };
                 let mut v_new = v_o + ((fr + f_ext) / m - g) * dt;
                 if on_table && v_new < 0.0 {
                     v_new = 0.0;
@@ -373,8 +393,16 @@ impl World {
         // Per pad: its share of the friction and its share of the capacity.
         let q = friction / FINGERS as f64;
         let t = capacity / FINGERS as f64;
-        let load_ratio = if stuck && t > 0.0 { (q.abs() / t).min(1.0) } else if f > 0.0 { 1.0 } else { 0.0 };
-        let shear_disp = self.hertz.mindlin_displacement_m(if stuck { q } else { t * q.signum() }, t, radius);
+        let load_ratio = if stuck && t > 0.0 {
+            (q.abs() / t).min(1.0)
+        } else if f > 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let shear_disp =
+            self.hertz
+                .mindlin_displacement_m(if stuck { q } else { t * q.signum() }, t, radius);
         self.ports.contacts.publish_with(now, |state| {
             state.stamp = now;
             for c in state.fingers.iter_mut() {

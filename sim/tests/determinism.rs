@@ -26,7 +26,11 @@ type = "sim_parallel_jaw"
 
 fn trace(seed: u64, scenario: &str) -> Vec<TraceRow> {
     let config = PipelineConfig::from_toml(PIPELINE, "det.toml").unwrap();
-    let apple = Catalog::builtin("default").unwrap().get("apple").unwrap().clone();
+    let apple = Catalog::builtin("default")
+        .unwrap()
+        .get("apple")
+        .unwrap()
+        .clone();
     let run = SimRun::new(config, apple, Scenario::builtin(scenario).unwrap(), seed).unwrap();
     run.run().1
 }
@@ -45,6 +49,14 @@ fn same_seed_same_trace() {
 fn another_seed_other_noise() {
     let a = trace(11, "grasp-lift-hold");
     let b = trace(12, "grasp-lift-hold");
-    let differing = a.iter().zip(&b).filter(|(x, y)| x.measured_force_n != y.measured_force_n).count();
-    assert!(differing > a.len() / 2, "{differing} of {} rows differ", a.len());
+    let differing = a
+        .iter()
+        .zip(&b)
+        .filter(|(x, y)| x.measured_force_n != y.measured_force_n)
+        .count();
+    assert!(
+        differing > a.len() / 2,
+        "{differing} of {} rows differ",
+        a.len()
+    );
 }

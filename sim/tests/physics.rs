@@ -62,10 +62,17 @@ fn holds_iff_two_mu_f_covers_m_g_plus_a() {
     let (mu, m, a) = (0.5, 0.2, 2.0);
     let threshold = m * (GRAVITY_M_PER_S2 + a) / (2.0 * mu);
     let (mut w, _) = squeezed(rigid(mu, 0.0), 1.01 * threshold);
-    assert_eq!(slip_while_accelerating(&mut w, a), 0.0, "1 % above the threshold holds");
+    assert_eq!(
+        slip_while_accelerating(&mut w, a),
+        0.0,
+        "1 % above the threshold holds"
+    );
     assert!(w.truth().object_height_m > 0.0);
     let (mut w, _) = squeezed(rigid(mu, 0.0), 0.99 * threshold);
-    assert!(slip_while_accelerating(&mut w, a) > 1e-4, "1 % below the threshold slips");
+    assert!(
+        slip_while_accelerating(&mut w, a) > 1e-4,
+        "1 % below the threshold slips"
+    );
 }
 
 #[test]
@@ -73,16 +80,30 @@ fn shear_strength_moves_the_threshold_by_tau_a() {
     let (mu, tau, m, a) = (0.5, 2.0e4, 0.2, 2.0);
     let object = rigid(mu, tau);
     let jaw = JawModel::default();
-    let c = HertzContact::new(1.0e9, 0.3, 0.03, jaw.pad_modulus_pa, jaw.pad_poisson_ratio, jaw.pad_radius_m);
+    let c = HertzContact::new(
+        1.0e9,
+        0.3,
+        0.03,
+        jaw.pad_modulus_pa,
+        jaw.pad_poisson_ratio,
+        jaw.pad_radius_m,
+    );
     // Solve 2 (μF + τ A(F)) = m (g + a) by bisection on the closed form.
     let need = m * (GRAVITY_M_PER_S2 + a);
     let (mut lo, mut hi) = (0.0, need / (2.0 * mu));
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
-        if 2.0 * (mu * mid + tau * c.area_at_force_m2(mid)) >= need { hi = mid } else { lo = mid }
+        if 2.0 * (mu * mid + tau * c.area_at_force_m2(mid)) >= need {
+            hi = mid
+        } else {
+            lo = mid
+        }
     }
     let threshold = hi;
-    assert!(threshold < need / (2.0 * mu) * 0.95, "τA lowers the threshold noticeably");
+    assert!(
+        threshold < need / (2.0 * mu) * 0.95,
+        "τA lowers the threshold noticeably"
+    );
     let (mut w, _) = squeezed(object.clone(), 1.01 * threshold);
     assert_eq!(slip_while_accelerating(&mut w, a), 0.0);
     let (mut w, _) = squeezed(object, 0.99 * threshold);
@@ -96,7 +117,10 @@ fn partial_slip_follows_cattaneo_mindlin() {
     let (mut w, mut h) = squeezed(rigid(mu, 0.0), force);
     w.set_arm_accel_limit(0.5);
     for _ in 0..100 {
-        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+        w.step(Drive {
+            arm_speed_m_per_s: 0.01,
+            ..Drive::default()
+        });
     }
     for _ in 0..100 {
         w.step(Drive::default());
@@ -108,12 +132,21 @@ fn partial_slip_follows_cattaneo_mindlin() {
     assert!((c.load_ratio - q / t).abs() < 1e-9, "{}", c.load_ratio);
     let jaw = JawModel::default();
     let (e_o, nu_o, e_g, nu_g) = (1.0e9, 0.3, jaw.pad_modulus_pa, jaw.pad_poisson_ratio);
-    let g_star = 1.0 / ((2.0 - nu_o) / (e_o / (2.0 * (1.0 + nu_o))) + (2.0 - nu_g) / (e_g / (2.0 * (1.0 + nu_g))));
+    let g_star = 1.0
+        / ((2.0 - nu_o) / (e_o / (2.0 * (1.0 + nu_o)))
+            + (2.0 - nu_g) / (e_g / (2.0 * (1.0 + nu_g))));
     let a = c.contact_radius_m;
     let expected = 3.0 * t / (16.0 * g_star * a) * (1.0 - (1.0 - q / t).powf(2.0 / 3.0));
-    assert!((c.shear_displacement_m.y.abs() - expected).abs() < 1e-9 * expected.max(1e-12), "{} vs {expected}", c.shear_displacement_m.y);
+    assert!(
+        (c.shear_displacement_m.y.abs() - expected).abs() < 1e-9 * expected.max(1e-12),
+        "{} vs {expected}",
+        c.shear_displacement_m.y
+    );
     let f = mindlin_displacement_fraction;
-    assert!(f(0.9) - f(0.8) > 1.5 * (f(0.2) - f(0.1)), "stiffness falls as the load nears capacity");
+    assert!(
+        f(0.9) - f(0.8) > 1.5 * (f(0.2) - f(0.1)),
+        "stiffness falls as the load nears capacity"
+    );
 }
 
 #[test]
@@ -136,7 +169,11 @@ fn fragile_object_breaks_exactly_above_its_break_force_and_stays_broken() {
             assert!(t.grip_force_n[0] > 0.5, "broke at {} N", t.grip_force_n[0]);
         }
         if broke_at.is_none() {
-            assert!(t.grip_force_n[0] <= 0.5 || t.broken, "unbroken above f_b at {} N", t.grip_force_n[0]);
+            assert!(
+                t.grip_force_n[0] <= 0.5 || t.broken,
+                "unbroken above f_b at {} N",
+                t.grip_force_n[0]
+            );
         }
     }
     assert!(broke_at.is_some(), "never reached the break force");
@@ -145,7 +182,10 @@ fn fragile_object_breaks_exactly_above_its_break_force_and_stays_broken() {
     for _ in 0..2000 {
         w.step(Drive::default());
     }
-    assert!(w.truth().broken && w.truth().grip_force_n[0] == 0.0, "stays broken after release");
+    assert!(
+        w.truth().broken && w.truth().grip_force_n[0] == 0.0,
+        "stays broken after release"
+    );
 }
 
 #[test]
@@ -162,7 +202,11 @@ fn yield_leaves_the_excess_indentation() {
         w.step(Drive::default());
     }
     let t = *w.truth();
-    assert!((t.grip_force_n[0] - 0.3).abs() < 1e-9, "perfectly plastic: force capped at yield, {}", t.grip_force_n[0]);
+    assert!(
+        (t.grip_force_n[0] - 0.3).abs() < 1e-9,
+        "perfectly plastic: force capped at yield, {}",
+        t.grip_force_n[0]
+    );
     let d_yield = w.hertz().indentation_m(0.3);
     assert!((t.permanent_indentation_m - (0.004 - d_yield)).abs() < 1e-9);
     cmd.fingers.fill(closed + 0.001);
@@ -170,7 +214,11 @@ fn yield_leaves_the_excess_indentation() {
     for _ in 0..2000 {
         w.step(Drive::default());
     }
-    assert_eq!(w.truth().grip_force_n[0], 0.0, "the dent stays: the pads no longer touch");
+    assert_eq!(
+        w.truth().grip_force_n[0],
+        0.0,
+        "the dent stays: the pads no longer touch"
+    );
 }
 
 #[test]
@@ -179,24 +227,36 @@ fn pouring_past_capacity_makes_it_slip() {
     let (mut w, _) = squeezed(rigid(mu, 0.0), force);
     w.set_arm_accel_limit(0.5);
     for _ in 0..500 {
-        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+        w.step(Drive {
+            arm_speed_m_per_s: 0.01,
+            ..Drive::default()
+        });
     }
     let capacity_mass = 2.0 * mu * force / GRAVITY_M_PER_S2; // ≈ 0.122 kg per 1.2 N
     assert!(0.2 > capacity_mass || w.truth().stuck);
     // Start a fresh grip that just holds 0.2 kg, then pour.
     let (mut w, _) = squeezed(rigid(mu, 0.0), 2.1);
     for _ in 0..300 {
-        w.step(Drive { arm_speed_m_per_s: 0.01, ..Drive::default() });
+        w.step(Drive {
+            arm_speed_m_per_s: 0.01,
+            ..Drive::default()
+        });
     }
     assert!(w.truth().stuck);
     let mut slipped_at_mass = None;
     for _ in 0..3000 {
-        w.step(Drive { pour_rate_kg_per_s: 0.05, ..Drive::default() });
+        w.step(Drive {
+            pour_rate_kg_per_s: 0.05,
+            ..Drive::default()
+        });
         if !w.truth().stuck && slipped_at_mass.is_none() {
             slipped_at_mass = Some(w.truth().mass_kg);
         }
     }
     let m = slipped_at_mass.expect("slips once the mass exceeds 2 μ F / g");
     let limit = 2.0 * mu * 2.1 / GRAVITY_M_PER_S2;
-    assert!((m - limit).abs() / limit < 0.01, "slipped at {m} kg, limit {limit} kg");
+    assert!(
+        (m - limit).abs() / limit < 0.01,
+        "slipped at {m} kg, limit {limit} kg"
+    );
 }

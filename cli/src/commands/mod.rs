@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod batch;
 pub mod check;
+pub mod inputs;
 pub mod plugins;
 pub mod run;

@@ -2,7 +2,6 @@
 
 use anyhow::{Context, Result};
 use gentlegrip_core::PipelineConfig;
-use gentlegrip_sim::hertz::minimum_grip_force_n;
 use gentlegrip_sim::{GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TraceRow, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
@@ -30,24 +29,6 @@ pub fn run(
 ) -> Result<RunReport> {
     let config = PipelineConfig::load(path)?;
     let pipeline_name = config.name.clone();
-    let minimum = {
-        let jaw = gentlegrip_sim::JawModel::default();
-        let c = gentlegrip_sim::hertz::HertzContact::new(
-            object.elastic_modulus_pa,
-            object.poisson_ratio,
-            object.radius_m,
-            jaw.pad_modulus_pa,
-            jaw.pad_poisson_ratio,
-            jaw.pad_radius_m,
-        );
-        minimum_grip_force_n(
-            &c,
-            object.friction_static,
-            object.shear_strength_pa,
-            2,
-            object.weight_n(),
-        )
-    };
     let mut sim = SimRun::new(config, object.clone(), scenario.clone(), seed)
         .with_context(|| format!("cannot attach {} to the simulator", path.display()))?;
     let total_ms = scenario.duration().as_nanos() / 1_000_000;
@@ -99,15 +80,23 @@ pub fn run(
     let _ = writeln!(
         s,
         "  minimum to hold  {:.3} N per finger (2 (μF + τA) = m g = {:.3} N), overload {:+.3} N",
-        minimum,
+        outcome.minimum_force_n,
         object.mass_kg * GRAVITY_M_PER_S2,
-        outcome.mean_hold_force_n - minimum
+        outcome.overload_n
     );
     let _ = writeln!(
         s,
-        "  deformation      max {:.3} mm ({:.2} % of width)",
+        "  time to grip     t_g {:.3} s (first contact to within 5 % of f_g); squeeze work {:.2} mJ; excess impulse {:.3} N·s",
+        outcome.time_to_grip_s,
+        outcome.squeeze_work_j * 1e3,
+        outcome.excess_impulse_n_s
+    );
+    let _ = writeln!(
+        s,
+        "  deformation      max {:.3} mm ({:.2} % of width), permanent {:.3} mm",
         outcome.max_indentation_m * 1e3,
-        outcome.max_deformation_pct
+        outcome.max_deformation_pct,
+        outcome.permanent_indentation_m * 1e3
     );
     let _ = writeln!(
         s,
@@ -165,4 +154,59 @@ pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
         );
     }
     std::fs::write(path, s).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Draw forces and heights over time as an SVG file.
+pub fn write_plot(path: &Path, title: &str, trace: &[TraceRow]) -> Result<()> {
+    use crate::plot::{Panel, Series, svg};
+    let pts = |f: fn(&TraceRow) -> f64| trace.iter().map(|r| (r.t_s, f(r))).collect::<Vec<_>>();
+    let doc = svg(
+        title,
+        "time [s]",
+        &[
+            Panel {
+                title: "finger 0 normal force",
+                y_label: "force [N]",
+                series: vec![
+                    Series {
+                        name: "true",
+                        color: "#1f77b4",
+                        points: pts(|r| r.true_force_n),
+                    },
+                    Series {
+                        name: "measured",
+                        color: "#ff7f0e",
+                        points: pts(|r| r.measured_force_n),
+                    },
+                    Series {
+                        name: "target f_d",
+                        color: "#2ca02c",
+                        points: pts(|r| r.target_force_n),
+                    },
+                    Series {
+                        name: "friction (total)",
+                        color: "#9467bd",
+                        points: pts(|r| r.friction_n),
+                    },
+                ],
+            },
+            Panel {
+                title: "heights",
+                y_label: "height [mm]",
+                series: vec![
+                    Series {
+                        name: "arm",
+                        color: "#7f7f7f",
+                        points: pts(|r| r.arm_height_m * 1e3),
+                    },
+                    Series {
+                        name: "object",
+                        color: "#d62728",
+                        points: pts(|r| r.object_height_m * 1e3),
+                    },
+                ],
+            },
+        ],
+    );
+    std::fs::write(path, doc).with_context(|| format!("cannot write {}", path.display()))
 }

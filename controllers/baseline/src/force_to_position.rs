@@ -20,13 +20,13 @@ use serde::{Deserialize, Serialize};
 /// | parameter | unit | default | range |
 /// |---|---|---|---|
 /// | `gain_m_per_n_s` | m/(N·s) | 0.002 | [0, 1] |
-/// | `approach_speed_m_per_s` | m/s | 0.01 | [0, 1] |
+/// | `approach_speed_m_per_s` | m/s | 0.02 | [0, 1] |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ForceToPosition {
     /// Position rate per newton of force error, m/(N·s) (default 0.002).
     pub gain_m_per_n_s: f64,
-    /// Closing speed before contact, m/s (default 0.01 m/s).
+    /// Closing speed before contact, m/s (default 0.02 m/s).
     pub approach_speed_m_per_s: f64,
 }
 
@@ -34,7 +34,7 @@ impl Default for ForceToPosition {
     fn default() -> Self {
         ForceToPosition {
             gain_m_per_n_s: 0.002,
-            approach_speed_m_per_s: 0.01,
+            approach_speed_m_per_s: 0.02,
         }
     }
 }
@@ -53,7 +53,7 @@ impl ForceToPosition {
         ParamSpec::float(
             "approach_speed_m_per_s",
             "m/s",
-            0.01,
+            0.02,
             0.0,
             1.0,
             "closing speed before contact",

@@ -6,10 +6,12 @@ use crate::stage::{
     ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, TactileSensor,
 };
 use crate::supervisor::SupervisorConfig;
+use crate::toml_file::{
+    KeySegment as Seg, line_col, parse_document, path_text, serde_path, span_at,
+};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
-use crate::toml_file::{KeySegment as Seg, line_col, parse_document, path_text, serde_path, span_at};
 use toml::de::DeValue;
 
 fn default_rate() -> f64 {
