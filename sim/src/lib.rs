@@ -3,11 +3,12 @@
 //! The simulated grasp world: the default hardware every pipeline runs on.
 //!
 //! - [`hertz`]: sphere-on-flat Hertz contact and the tangential capacity μF + τA.
-//! - [`World`]: grip-and-lift physics of one object in a parallel jaw, at 1 kHz,
+//! - [`World`]: grip-and-lift physics of one object in a 2- or 3-finger hand, at 1 kHz,
 //!   with stick, gross slip, drops and breakage, and full ground truth ([`Truth`]).
-//! - The rig: [`SimForceSensor`] (`sim_force_sensor`) and [`SimParallelJaw`]
-//!   (`sim_parallel_jaw`), the pipeline plugins that read and drive the world
-//!   through wait-free hand-offs.
+//! - The rig: [`SimForceSensor`] (`sim_force_sensor`) and the hands
+//!   [`SimParallelJaw`] (`sim_parallel_jaw`), [`SimRobotiq3f`] (`sim_robotiq_3f`)
+//!   and [`SimTorqueHand`] (`sim_torque_hand`), the pipeline plugins that read and
+//!   drive the world through wait-free hand-offs.
 //! - [`Scenario`]: timed phases (grasp, lift, hold, release) with arm motion.
 //! - [`SimRun`]: a world, a pipeline and a scenario stepped together, scored
 //!   into a [`TrialOutcome`] with a time series.
@@ -19,8 +20,8 @@ pub mod batch;
 mod catalog;
 mod error;
 mod force_sensor;
+mod hand;
 pub mod hertz;
-mod jaw;
 mod object;
 mod run;
 mod scenario;
@@ -29,8 +30,11 @@ mod world;
 pub use catalog::Catalog;
 pub use error::SimError;
 pub use force_sensor::SimForceSensor;
-pub use jaw::{JawLink, JawModel, SimParallelJaw};
+pub use hand::{
+    FingerDrive, HandLink, HandModel, JawModel, MAX_FINGERS, RobotiqModel, Side, SimParallelJaw,
+    SimRobotiq3f, SimTorqueHand, TorqueHandModel,
+};
 pub use object::ObjectSpec;
-pub use run::{PHYSICS_STEP, SimRun, TraceRow, TrialOutcome};
+pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TraceRow, TrialOutcome};
 pub use scenario::{Phase, PhaseKind, Scenario};
-pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts};
+pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};

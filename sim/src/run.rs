@@ -1,15 +1,18 @@
 //! One simulated trial: a world, a pipeline and a scenario stepped together.
 
 use crate::error::SimError;
+use crate::hand::HandLink;
 use crate::hertz::minimum_grip_force_n;
-use crate::jaw::JawLink;
 use crate::object::ObjectSpec;
 use crate::scenario::{PhaseKind, Scenario};
 use crate::world::{GRAVITY_M_PER_S2, Truth, World, WorldPorts};
+
+/// The actuator types the simulator drives.
+pub const SIMULATED_HANDS: [&str; 3] = ["sim_parallel_jaw", "sim_robotiq_3f", "sim_torque_hand"];
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ContactFeed, ContactState, FingerSetpoint, GripperState,
-    Interventions, Pipeline, PipelineConfig, Resources, Time,
+    ActuatorCommand, ContactFeed, ContactState, FingerSetpoint, GripperState, Interventions,
+    Pipeline, PipelineConfig, Resources, Time,
 };
 use std::sync::{Arc, OnceLock};
 
@@ -137,28 +140,32 @@ impl SimRun {
                 why,
             })?;
         let actuator = config.actuator.typetag_name();
-        if actuator != "sim_parallel_jaw" {
+        if !SIMULATED_HANDS.contains(&actuator) {
             return Err(SimError::NotSimulated(actuator.to_string()));
         }
-        let (contacts_tx, contacts_rx) = handoff(ContactState::new(2));
-        let (state_tx, state_rx) = handoff(GripperState::new(2));
-        let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(CommandMode::PositionM, 2));
+        let spec = config.actuator.spec();
+        let (contacts_tx, contacts_rx) = handoff(ContactState::new(spec.fingers));
+        let (state_tx, state_rx) = handoff(GripperState::new(spec.fingers));
+        let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(spec.command_mode, spec.fingers));
         let model = Arc::new(OnceLock::new());
         let mut resources = Resources::new();
         resources.insert(ContactFeed {
             contacts: contacts_rx,
             noise_seed: seed ^ 0x5EED_F0E5,
         });
-        resources.insert(JawLink {
+        resources.insert(HandLink {
             model: Arc::clone(&model),
             commands: cmd_tx,
             state: state_rx,
         });
         let pipeline = config.build(&mut resources)?;
-        let jaw = model.get().cloned().unwrap_or_default();
+        let hand = model
+            .get()
+            .cloned()
+            .ok_or_else(|| SimError::NotSimulated(actuator.to_string()))?;
         let world = World::new(
             object,
-            jaw,
+            hand,
             PHYSICS_STEP,
             WorldPorts {
                 contacts: contacts_tx,
@@ -267,8 +274,8 @@ impl SimRun {
         self.now = self.world.truth().now;
         let truth = *self.world.truth();
         let force = truth.grip_force_n[0];
-        self.max_force_n = self.max_force_n.max(force);
-        self.max_indentation_m = self.max_indentation_m.max(truth.indentation_m);
+        self.max_force_n = self.max_force_n.max(truth.max_grip_force_n());
+        self.max_indentation_m = self.max_indentation_m.max(truth.max_indentation_m());
         if self.now > self.hold_start {
             self.hold_force_sum += force;
             self.hold_steps += 1;
@@ -342,7 +349,7 @@ impl SimRun {
             squeeze_work_j: self.world.squeeze_work_j(),
             excess_impulse_n_s: self.excess_impulse_n_s,
             max_indentation_m: self.max_indentation_m,
-            permanent_indentation_m: truth.permanent_indentation_m,
+            permanent_indentation_m: truth.max_permanent_indentation_m(),
             max_deformation_pct: 100.0 * 2.0 * self.max_indentation_m / object.width_m,
             slip_distance_m: self.world.slip_distance_m(),
             final_height_m: truth.object_height_m,

@@ -23,6 +23,8 @@ pub enum PhaseKind {
     Pour,
     /// An external vertical force `push_force_n` acts on the object (task phase `Hold`).
     Push,
+    /// The arm rotates the grasp at `rotation_rate_rad_per_s` (task phase `Hold`).
+    Rotate,
     /// The gripper opens (task phase `Release`).
     Release,
 }
@@ -33,7 +35,9 @@ impl From<PhaseKind> for TaskPhase {
             PhaseKind::Approach => TaskPhase::Idle,
             PhaseKind::Close => TaskPhase::Grasp,
             PhaseKind::Lift => TaskPhase::Lift,
-            PhaseKind::Hold | PhaseKind::Pour | PhaseKind::Push => TaskPhase::Hold,
+            PhaseKind::Hold | PhaseKind::Pour | PhaseKind::Push | PhaseKind::Rotate => {
+                TaskPhase::Hold
+            }
             PhaseKind::Release => TaskPhase::Release,
         }
     }
@@ -56,6 +60,9 @@ pub struct Phase {
     /// External vertical force on the object, newtons (up positive; push phases; default 0).
     #[serde(default)]
     pub push_force_n: f64,
+    /// Rotation rate of the grasp by the arm, rad/s (rotate phases; default 0).
+    #[serde(default)]
+    pub rotation_rate_rad_per_s: f64,
 }
 
 impl Phase {
@@ -67,6 +74,7 @@ impl Phase {
             lift_speed_m_per_s: 0.0,
             pour_rate_kg_per_s: 0.0,
             push_force_n: 0.0,
+            rotation_rate_rad_per_s: 0.0,
         }
     }
 }
@@ -188,6 +196,12 @@ impl Scenario {
                     format!("{} is outside [0, 10] kg/s", p.pour_rate_kg_per_s),
                 ));
             }
+            if !(p.rotation_rate_rad_per_s.is_finite() && p.rotation_rate_rad_per_s.abs() <= 10.0) {
+                return Err((
+                    at("rotation_rate_rad_per_s"),
+                    format!("{} is outside [-10, 10] rad/s", p.rotation_rate_rad_per_s),
+                ));
+            }
             if !(p.push_force_n.is_finite() && p.push_force_n.abs() <= 1000.0) {
                 return Err((
                     at("push_force_n"),
@@ -253,6 +267,7 @@ impl Scenario {
             arm_speed_m_per_s: p.lift_speed_m_per_s,
             pour_rate_kg_per_s: p.pour_rate_kg_per_s,
             external_force_n: p.push_force_n,
+            rotation_rate_rad_per_s: p.rotation_rate_rad_per_s,
         })
     }
 }

@@ -1,49 +1,60 @@
-//! The physics of grip-and-lift with a two-finger parallel jaw.
+//! The physics of grip-and-lift with a parallel jaw, a 3-finger gripper or a torque hand.
 //!
-//! Quasi-static laterally, dynamic vertically, at a fixed step (1 kHz default):
-//! - The object centres between the pads, so both fingers share one indentation
-//!   d = max(0, (p₁ + p₂)/2 − (W_open − w)/2) and one Hertz force F(d); above the
-//!   yield force the excess indentation becomes permanent (perfectly plastic).
-//! - Tangential capacity T = Σᵢ μ Fᵢ + τ Aᵢ (kinetic: μ_k in place of μ).
-//! - Stick: the object moves with the arm while the friction it needs,
-//!   Q = m (g + a_arm) − F_ext, is within ±T; on the table with the arm not rising
-//!   the table carries the weight. Below capacity each pad's surface shears by the
-//!   Cattaneo–Mindlin displacement (the incipient-slip signal).
-//! - Gross slip: kinetic friction opposes the relative motion until the relative
+//! Fixed step (1 kHz default). Fingers close along one axis from two sides
+//! (see [`crate::HandModel`]):
+//! - Laterally quasi-static: the object sits at the position u along the closing
+//!   axis where Σ_A F(d_i) − Σ_B F(d_j) + L = 0, with d_A = p − g₀ − u,
+//!   d_B = p − g₀ + u, g₀ = (W_open − w)/2, Hertz F(d), and L the axial share of
+//!   the load, (m (g + a) − F_ext) sin θ, once both sides hold the object
+//!   (paper 001 eq 3: the weight's normal share m g sin θ between opposing fingers).
+//!   Above the yield force the excess indentation becomes permanent.
+//! - Along the pads, dynamic: tangential capacity T = Σᵢ μ Fᵢ + τ Aᵢ (kinetic: μ_k).
+//!   The object sticks while the friction it needs, Q = (m (g + a_arm) − F_ext) cos θ,
+//!   is within ±T; on the table with the arm not rising, the table carries it.
+//!   Below capacity each pad shears by the Cattaneo–Mindlin displacement.
+//!   Gross slip: kinetic friction opposes the relative motion until the relative
 //!   velocity crosses zero with |Q| ≤ T.
 //! - An object slid by more than its contact length 2a while airborne is dropped;
-//!   one pressed above its break force is broken for good.
-//! - Mass may grow (pouring) and an external vertical force may push the object.
+//!   one pressed above its break force by any finger is broken for good.
+//! - Mass may grow (pouring), an external vertical force may push, and the grasp may
+//!   be rotated by θ (scenario rotation plus the wrist command).
+//!
+//! Simplification: the slide coordinate is along the pads and the table is only
+//! met near θ = 0 (rotations happen after lift-off).
 
 use crate::error::SimError;
+use crate::hand::{FingerDrive, HandModel, MAX_FINGERS, Side};
 use crate::hertz::{HertzContact, tangential_capacity_n};
-use crate::jaw::JawModel;
 use crate::object::ObjectSpec;
-use gentlegrip_core::handoff::{Publisher, Subscriber};
-use gentlegrip_core::{ActuatorCommand, CommandMode, ContactState, GripperState, Time};
+use gentlegrip_core::handoff::{Publisher, Subscriber, handoff};
+use gentlegrip_core::{ActuatorCommand, ContactState, GripperState, Time};
 use nalgebra::Vector2;
 
 /// Standard gravity, m/s².
 pub const GRAVITY_M_PER_S2: f64 = 9.81;
-
-const FINGERS: usize = 2;
 
 /// Ground truth of one physics step. Never visible to a pipeline.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Truth {
     /// Simulation time.
     pub now: Time,
+    /// Number of fingers in use (entries beyond it are zero).
+    pub fingers: usize,
     /// Normal force per finger, newtons.
-    pub grip_force_n: [f64; FINGERS],
+    pub grip_force_n: [f64; MAX_FINGERS],
     /// Total indentation per finger, metres (elastic plus permanent).
-    pub indentation_m: f64,
+    pub indentation_m: [f64; MAX_FINGERS],
     /// Permanent (plastic) indentation per finger, metres.
-    pub permanent_indentation_m: f64,
-    /// Friction force the pads exert on the object, up positive, newtons.
+    pub permanent_indentation_m: [f64; MAX_FINGERS],
+    /// Finger positions, metres from open.
+    pub finger_pos_m: [f64; MAX_FINGERS],
+    /// Object position along the closing axis, metres (positive: towards side B).
+    pub axial_offset_m: f64,
+    /// Friction the pads exert on the object along the pads, newtons (up positive).
     pub friction_n: f64,
     /// Static tangential capacity Σ μF + τA, newtons.
     pub capacity_n: f64,
-    /// Object velocity relative to the pads along lift, m/s (negative: sliding down).
+    /// Object velocity relative to the pads along the pads, m/s (negative: sliding down).
     pub slip_velocity_m_per_s: f64,
     /// Whether the contact sticks.
     pub stuck: bool,
@@ -51,12 +62,12 @@ pub struct Truth {
     pub mass_kg: f64,
     /// External vertical force on the object, up positive, newtons.
     pub external_force_n: f64,
-    /// Object height above its resting place, metres.
+    /// Grasp rotation θ, radians.
+    pub rotation_rad: f64,
+    /// Object height above its resting place along the pads, metres.
     pub object_height_m: f64,
     /// Arm (gripper) height above its start, metres.
     pub arm_height_m: f64,
-    /// Finger positions, metres from open.
-    pub finger_pos_m: [f64; FINGERS],
     /// Whether any pad touches the object.
     pub in_contact: bool,
     /// The object broke (irreversible).
@@ -65,25 +76,69 @@ pub struct Truth {
     pub dropped: bool,
 }
 
-/// The world's ends of the links to the pipeline's simulated sensor and gripper.
+impl Truth {
+    /// The largest finger force, newtons.
+    pub fn max_grip_force_n(&self) -> f64 {
+        self.grip_force_n[..self.fingers]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    }
+    /// The largest total indentation, metres.
+    pub fn max_indentation_m(&self) -> f64 {
+        self.indentation_m[..self.fingers]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    }
+    /// The largest permanent indentation, metres.
+    pub fn max_permanent_indentation_m(&self) -> f64 {
+        self.permanent_indentation_m[..self.fingers]
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The world's ends of the links to the pipeline's simulated sensor and hand.
 pub struct WorldPorts {
     /// Publishes the contact state every step.
     pub contacts: Publisher<ContactState>,
-    /// Publishes the jaw state every step.
+    /// Publishes the hand state every step.
     pub gripper: Publisher<GripperState>,
-    /// Receives the jaw commands.
+    /// Receives the hand commands.
     pub commands: Subscriber<ActuatorCommand>,
 }
 
 /// The far ends of a world's links, for driving it without a pipeline
 /// (tests, calibration sessions, custom rigs).
 pub struct WorldHandles {
-    /// Send jaw commands (position, metres).
+    /// Send hand commands (in the hand's command mode).
     pub commands: Publisher<ActuatorCommand>,
     /// The newest contact state.
     pub contacts: Subscriber<ContactState>,
-    /// The newest jaw state.
+    /// The newest hand state.
     pub gripper: Subscriber<GripperState>,
+}
+
+/// Create the links of a world with `fingers` fingers commanded in `model`'s mode.
+pub fn links(model: &HandModel) -> (WorldPorts, WorldHandles) {
+    let n = model.fingers();
+    let (contacts_tx, contacts_rx) = handoff(ContactState::new(n));
+    let (state_tx, state_rx) = handoff(GripperState::new(n));
+    let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(model.command_mode, n));
+    (
+        WorldPorts {
+            contacts: contacts_tx,
+            gripper: state_tx,
+            commands: cmd_rx,
+        },
+        WorldHandles {
+            commands: cmd_tx,
+            contacts: contacts_rx,
+            gripper: state_rx,
+        },
+    )
 }
 
 /// What the scenario asks of the world for one step.
@@ -95,17 +150,25 @@ pub struct Drive {
     pub pour_rate_kg_per_s: f64,
     /// External vertical force on the object, newtons (up positive).
     pub external_force_n: f64,
+    /// Rotation of the grasp by the arm, rad/s.
+    pub rotation_rate_rad_per_s: f64,
 }
 
-/// One object in a parallel jaw on an arm above a table.
+/// One object in a hand on an arm above a table.
 pub struct World {
     object: ObjectSpec,
-    jaw: JawModel,
+    hand: HandModel,
     hertz: HertzContact,
     dt: Time,
     arm_max_accel_m_per_s2: f64,
     ports: WorldPorts,
-    finger_cmd_m: [f64; FINGERS],
+    n: usize,
+    command: [f64; MAX_FINGERS],
+    wrist_command_rad: f64,
+    finger_speed_m_per_s: [f64; MAX_FINGERS],
+    arm_rotation_rad: f64,
+    wrist_rad: f64,
+    axial_load_n: f64,
     arm_speed_m_per_s: f64,
     object_speed_m_per_s: f64,
     airborne_slip_m: f64,
@@ -118,19 +181,32 @@ impl World {
     /// A world with the object resting on the table between open fingers.
     pub fn new(
         object: ObjectSpec,
-        jaw: JawModel,
+        hand: HandModel,
         dt: Time,
         ports: WorldPorts,
     ) -> Result<Self, SimError> {
         object.validate("<world>")?;
-        if object.width_m >= jaw.open_width_m {
+        let n = hand.fingers();
+        if n == 0
+            || n > MAX_FINGERS
+            || !hand.sides.contains(&Side::A)
+            || !hand.sides.contains(&Side::B)
+        {
+            return Err(SimError::InvalidObject {
+                origin: "<world>".into(),
+                object: object.name.clone(),
+                key: "hand".into(),
+                why: format!("a hand needs 2 to {MAX_FINGERS} fingers on both sides"),
+            });
+        }
+        if object.width_m >= hand.open_width_m {
             return Err(SimError::InvalidObject {
                 origin: "<world>".into(),
                 object: object.name.clone(),
                 key: "width_m".into(),
                 why: format!(
                     "{} m does not fit between the open pads ({} m)",
-                    object.width_m, jaw.open_width_m
+                    object.width_m, hand.open_width_m
                 ),
             });
         }
@@ -138,25 +214,32 @@ impl World {
             object.elastic_modulus_pa,
             object.poisson_ratio,
             object.radius_m,
-            jaw.pad_modulus_pa,
-            jaw.pad_poisson_ratio,
-            jaw.pad_radius_m,
+            hand.pad_modulus_pa,
+            hand.pad_poisson_ratio,
+            hand.pad_radius_m,
         );
         let mass_kg = object.mass_kg;
         Ok(World {
             object,
-            jaw,
+            hand,
             hertz,
             dt,
             arm_max_accel_m_per_s2: 1.0,
             ports,
-            finger_cmd_m: [0.0; FINGERS],
+            n,
+            command: [0.0; MAX_FINGERS],
+            wrist_command_rad: 0.0,
+            finger_speed_m_per_s: [0.0; MAX_FINGERS],
+            arm_rotation_rad: 0.0,
+            wrist_rad: 0.0,
+            axial_load_n: 0.0,
             arm_speed_m_per_s: 0.0,
             object_speed_m_per_s: 0.0,
             airborne_slip_m: 0.0,
             slip_distance_m: 0.0,
             squeeze_work_j: 0.0,
             truth: Truth {
+                fingers: n,
                 stuck: true,
                 mass_kg,
                 ..Truth::default()
@@ -167,31 +250,11 @@ impl World {
     /// A world with its links created, returning the far ends.
     pub fn standalone(
         object: ObjectSpec,
-        jaw: JawModel,
+        hand: HandModel,
         dt: Time,
     ) -> Result<(Self, WorldHandles), SimError> {
-        use gentlegrip_core::handoff::handoff;
-        let (contacts_tx, contacts_rx) = handoff(ContactState::new(FINGERS));
-        let (state_tx, state_rx) = handoff(GripperState::new(FINGERS));
-        let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(CommandMode::PositionM, FINGERS));
-        let world = World::new(
-            object,
-            jaw,
-            dt,
-            WorldPorts {
-                contacts: contacts_tx,
-                gripper: state_tx,
-                commands: cmd_rx,
-            },
-        )?;
-        Ok((
-            world,
-            WorldHandles {
-                commands: cmd_tx,
-                contacts: contacts_rx,
-                gripper: state_rx,
-            },
-        ))
+        let (ports, handles) = links(&hand);
+        Ok((World::new(object, hand, dt, ports)?, handles))
     }
 
     /// Limit the arm's acceleration, m/s² (default 1 m/s²).
@@ -199,15 +262,20 @@ impl World {
         self.arm_max_accel_m_per_s2 = accel_m_per_s2.max(0.0);
     }
 
-    /// The finger position (metres from open) at which both pads press with `force_n`
-    /// on the undeformed object: the inverse of the contact law, for tests and rigs.
+    /// The finger position (metres from open) at which a symmetric two-sided grasp
+    /// presses with `force_n` on the undeformed, centred object: the inverse of the
+    /// contact law, for tests and rigs.
     pub fn position_for_force_m(&self, force_n: f64) -> f64 {
-        0.5 * (self.jaw.open_width_m - self.object.width_m) + self.hertz.indentation_m(force_n)
+        self.gap_m() + self.hertz.indentation_m(force_n)
     }
 
     /// The object simulated.
     pub fn object(&self) -> &ObjectSpec {
         &self.object
+    }
+    /// The hand simulated.
+    pub fn hand(&self) -> &HandModel {
+        &self.hand
     }
     /// The contact law of object against pad.
     pub fn hertz(&self) -> &HertzContact {
@@ -221,19 +289,68 @@ impl World {
     pub fn slip_distance_m(&self) -> f64 {
         self.slip_distance_m
     }
-    /// Work done squeezing the object, Σ ∫ F dd over loading, joules.
+    /// Work done squeezing the object, Σᵢ ∫ Fᵢ ddᵢ over loading, joules.
     pub fn squeeze_work_j(&self) -> f64 {
         self.squeeze_work_j
     }
 
-    fn indentation_at(&self, p: [f64; FINGERS]) -> f64 {
-        let reach = 0.5 * (p[0] + p[1]);
-        (reach - 0.5 * (self.jaw.open_width_m - self.object.width_m)).max(0.0)
+    fn gap_m(&self) -> f64 {
+        0.5 * (self.hand.open_width_m - self.object.width_m)
     }
 
-    /// Normal force at total indentation `d` given permanent indentation `perm`.
-    fn force_at(&self, d: f64, perm: f64) -> f64 {
+    /// Total indentation of finger `i` at positions `p` with the object at `u`.
+    fn indentation(&self, i: usize, p: &[f64; MAX_FINGERS], u: f64) -> f64 {
+        let s = if self.hand.sides[i] == Side::A { -u } else { u };
+        (p[i] - self.gap_m() + s).max(0.0)
+    }
+
+    fn force(&self, d: f64, perm: f64) -> f64 {
         self.hertz.force_n(d - perm)
+    }
+
+    /// The object's axial position: Newton's method on the (decreasing) force balance,
+    /// warm-started from the last step and guarded by a bisection bracket.
+    fn solve_axial(&self, p: &[f64; MAX_FINGERS], perm: &[f64; MAX_FINGERS], load: f64) -> f64 {
+        let residual = |u: f64| {
+            let (mut f, mut df) = (load, 0.0);
+            for i in 0..self.n {
+                let d = self.indentation(i, p, u) - perm[i];
+                if d > 0.0 {
+                    let (fi, ki) = (self.hertz.force_n(d), self.hertz.stiffness_n_per_m(d));
+                    if self.hand.sides[i] == Side::A {
+                        f += fi;
+                    } else {
+                        f -= fi;
+                    }
+                    df -= ki;
+                }
+            }
+            (f, df)
+        };
+        let span = self.hand.open_width_m;
+        let (mut lo, mut hi) = (-span, span);
+        let mut u = self.truth.axial_offset_m.clamp(lo, hi);
+        for _ in 0..60 {
+            let (f, df) = residual(u);
+            if f.abs() < 1e-9 {
+                break;
+            }
+            if f > 0.0 {
+                lo = u
+            } else {
+                hi = u
+            }
+            let newton = if df < 0.0 { u - f / df } else { f64::NAN };
+            u = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo < 1e-12 {
+                break;
+            }
+        }
+        u
     }
 
     /// Advance one step under `drive`. Real-time safe: no allocation.
@@ -242,57 +359,117 @@ impl World {
         let now = self.truth.now + self.dt;
         let g = GRAVITY_M_PER_S2;
         let m = self.truth.mass_kg + drive.pour_rate_kg_per_s.max(0.0) * dt;
+        let n = self.n;
 
         let latest = self.ports.commands.latest(now);
-        if latest.ever_received && latest.item.value.mode == CommandMode::PositionM {
-            for (c, v) in self.finger_cmd_m.iter_mut().zip(&latest.item.value.fingers) {
+        if latest.ever_received && latest.item.value.mode == self.hand.command_mode {
+            for (c, v) in self.command.iter_mut().zip(&latest.item.value.fingers) {
                 *c = *v;
             }
-        }
-
-        // Fingers: first-order lag with a speed limit; stall at the force limit.
-        let perm_before = self.truth.permanent_indentation_m;
-        let mut p = self.truth.finger_pos_m;
-        for i in 0..FINGERS {
-            let v = ((self.finger_cmd_m[i] - p[i]) / self.jaw.lag_s)
-                .clamp(-self.jaw.max_speed_m_per_s, self.jaw.max_speed_m_per_s);
-            let mut candidate = p;
-            candidate[i] = (p[i] + v * dt).clamp(0.0, self.jaw.stroke_m);
-            let closing = candidate[i] > p[i];
-            let f = self.force_at(self.indentation_at(candidate), perm_before);
-            if !(closing && f > self.jaw.max_force_n) {
-                p = candidate;
+            if let Some(w) = latest.item.value.wrist_angle_rad {
+                self.wrist_command_rad = w;
             }
         }
 
-        let d = if self.truth.dropped {
-            0.0
-        } else {
-            self.indentation_at(p)
-        };
-        // Perfectly plastic above the yield force: the excess indentation stays.
+        // Fingers.
+        let perm_before = self.truth.permanent_indentation_m;
+        let u_before = self.truth.axial_offset_m;
+        let mut p = self.truth.finger_pos_m;
+        match self.hand.drive {
+            FingerDrive::Position {
+                lag_s,
+                max_speed_m_per_s,
+                stall_force_n,
+            } => {
+                for i in 0..n {
+                    let target = self.hand.position_from_command_m(self.command[i]);
+                    let v = ((target - p[i]) / lag_s).clamp(-max_speed_m_per_s, max_speed_m_per_s);
+                    let mut candidate = p;
+                    candidate[i] = (p[i] + v * dt).clamp(0.0, self.hand.stroke_m);
+                    let closing = candidate[i] > p[i];
+                    let f = self.force(self.indentation(i, &candidate, u_before), perm_before[i]);
+                    if !(closing && f > stall_force_n) {
+                        p = candidate;
+                    }
+                }
+            }
+            FingerDrive::Torque {
+                lever_m,
+                finger_mass_kg,
+                damping_n_s_per_m,
+            } => {
+                // Sub-steps keep the explicit integration stable on stiff contacts.
+                const SUB: usize = 10;
+                let h = dt / SUB as f64;
+                for _ in 0..SUB {
+                    for i in 0..n {
+                        let f = self.force(self.indentation(i, &p, u_before), perm_before[i]);
+                        let a = (self.command[i] / lever_m
+                            - f
+                            - damping_n_s_per_m * self.finger_speed_m_per_s[i])
+                            / finger_mass_kg;
+                        self.finger_speed_m_per_s[i] += a * h;
+                        p[i] += self.finger_speed_m_per_s[i] * h;
+                        if p[i] < 0.0 || p[i] > self.hand.stroke_m {
+                            p[i] = p[i].clamp(0.0, self.hand.stroke_m);
+                            self.finger_speed_m_per_s[i] = 0.0;
+                        }
+                    }
+                }
+            }
+        }
+
         let mut perm = perm_before;
-        if let Some(fy) = self.object.yield_force_n {
-            perm = perm.max(d - self.hertz.indentation_m(fy));
-        }
-        let f = self.force_at(d, perm);
-        if d > self.truth.indentation_m {
-            self.squeeze_work_j += FINGERS as f64
-                * 0.5
-                * (f + self.truth.grip_force_n[0])
-                * (d - self.truth.indentation_m);
-        }
-        let elastic = (d - perm).max(0.0);
-        let area = self.hertz.area_at_indentation_m2(elastic);
-        let radius = self.hertz.radius_m(elastic);
-        let broken = self.truth.broken || self.object.break_force_n.is_some_and(|fb| f > fb);
+        let mut d = [0.0; MAX_FINGERS];
+        let mut f = [0.0; MAX_FINGERS];
+        let u = if self.truth.dropped {
+            u_before
+        } else {
+            self.solve_axial(&p, &perm_before, self.axial_load_n)
+        };
+        let mut capacity = 0.0;
+        let mut capacity_kinetic = 0.0;
+        let mut caps = [0.0; MAX_FINGERS];
+        let mut radius = [0.0; MAX_FINGERS];
+        let mut broken = self.truth.broken;
         let (mu, mu_k, tau) = (
             self.object.friction_static,
             self.object.friction_kinetic,
             self.object.shear_strength_pa,
         );
-        let capacity = FINGERS as f64 * tangential_capacity_n(mu, f, tau, area);
-        let capacity_kinetic = FINGERS as f64 * tangential_capacity_n(mu_k, f, tau, area);
+        for i in 0..n {
+            if self.truth.dropped {
+                continue;
+            }
+            d[i] = self.indentation(i, &p, u);
+            // Perfectly plastic above the yield force: the excess indentation stays.
+            if let Some(fy) = self.object.yield_force_n {
+                perm[i] = perm[i].max(d[i] - self.hertz.indentation_m(fy));
+            }
+            f[i] = self.force(d[i], perm[i]);
+            if d[i] > self.truth.indentation_m[i] {
+                self.squeeze_work_j += 0.5
+                    * (f[i] + self.truth.grip_force_n[i])
+                    * (d[i] - self.truth.indentation_m[i]);
+            }
+            let elastic = (d[i] - perm[i]).max(0.0);
+            let area = self.hertz.area_at_indentation_m2(elastic);
+            radius[i] = self.hertz.radius_m(elastic);
+            caps[i] = tangential_capacity_n(mu, f[i], tau, area);
+            capacity += caps[i];
+            capacity_kinetic += tangential_capacity_n(mu_k, f[i], tau, area);
+            broken |= self.object.break_force_n.is_some_and(|fb| f[i] > fb);
+        }
+        let touching = f[..n].iter().any(|&x| x > 0.0);
+        let both_sides = (0..n).any(|i| f[i] > 0.0 && self.hand.sides[i] == Side::A)
+            && (0..n).any(|i| f[i] > 0.0 && self.hand.sides[i] == Side::B);
+
+        // Rotation θ: the arm's rotation plus the wrist, which follows its command.
+        self.arm_rotation_rad += drive.rotation_rate_rad_per_s * dt;
+        let w_step = self.hand.wrist_speed_rad_per_s * dt;
+        self.wrist_rad += (self.wrist_command_rad - self.wrist_rad).clamp(-w_step, w_step);
+        let theta = self.arm_rotation_rad + self.wrist_rad;
+        let (sin_t, cos_t) = theta.sin_cos();
 
         // The arm follows the asked speed with bounded acceleration.
         let dv_max = self.arm_max_accel_m_per_s2 * dt;
@@ -300,24 +477,29 @@ impl World {
             + (drive.arm_speed_m_per_s - self.arm_speed_m_per_s).clamp(-dv_max, dv_max);
         let arm_accel = (arm_speed - self.arm_speed_m_per_s) / dt;
         self.arm_speed_m_per_s = arm_speed;
+        let arm_speed_t = arm_speed * cos_t;
 
         let f_ext = drive.external_force_n;
+        let load = m * (g + arm_accel) - f_ext;
+        self.axial_load_n = if both_sides { load * sin_t } else { 0.0 };
         let on_table = self.truth.object_height_m <= 0.0;
         // Friction the pads must supply for the object to move with the arm.
-        let need = m * (g + arm_accel) - f_ext;
+        let need = load * cos_t;
+        let g_t = g * cos_t;
+        let ext_t = f_ext * cos_t;
         let mut stuck = self.truth.stuck;
         let mut v_o = self.object_speed_m_per_s;
         let friction;
-        if f > 0.0 {
-            if stuck && on_table && arm_speed <= 0.0 && need >= 0.0 {
+        if touching {
+            if stuck && on_table && arm_speed_t <= 0.0 && need >= 0.0 {
                 // The table carries the weight; the pads need supply nothing.
                 friction = 0.0;
                 v_o = 0.0;
             } else if stuck && need.abs() <= capacity {
                 friction = need;
-                v_o = arm_speed;
+                v_o = arm_speed_t;
             } else {
-                let rel = v_o - arm_speed;
+                let rel = v_o - arm_speed_t;
                 // Kinetic friction opposes the motion relative to the pads; at
                 // breakaway (rel = 0) it acts the way the object needed it.
                 let up = if rel == 0.0 { need > 0.0 } else { rel < 0.0 };
@@ -326,15 +508,15 @@ impl World {
                 } else {
                     -capacity_kinetic
                 };
-                let mut v_new = v_o + ((fr + f_ext) / m - g) * dt;
+                let mut v_new = v_o + ((fr + ext_t) / m - g_t) * dt;
                 if on_table && v_new < 0.0 {
                     v_new = 0.0;
                 }
-                let rel_new = v_new - arm_speed;
+                let rel_new = v_new - arm_speed_t;
                 let crossed = if up { rel_new >= 0.0 } else { rel_new <= 0.0 };
                 if crossed && need.abs() <= capacity {
                     stuck = true;
-                    v_new = arm_speed;
+                    v_new = arm_speed_t;
                     friction = need;
                 } else {
                     stuck = false;
@@ -345,27 +527,28 @@ impl World {
         } else {
             stuck = false;
             friction = 0.0;
-            v_o += (f_ext / m - g) * dt;
+            v_o += (ext_t / m - g_t) * dt;
         }
         let mut h = self.truth.object_height_m + v_o * dt;
         if h <= 0.0 {
             h = 0.0;
             v_o = v_o.max(0.0);
-            if f > 0.0 && arm_speed <= 0.0 {
+            if touching && arm_speed_t <= 0.0 {
                 stuck = true;
             }
         }
         self.object_speed_m_per_s = v_o;
 
-        let slip_v = if f > 0.0 { v_o - arm_speed } else { 0.0 };
+        let slip_v = if touching { v_o - arm_speed_t } else { 0.0 };
         let mut dropped = self.truth.dropped;
-        if f > 0.0 {
+        if touching {
             self.slip_distance_m += slip_v.abs() * dt;
             if stuck || h <= 0.0 {
                 self.airborne_slip_m = 0.0;
             } else {
                 self.airborne_slip_m += slip_v.abs() * dt;
-                if self.airborne_slip_m > 2.0 * radius {
+                let contact_length = 2.0 * radius[..n].iter().copied().fold(0.0, f64::max);
+                if self.airborne_slip_m > contact_length {
                     dropped = true;
                 }
             }
@@ -373,57 +556,69 @@ impl World {
 
         self.truth = Truth {
             now,
-            grip_force_n: [f; FINGERS],
+            fingers: n,
+            grip_force_n: f,
             indentation_m: d,
             permanent_indentation_m: perm,
+            finger_pos_m: p,
+            axial_offset_m: u,
             friction_n: friction,
             capacity_n: capacity,
             slip_velocity_m_per_s: slip_v,
             stuck,
             mass_kg: m,
             external_force_n: f_ext,
+            rotation_rad: theta,
             object_height_m: h,
             arm_height_m: self.truth.arm_height_m + arm_speed * dt,
-            finger_pos_m: p,
-            in_contact: f > 0.0,
+            in_contact: touching,
             broken,
             dropped,
         };
 
-        // Per pad: its share of the friction and its share of the capacity.
-        let q = friction / FINGERS as f64;
-        let t = capacity / FINGERS as f64;
-        let load_ratio = if stuck && t > 0.0 {
-            (q.abs() / t).min(1.0)
-        } else if f > 0.0 {
-            1.0
-        } else {
-            0.0
-        };
-        let shear_disp =
-            self.hertz
-                .mindlin_displacement_m(if stuck { q } else { t * q.signum() }, t, radius);
+        let hertz = self.hertz;
         self.ports.contacts.publish_with(now, |state| {
             state.stamp = now;
-            for c in state.fingers.iter_mut() {
-                c.in_contact = f > 0.0;
-                c.normal_force_n = f;
+            for (i, c) in state.fingers.iter_mut().enumerate() {
+                // Each pad carries the friction in proportion to its capacity.
+                let share = if capacity > 0.0 {
+                    caps[i] / capacity
+                } else {
+                    0.0
+                };
+                let q = friction * share;
+                let t = caps[i];
+                let load_ratio = if f[i] <= 0.0 {
+                    0.0
+                } else if stuck && t > 0.0 {
+                    (q.abs() / t).min(1.0)
+                } else {
+                    1.0
+                };
+                let q_eff = if stuck { q } else { t * q.signum() };
+                let shear = hertz.mindlin_displacement_m(q_eff, t, radius[i]);
+                c.in_contact = f[i] > 0.0;
+                c.normal_force_n = f[i];
                 // The object pulls each pad down by its share of the friction.
                 c.shear_force_n = Vector2::new(0.0, -q);
-                c.contact_radius_m = radius;
+                c.contact_radius_m = radius[i];
                 c.location_m = Vector2::zeros();
-                c.slip_velocity_m_per_s = Vector2::new(0.0, slip_v);
-                c.indentation_m = d;
-                c.shear_displacement_m = Vector2::new(0.0, -shear_disp);
+                c.slip_velocity_m_per_s = Vector2::new(0.0, if f[i] > 0.0 { slip_v } else { 0.0 });
+                c.indentation_m = d[i];
+                c.shear_displacement_m = Vector2::new(0.0, -shear);
                 c.load_ratio = load_ratio;
             }
         });
+        let hand = &self.hand;
+        let wrist = self.wrist_rad;
         self.ports.gripper.publish_with(now, |s| {
             s.stamp = now;
-            s.positions.copy_from_slice(&p);
-            // The EGK-40 reports no force.
+            for (i, pos) in s.positions.iter_mut().enumerate() {
+                *pos = hand.position_to_unit(p[i]);
+            }
+            // None of the simulated hands reports its own force.
             s.forces_n.fill(f64::NAN);
-            s.wrist_angle_rad = 0.0;
+            s.wrist_angle_rad = wrist;
         });
     }
 }

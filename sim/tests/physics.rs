@@ -26,7 +26,7 @@ fn rigid(mu: f64, tau: f64) -> ObjectSpec {
 
 /// Squeeze to `force_n` per finger and let the fingers settle (no lift).
 fn squeezed(object: ObjectSpec, force_n: f64) -> (World, WorldHandles) {
-    let (mut w, mut h) = World::standalone(object, JawModel::default(), DT).unwrap();
+    let (mut w, mut h) = World::standalone(object, JawModel::default().model(), DT).unwrap();
     let p = w.position_for_force_m(force_n);
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
     cmd.fingers.fill(p);
@@ -153,7 +153,7 @@ fn partial_slip_follows_cattaneo_mindlin() {
 fn fragile_object_breaks_exactly_above_its_break_force_and_stays_broken() {
     let mut chip = rigid(0.5, 0.0);
     chip.break_force_n = Some(0.5);
-    let (mut w, mut h) = World::standalone(chip, JawModel::default(), DT).unwrap();
+    let (mut w, mut h) = World::standalone(chip, JawModel::default().model(), DT).unwrap();
     let start = w.position_for_force_m(0.0);
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
     let mut p = start;
@@ -193,7 +193,7 @@ fn yield_leaves_the_excess_indentation() {
     let mut cake = rigid(0.7, 0.0);
     cake.elastic_modulus_pa = 3.0e4;
     cake.yield_force_n = Some(0.3);
-    let (mut w, mut h) = World::standalone(cake, JawModel::default(), DT).unwrap();
+    let (mut w, mut h) = World::standalone(cake, JawModel::default().model(), DT).unwrap();
     let closed = w.position_for_force_m(0.0);
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
     cmd.fingers.fill(closed + 0.004);
@@ -208,7 +208,7 @@ fn yield_leaves_the_excess_indentation() {
         t.grip_force_n[0]
     );
     let d_yield = w.hertz().indentation_m(0.3);
-    assert!((t.permanent_indentation_m - (0.004 - d_yield)).abs() < 1e-9);
+    assert!((t.permanent_indentation_m[0] - (0.004 - d_yield)).abs() < 1e-9);
     cmd.fingers.fill(closed + 0.001);
     h.commands.publish(Time::ZERO, cmd);
     for _ in 0..2000 {
