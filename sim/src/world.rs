@@ -310,6 +310,8 @@ impl World {
 
     /// The object's axial position: Newton's method on the (decreasing) force balance,
     /// warm-started from the last step and guarded by a bisection bracket.
+    // Fingers index several parallel per-finger arrays at once.
+    #[allow(clippy::needless_range_loop)]
     fn solve_axial(&self, p: &[f64; MAX_FINGERS], perm: &[f64; MAX_FINGERS], load: f64) -> f64 {
         let residual = |u: f64| {
             let (mut f, mut df) = (load, 0.0);
@@ -354,6 +356,8 @@ impl World {
     }
 
     /// Advance one step under `drive`. Real-time safe: no allocation.
+    // Fingers index several parallel per-finger arrays at once.
+    #[allow(clippy::needless_range_loop)]
     pub fn step(&mut self, drive: Drive) {
         let dt = self.dt.as_secs_f64();
         let now = self.truth.now + self.dt;
