@@ -76,5 +76,83 @@ fn world_real_time(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tick_latency, world_real_time);
+/// Bench-only estimator: field → force by the magnetic model's linear gains
+/// (the real polynomial calibration arrives with paper 000's plugins).
+#[derive(serde::Serialize, serde::Deserialize, Default)]
+struct LinearFieldForce {}
+
+impl gentlegrip_core::Lifecycle for LinearFieldForce {}
+
+#[typetag::serde(name = "bench_linear_field_force")]
+impl gentlegrip_core::ContactEstimator for LinearFieldForce {
+    fn provides(&self) -> Vec<gentlegrip_core::Provision> {
+        vec![gentlegrip_core::Provision::ContactForce]
+    }
+    fn process(
+        &mut self,
+        _ctx: &gentlegrip_core::TickContext<'_>,
+        frame: &gentlegrip_core::TactileFrame,
+        est: &mut gentlegrip_core::Estimates,
+    ) -> Result<(), gentlegrip_core::StageError> {
+        let m = gentlegrip_magnetic::MagneticModel::default();
+        let mut f = nalgebra::Vector3::zeros();
+        for (k, b) in frame.taxels_of(0).iter().enumerate() {
+            let d = b - m.rest_field_ut(k);
+            f += nalgebra::Vector3::new(
+                d.x / m.shear_gain_ut_per_n,
+                d.y / m.shear_gain_ut_per_n,
+                -d.z / m.normal_gain_ut_per_n,
+            );
+        }
+        let c = &mut est.contacts[0];
+        c.valid = true;
+        c.force_n = f;
+        c.in_contact = f.z > 0.05;
+        Ok(())
+    }
+}
+
+fn world_real_time_magnetic(c: &mut Criterion) {
+    use gentlegrip_baseline::{ConstantForce, ForceToPosition};
+    let mut group = c.benchmark_group("world");
+    group.sample_size(20);
+    // The magnetic 2×2 model at 100 Hz on finger 0, 1 kHz physics, 50 Hz control.
+    group.bench_function("magnetic-grasp-lift-hold-6s", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let builder = gentlegrip_core::PipelineBuilder::new(
+                    Box::new(gentlegrip_magnetic::SimMagnetic2x2::default()),
+                    Box::new(ConstantForce {
+                        force_n: 2.0,
+                        ..ConstantForce::default()
+                    }),
+                    Box::new(ForceToPosition::default()),
+                    Box::new(gentlegrip_sim::SimParallelJaw::default()),
+                )
+                .estimator(Box::new(LinearFieldForce::default()));
+                let run = SimRun::from_builder(
+                    builder,
+                    ObjectSpec::default_apple(),
+                    Scenario::grasp_lift_hold(),
+                    1,
+                )
+                .expect("attaches")
+                .without_trace();
+                let t = Instant::now();
+                black_box(run.run());
+                total += t.elapsed();
+            }
+            total
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    tick_latency,
+    world_real_time,
+    world_real_time_magnetic
+);
 criterion_main!(benches);

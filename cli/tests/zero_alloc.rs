@@ -111,3 +111,50 @@ fn every_preset_ticks_without_allocating() {
         println!("{name}: 0 allocations in {measured} ticks after {WARMUP_TICKS} warm-up ticks");
     }
 }
+
+#[test]
+fn every_simulated_sensor_model_reads_without_allocating() {
+    use gentlegrip_core::registry::{self, PluginKind};
+    use gentlegrip_core::{TactileFrame, TactileSensor, Time, attach_feed};
+    let sensors: Vec<_> = registry::plugins()
+        .into_iter()
+        .filter(|d| d.kind == PluginKind::Sensor && d.type_name.starts_with("sim_"))
+        .collect();
+    assert!(sensors.len() >= 4, "{} simulated sensors", sensors.len());
+    for d in sensors {
+        let mut table: toml::Table = toml::from_str(&(d.default_config)().unwrap()).unwrap();
+        table.insert("type".into(), toml::Value::String(d.type_name.into()));
+        let mut sensor: Box<dyn TactileSensor> =
+            toml::from_str(&toml::to_string(&table).unwrap()).unwrap();
+        let mut feed = attach_feed(sensor.as_mut(), 5, 3).unwrap();
+        let mut frame = TactileFrame::for_spec(&sensor.spec());
+        let mut step = |ms: u64, sensor: &mut Box<dyn TactileSensor>, frame: &mut TactileFrame| {
+            let load = 1.0 + (ms % 700) as f64 / 100.0;
+            feed.publish_with(Time::from_millis(ms), |s| {
+                s.stamp = Time::from_millis(ms);
+                for c in &mut s.fingers {
+                    c.in_contact = true;
+                    c.normal_force_n = load;
+                    c.contact_radius_m = 0.002;
+                    c.slip_velocity_m_per_s.y = if ms % 500 < 50 { -0.01 } else { 0.0 };
+                }
+            });
+            sensor.read(Time::from_millis(ms), frame).unwrap();
+        };
+        for ms in 0..1000 {
+            step(ms, &mut sensor, &mut frame);
+        }
+        let (allocs, bytes) = counted(|| {
+            for ms in 1000..MEASURED_TICKS + 1000 {
+                step(ms, &mut sensor, &mut frame);
+            }
+        });
+        assert_eq!(
+            (allocs, bytes),
+            (0, 0),
+            "{}: {allocs} allocation(s) in {MEASURED_TICKS} reads",
+            d.type_name
+        );
+        println!("{}: 0 allocations in {MEASURED_TICKS} reads", d.type_name);
+    }
+}

@@ -16,3 +16,116 @@ pub struct ContactFeed {
     /// so the same seed gives the same readings.
     pub noise_seed: u64,
 }
+
+/// Samples a [`ContactFeed`] at a sensor's own rate: the shared clockwork of
+/// every simulated sensor model.
+///
+/// [`FeedSampler::sample`] returns the newest contact state when a sample is
+/// due at `now` (the sample instants are the multiples of the period), else
+/// `None`. Real-time safe.
+pub struct FeedSampler {
+    feed: Subscriber<ContactState>,
+    period: crate::Time,
+    next_sample: crate::Time,
+    sequence: u64,
+}
+
+/// One due sample of the feed.
+pub struct FeedSample<'a> {
+    /// The contact state.
+    pub state: &'a ContactState,
+    /// When the state held (the world's stamp).
+    pub stamp: crate::Time,
+    /// The sample's sequence number, from 0.
+    pub sequence: u64,
+}
+
+impl FeedSampler {
+    /// Sample `feed` at `rate_hz`.
+    pub fn new(feed: Subscriber<ContactState>, rate_hz: f64) -> Self {
+        FeedSampler {
+            feed,
+            period: crate::Time::period_of_hz(rate_hz),
+            next_sample: crate::Time::ZERO,
+            sequence: 0,
+        }
+    }
+
+    /// The sampling period.
+    pub fn period(&self) -> crate::Time {
+        self.period
+    }
+
+    /// The newest state if a sample is due at `now`.
+    pub fn sample(&mut self, now: crate::Time) -> Option<FeedSample<'_>> {
+        if now < self.next_sample {
+            return None;
+        }
+        let p = self.period.as_nanos().max(1);
+        self.next_sample = crate::Time::from_nanos((now.as_nanos() / p + 1).saturating_mul(p));
+        let sequence = self.sequence;
+        self.sequence += 1;
+        let latest = self.feed.latest(now);
+        Some(FeedSample {
+            state: &latest.item.value,
+            stamp: latest.item.stamp,
+            sequence,
+        })
+    }
+}
+
+/// Start a simulated `sensor` on a fresh contact feed of `fingers` fingers and
+/// return the feed's publishing end: drive a sensor model without a world
+/// (tests, calibration rigs, replays).
+pub fn attach_feed(
+    sensor: &mut dyn crate::TactileSensor,
+    fingers: usize,
+    noise_seed: u64,
+) -> Result<crate::handoff::Publisher<ContactState>, crate::StageError> {
+    use crate::spec::{CommandMode, GripperSpec};
+    let (tx, rx) = crate::handoff::handoff(ContactState::new(fingers));
+    let mut resources = crate::Resources::new().with(ContactFeed {
+        contacts: rx,
+        noise_seed,
+    });
+    let spec = sensor.spec();
+    let gripper = GripperSpec {
+        model: "none".into(),
+        fingers,
+        command_mode: CommandMode::ForceN,
+        command_min: 0.0,
+        command_max: 0.0,
+        max_command_rate_hz: 1.0,
+        has_wrist: false,
+        wrist_limit_rad: 0.0,
+    };
+    let mut ctx = crate::StartContext {
+        sensor: &spec,
+        gripper: &gripper,
+        control_period: crate::Time::from_millis(20),
+        resources: &mut resources,
+    };
+    sensor.start(&mut ctx)?;
+    Ok(tx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Time;
+    use crate::handoff::handoff;
+
+    #[test]
+    fn samples_at_its_own_rate() {
+        let (mut tx, rx) = handoff(ContactState::new(1));
+        let mut s = FeedSampler::new(rx, 100.0);
+        let mut due = 0;
+        for ms in 0..100 {
+            tx.publish(Time::from_millis(ms), ContactState::new(1));
+            if s.sample(Time::from_millis(ms)).is_some() {
+                due += 1;
+            }
+        }
+        assert_eq!(due, 10, "100 Hz over 100 ms");
+    }
+}

@@ -36,7 +36,7 @@ pub mod time;
 pub mod toml_file;
 
 pub use error::{ErrorKind, StageError};
-pub use feed::ContactFeed;
+pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,

@@ -46,6 +46,9 @@ pub enum SimError {
     /// The pipeline file or its build failed.
     #[error(transparent)]
     Pipeline(#[from] ConfigError),
+    /// A pipeline built in code failed to build.
+    #[error(transparent)]
+    Build(#[from] gentlegrip_core::BuildError),
     /// The pipeline's actuator is not one the simulator can drive.
     #[error(
         "the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator"

@@ -1,9 +1,8 @@
 //! The rig's default sensor: an ideal 3-axis force sensor per finger with Gaussian noise.
 
-use gentlegrip_core::handoff::Subscriber;
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactFeed, ContactState, ErrorKind, Lifecycle, ReadStatus, SensorSpec, StageError,
+    ContactFeed, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec, StageError,
     StartContext, TactileFrame, TactileSensor, TaxelQuantity, Time,
 };
 use nalgebra::Vector3;
@@ -18,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// Pad frame: x lateral, y along lift, z normal. No calibration is needed (it
 /// reports newtons); this is the reference instrument of the simulator, not a
 /// model of a real tactile sensor — those live in `sensors/`.
-#[derive(Debug, Serialize, Deserialize)]
+#[derive(Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimForceSensor {
     /// Fingers covered, from finger 0 (default 2; 1 models paper 000's single sensorised finger).
@@ -31,13 +30,9 @@ pub struct SimForceSensor {
     live: Option<Live>,
 }
 
-#[derive(Debug)]
 struct Live {
-    feed: Subscriber<ContactState>,
+    sampler: FeedSampler,
     rng: ChaCha8Rng,
-    period: Time,
-    next_sample: Time,
-    sequence: u64,
 }
 
 impl Default for SimForceSensor {
@@ -74,11 +69,8 @@ impl Lifecycle for SimForceSensor {
             "no simulated world is attached (run this pipeline with `gentlegrip run`)",
         ))?;
         self.live = Some(Live {
-            feed: feed.contacts,
+            sampler: FeedSampler::new(feed.contacts, self.rate_hz),
             rng: ChaCha8Rng::seed_from_u64(feed.noise_seed),
-            period: Time::period_of_hz(self.rate_hz),
-            next_sample: Time::ZERO,
-            sequence: 0,
         });
         Ok(())
     }
@@ -96,23 +88,18 @@ impl TactileSensor for SimForceSensor {
             .live
             .as_mut()
             .ok_or(StageError::new(ErrorKind::NotStarted, "sensor not started"))?;
-        if now < live.next_sample {
+        let Some(sample) = live.sampler.sample(now) else {
             return Ok(ReadStatus::NoNewData);
-        }
-        // The sample instant is the latest multiple of the period not after `now`.
-        let k = now.as_nanos() / live.period.as_nanos().max(1);
-        live.next_sample = Time::from_nanos((k + 1) * live.period.as_nanos());
-        let latest = live.feed.latest(now);
-        let state = &latest.item.value;
+        };
+        let state = sample.state;
         if state.fingers.len() < self.fingers {
             return Err(StageError::new(
                 ErrorKind::InvalidData,
                 "world has fewer fingers than the sensor",
             ));
         }
-        frame.stamp = latest.item.stamp;
-        frame.sequence = live.sequence;
-        live.sequence += 1;
+        frame.stamp = sample.stamp;
+        frame.sequence = sample.sequence;
         let sigma = self.noise_n;
         for (f, contact) in state.fingers.iter().take(self.fingers).enumerate() {
             let mut noise = || sigma * live.rng.sample::<f64, _>(StandardNormal);

@@ -12,7 +12,7 @@ pub const SIMULATED_HANDS: [&str; 3] = ["sim_parallel_jaw", "sim_robotiq_3f", "s
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
     ActuatorCommand, ContactFeed, ContactState, FingerSetpoint, GripperState, Interventions,
-    Pipeline, PipelineConfig, Resources, Time,
+    Pipeline, PipelineBuilder, PipelineConfig, Resources, Time,
 };
 use std::sync::{Arc, OnceLock};
 
@@ -131,6 +131,44 @@ impl SimRun {
         scenario: Scenario,
         seed: u64,
     ) -> Result<Self, SimError> {
+        let actuator = config.actuator.typetag_name();
+        let spec = config.actuator.spec();
+        Self::attach(
+            actuator,
+            &spec,
+            |r| Ok(config.build(r)?),
+            object,
+            scenario,
+            seed,
+        )
+    }
+
+    /// The same for a pipeline assembled in code.
+    pub fn from_builder(
+        builder: PipelineBuilder,
+        object: ObjectSpec,
+        scenario: Scenario,
+        seed: u64,
+    ) -> Result<Self, SimError> {
+        let (actuator, spec) = builder.actuator();
+        Self::attach(
+            actuator,
+            &spec,
+            |r| Ok(builder.build(r)?),
+            object,
+            scenario,
+            seed,
+        )
+    }
+
+    fn attach(
+        actuator: &str,
+        spec: &gentlegrip_core::GripperSpec,
+        build: impl FnOnce(&mut Resources) -> Result<Pipeline, SimError>,
+        object: ObjectSpec,
+        scenario: Scenario,
+        seed: u64,
+    ) -> Result<Self, SimError> {
         object.validate("<object>")?;
         scenario
             .validate()
@@ -139,11 +177,9 @@ impl SimRun {
                 key: gentlegrip_core::toml_file::path_text(&path),
                 why,
             })?;
-        let actuator = config.actuator.typetag_name();
         if !SIMULATED_HANDS.contains(&actuator) {
             return Err(SimError::NotSimulated(actuator.to_string()));
         }
-        let spec = config.actuator.spec();
         let (contacts_tx, contacts_rx) = handoff(ContactState::new(spec.fingers));
         let (state_tx, state_rx) = handoff(GripperState::new(spec.fingers));
         let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(spec.command_mode, spec.fingers));
@@ -158,7 +194,7 @@ impl SimRun {
             commands: cmd_tx,
             state: state_rx,
         });
-        let pipeline = config.build(&mut resources)?;
+        let pipeline = build(&mut resources)?;
         let hand = model
             .get()
             .cloned()

@@ -5,7 +5,7 @@ use gentlegrip_core::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Integral force control on a position-commanded gripper (metres).
+/// Integral force control on a position-commanded gripper, in metres or counts.
 ///
 /// For a finger with a force setpoint f_d:
 /// - not touching: p ← p + v_approach Δt (close at a fixed speed);
@@ -21,6 +21,12 @@ use serde::{Deserialize, Serialize};
 /// |---|---|---|---|
 /// | `gain_m_per_n_s` | m/(N·s) | 0.002 | [0, 1] |
 /// | `approach_speed_m_per_s` | m/s | 0.02 | [0, 1] |
+/// | `gain_counts_per_n_s` | counts/(N·s) | 5 | [0, 1e4] |
+/// | `approach_speed_counts_per_s` | counts/s | 100 | [0, 1e5] |
+///
+/// The `_m` pair applies to grippers commanded in metres, the `_counts` pair to
+/// grippers commanded in counts (a Robotiq-like 0–255 finger: with 75 mm of travel,
+/// 5 counts/(N·s) ≈ 1.5 mm/(N·s) and 100 counts/s ≈ 29 mm/s).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ForceToPosition {
@@ -28,6 +34,10 @@ pub struct ForceToPosition {
     pub gain_m_per_n_s: f64,
     /// Closing speed before contact, m/s (default 0.02 m/s).
     pub approach_speed_m_per_s: f64,
+    /// Position rate per newton of force error for count grippers, counts/(N·s) (default 5).
+    pub gain_counts_per_n_s: f64,
+    /// Closing speed before contact for count grippers, counts/s (default 100).
+    pub approach_speed_counts_per_s: f64,
 }
 
 impl Default for ForceToPosition {
@@ -35,6 +45,8 @@ impl Default for ForceToPosition {
         ForceToPosition {
             gain_m_per_n_s: 0.002,
             approach_speed_m_per_s: 0.02,
+            gain_counts_per_n_s: 5.0,
+            approach_speed_counts_per_s: 100.0,
         }
     }
 }
@@ -58,6 +70,22 @@ impl ForceToPosition {
             1.0,
             "closing speed before contact",
         ),
+        ParamSpec::float(
+            "gain_counts_per_n_s",
+            "counts/(N·s)",
+            5.0,
+            0.0,
+            1.0e4,
+            "integral gain (count grippers)",
+        ),
+        ParamSpec::float(
+            "approach_speed_counts_per_s",
+            "counts/s",
+            100.0,
+            0.0,
+            1.0e5,
+            "closing speed before contact (count grippers)",
+        ),
     ];
 }
 
@@ -70,7 +98,7 @@ impl GripController for ForceToPosition {
     }
 
     fn command_modes(&self) -> &'static [CommandMode] {
-        &[CommandMode::PositionM]
+        &[CommandMode::PositionM, CommandMode::PositionCounts]
     }
 
     fn process(
@@ -81,6 +109,11 @@ impl GripController for ForceToPosition {
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError> {
         let dt = ctx.period.as_secs_f64();
+        let (gain, approach) = if out.mode == CommandMode::PositionCounts {
+            (self.gain_counts_per_n_s, self.approach_speed_counts_per_s)
+        } else {
+            (self.gain_m_per_n_s, self.approach_speed_m_per_s)
+        };
         let (mut sum, mut n, mut touching) = (0.0, 0_usize, false);
         for c in estimates.contacts.iter().filter(|c| c.valid) {
             sum += c.normal_n();
@@ -103,8 +136,8 @@ impl GripController for ForceToPosition {
                 FingerSetpoint::Open => *value = ctx.gripper_spec.command_min,
                 FingerSetpoint::Position(p) => *value = p,
                 FingerSetpoint::Force(f_d) => match own.or(shared) {
-                    Some((f, true)) => *value += self.gain_m_per_n_s * (f_d - f) * dt,
-                    _ => *value += self.approach_speed_m_per_s * dt,
+                    Some((f, true)) => *value += gain * (f_d - f) * dt,
+                    _ => *value += approach * dt,
                 },
             }
         }

@@ -189,6 +189,11 @@ impl PipelineBuilder {
         self
     }
 
+    /// The actuator's type name and spec (what a host needs to wire it before building).
+    pub fn actuator(&self) -> (&'static str, GripperSpec) {
+        (self.actuator.typetag_name(), self.actuator.spec())
+    }
+
     /// Check rates, finger counts, every requirement and the command mode, without
     /// starting anything. Returns the sensor's and gripper's specs.
     pub fn validate(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {

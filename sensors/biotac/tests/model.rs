@@ -1,0 +1,70 @@
+//! The simulated BioTac: rest within noise, electrodes near the contact drop, Pdc grows, Pac sees slip.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use gentlegrip_biotac::{BioTacModel, ELECTRODES_M, SimBioTac};
+use gentlegrip_core::{ContactState, ReadStatus, TactileFrame, TactileSensor, Time, attach_feed};
+
+/// Mean electrodes and pressures of finger 0 over 1 s at the given contact.
+fn run(normal_n: f64, slip_m_per_s: f64, location: (f64, f64)) -> (Vec<f64>, f64, f64) {
+    let mut s = SimBioTac::from(BioTacModel::default());
+    let mut tx = attach_feed(&mut s, 3, 5).unwrap();
+    let mut f = TactileFrame::for_spec(&s.spec());
+    let mut e = [0.0; 19];
+    let (mut pdc, mut pac_sq, mut n) = (0.0, 0.0, 0.0);
+    for ms in 0..1000 {
+        let mut st = ContactState::new(3);
+        let c = &mut st.fingers[0];
+        c.normal_force_n = normal_n;
+        c.in_contact = normal_n > 0.0;
+        c.contact_radius_m = 0.003;
+        c.location_m = nalgebra::Vector2::new(location.0, location.1);
+        c.slip_velocity_m_per_s.y = slip_m_per_s;
+        tx.publish(Time::from_millis(ms), st);
+        if s.read(Time::from_millis(ms), &mut f).unwrap() == ReadStatus::Fresh {
+            for (a, b) in e.iter_mut().zip(f.electrodes_of(0)) {
+                *a += b;
+            }
+            pdc += f.pressures_of(0)[0];
+            pac_sq += (f.pressures_of(0)[1] - 2048.0).powi(2);
+            n += 1.0;
+        }
+    }
+    (
+        e.iter().map(|x| x / n).collect(),
+        pdc / n,
+        (pac_sq / n).sqrt(),
+    )
+}
+
+#[test]
+fn rest_is_within_noise() {
+    let (e, pdc, pac) = run(0.0, 0.0, (0.0, 0.0));
+    assert!(e.iter().all(|x| (x - 3000.0).abs() < 2.0), "{e:?}");
+    assert!((pdc - 1800.0).abs() < 2.0);
+    assert!(pac < 5.0);
+}
+
+#[test]
+fn electrodes_near_the_contact_drop_most_and_pdc_grows() {
+    let at = ELECTRODES_M[8];
+    let (e, pdc1, _) = run(1.0, 0.0, at);
+    let (_, pdc2, _) = run(2.0, 0.0, at);
+    let near = e[8];
+    let far = e[17];
+    assert!(near < 3000.0 - 100.0, "near electrode drops: {near}");
+    assert!(
+        far > near + 50.0,
+        "far electrode drops less: {far} vs {near}"
+    );
+    assert!(
+        pdc2 > pdc1 && pdc1 > 1800.0 + 40.0,
+        "Pdc monotone: {pdc1} {pdc2}"
+    );
+}
+
+#[test]
+fn slip_excites_pac() {
+    let (_, _, still) = run(1.0, 0.0, (0.0, 0.0));
+    let (_, _, slipping) = run(1.0, 0.01, (0.0, 0.0));
+    assert!(slipping > 10.0 * still.max(1.0), "{slipping} vs {still}");
+}

@@ -1,0 +1,60 @@
+//! The simulated OptoForce: rest within noise, linear in load, 333 Hz, counts.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use gentlegrip_core::{
+    ContactState, ReadStatus, TactileFrame, TactileSensor, TaxelQuantity, Time, attach_feed,
+};
+use gentlegrip_optoforce::{OptoForceModel, Report, SimOptoForce};
+
+fn run(model: OptoForceModel, normal_n: f64) -> (Vec<nalgebra::Vector3<f64>>, usize) {
+    let mut s = SimOptoForce::from(model);
+    let mut tx = attach_feed(&mut s, 3, 4).unwrap();
+    let mut f = TactileFrame::for_spec(&s.spec());
+    let mut out = Vec::new();
+    let mut fresh = 0;
+    for ms in 0..1000 {
+        let mut st = ContactState::new(3);
+        for c in &mut st.fingers {
+            c.normal_force_n = normal_n;
+        }
+        tx.publish(Time::from_millis(ms), st);
+        if s.read(Time::from_millis(ms), &mut f).unwrap() == ReadStatus::Fresh {
+            fresh += 1;
+            out.push(f.taxels_of(1)[0]);
+        }
+    }
+    (out, fresh)
+}
+
+#[test]
+fn samples_at_333_hz() {
+    let (_, fresh) = run(OptoForceModel::default(), 0.0);
+    assert!((332..=334).contains(&fresh), "{fresh} samples in 1 s");
+}
+
+#[test]
+fn rest_is_within_noise_and_load_is_linear() {
+    let mean =
+        |v: &[nalgebra::Vector3<f64>]| v.iter().sum::<nalgebra::Vector3<f64>>() / v.len() as f64;
+    let (rest, _) = run(OptoForceModel::default(), 0.0);
+    assert!(mean(&rest).abs().max() < 0.01, "{:?}", mean(&rest));
+    let (two, _) = run(OptoForceModel::default(), 2.0);
+    let (four, _) = run(OptoForceModel::default(), 4.0);
+    assert!((mean(&two).z - 2.0).abs() < 0.01 && (mean(&four).z - 4.0).abs() < 0.01);
+}
+
+#[test]
+fn counts_are_whole_and_scaled() {
+    let model = OptoForceModel {
+        report: Report::Counts,
+        ..OptoForceModel::default()
+    };
+    assert_eq!(
+        SimOptoForce::from(model.clone()).spec().taxel_quantity,
+        TaxelQuantity::Counts
+    );
+    let (v, _) = run(model, 1.5);
+    assert!(v.iter().all(|x| x.z.fract() == 0.0));
+    let mean = v.iter().map(|x| x.z).sum::<f64>() / v.len() as f64;
+    assert!((mean - 150.0).abs() < 1.0, "{mean}");
+}
