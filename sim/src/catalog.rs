@@ -41,6 +41,14 @@ const BUILTIN: &[(&str, &str)] = &[
         "gentle-grasping",
         include_str!("../catalogs/gentle-grasping.toml"),
     ),
+    (
+        "deformable-com",
+        include_str!("../catalogs/deformable-com.toml"),
+    ),
+    (
+        "biotac-materials",
+        include_str!("../catalogs/biotac-materials.toml"),
+    ),
 ];
 
 impl Catalog {
@@ -145,6 +153,23 @@ mod tests {
         for name in Catalog::builtin_names() {
             let c = Catalog::builtin(name).unwrap_or_else(|e| panic!("{e}"));
             assert!(!c.objects.is_empty());
+        }
+    }
+
+    #[test]
+    fn paper_catalogs_have_the_papers_object_counts() {
+        assert_eq!(
+            Catalog::builtin("gentle-grasping").unwrap().objects.len(),
+            28
+        );
+        assert_eq!(
+            Catalog::builtin("deformable-com").unwrap().objects.len(),
+            10
+        );
+        let b = Catalog::builtin("biotac-materials").unwrap();
+        assert_eq!(b.objects.len(), 12);
+        for m in ["paper", "foam", "plastic", "metal"] {
+            assert_eq!(b.objects.iter().filter(|o| o.class == m).count(), 3, "{m}");
         }
     }
 

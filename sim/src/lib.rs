@@ -18,6 +18,7 @@
 
 pub mod batch;
 mod catalog;
+mod classes;
 mod error;
 mod force_sensor;
 mod hand;
@@ -28,6 +29,7 @@ mod scenario;
 mod world;
 
 pub use catalog::Catalog;
+pub use classes::{ClassCatalog, ObjectClass, Spread};
 pub use error::SimError;
 pub use force_sensor::SimForceSensor;
 pub use hand::{

@@ -38,6 +38,10 @@ pub struct ObjectSpec {
     /// (perfectly plastic; none: elastic).
     #[serde(default)]
     pub yield_force_n: Option<f64>,
+    /// Class label used by classifiers and experiments (material such as "metal",
+    /// hardness, produce class); empty if none.
+    #[serde(default)]
+    pub class: String,
     /// Where the values come from (paper, measurement, assumption).
     #[serde(default)]
     pub source: String,
@@ -61,6 +65,7 @@ impl ObjectSpec {
             shear_strength_pa: 0.0,
             break_force_n: None,
             yield_force_n: None,
+            class: String::new(),
             source: "assumption: typical apple size, mass and flesh modulus".into(),
         }
     }

@@ -87,6 +87,8 @@ pub struct TrialOutcome {
     pub slip_distance_m: f64,
     /// Object height at the end, metres.
     pub final_height_m: f64,
+    /// Object mass at the end (after any pouring), kilograms.
+    pub final_mass_kg: f64,
     /// Supervisor interventions.
     pub interventions: Interventions,
     /// Ticks in which a stage failed.
@@ -389,6 +391,7 @@ impl SimRun {
             max_deformation_pct: 100.0 * 2.0 * self.max_indentation_m / object.width_m,
             slip_distance_m: self.world.slip_distance_m(),
             final_height_m: truth.object_height_m,
+            final_mass_kg: truth.mass_kg,
             interventions: *self.pipeline.total_interventions(),
             faulted_ticks: self.faulted_ticks,
             ticks: self.pipeline.ticks(),

@@ -106,6 +106,18 @@ const BUILTIN: &[(&str, &str)] = &[
         "pour-and-push",
         include_str!("../scenarios/pour-and-push.toml"),
     ),
+    (
+        "deformable-com-pour",
+        include_str!("../scenarios/deformable-com-pour.toml"),
+    ),
+    (
+        "deformable-com-rotate",
+        include_str!("../scenarios/deformable-com-rotate.toml"),
+    ),
+    (
+        "multi-finger-disturbance",
+        include_str!("../scenarios/multi-finger-disturbance.toml"),
+    ),
 ];
 
 impl Scenario {

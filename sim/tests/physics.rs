@@ -20,6 +20,7 @@ fn rigid(mu: f64, tau: f64) -> ObjectSpec {
         shear_strength_pa: tau,
         break_force_n: None,
         yield_force_n: None,
+        class: String::new(),
         source: "test".into(),
     }
 }

@@ -79,9 +79,9 @@ pub fn run(
     );
     let _ = writeln!(
         s,
-        "  minimum to hold  {:.3} N per finger (2 (μF + τA) = m g = {:.3} N), overload {:+.3} N",
+        "  minimum to hold  {:.3} N per finger (2 (μF + τA) = m g = {:.3} N at the final mass), overload {:+.3} N",
         outcome.minimum_force_n,
-        object.mass_kg * GRAVITY_M_PER_S2,
+        outcome.final_mass_kg * GRAVITY_M_PER_S2,
         outcome.overload_n
     );
     let _ = writeln!(

@@ -1,0 +1,281 @@
+//! Object classes with property distributions (paper 003's class priors), and sampling
+//! instances from them.
+
+use crate::error::SimError;
+use crate::object::ObjectSpec;
+use gentlegrip_core::toml_file::{self, FileError, KeySegment};
+use rand::RngExt;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A normal distribution truncated to [min, max], in the unit of the field it describes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spread {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub sd: f64,
+    /// Smallest value drawn (default: mean − 3 sd, and never below zero).
+    #[serde(default)]
+    pub min: Option<f64>,
+    /// Largest value drawn (default: mean + 3 sd).
+    #[serde(default)]
+    pub max: Option<f64>,
+}
+
+impl Spread {
+    fn bounds(&self) -> (f64, f64) {
+        let lo = self.min.unwrap_or((self.mean - 3.0 * self.sd).max(0.0));
+        let hi = self.max.unwrap_or(self.mean + 3.0 * self.sd);
+        (lo, hi)
+    }
+
+    /// Draw one value (by rejection, falling back to clamping after 32 tries).
+    pub fn sample(&self, rng: &mut impl rand::Rng) -> f64 {
+        let (lo, hi) = self.bounds();
+        for _ in 0..32 {
+            let x = self.mean + self.sd * rng.sample::<f64, _>(StandardNormal);
+            if (lo..=hi).contains(&x) {
+                return x;
+            }
+        }
+        self.mean.clamp(lo, hi)
+    }
+
+    fn check(&self) -> Result<(), String> {
+        let (lo, hi) = self.bounds();
+        if !(self.mean.is_finite() && self.sd.is_finite() && self.sd >= 0.0) {
+            return Err(format!(
+                "mean {} and sd {} must be finite, sd ≥ 0",
+                self.mean, self.sd
+            ));
+        }
+        if !(lo <= self.mean && self.mean <= hi) {
+            return Err(format!("mean {} lies outside [{lo}, {hi}]", self.mean));
+        }
+        Ok(())
+    }
+}
+
+/// A class of objects: every property a [`Spread`] (SI units as in [`ObjectSpec`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectClass {
+    /// Class name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass_kg: Spread,
+    /// Grasp width, m.
+    pub width_m: Spread,
+    /// Local radius of curvature, m.
+    pub radius_m: Spread,
+    /// Elastic modulus, Pa.
+    pub elastic_modulus_pa: Spread,
+    /// Poisson ratio (fixed per class; default 0.45).
+    #[serde(default = "default_poisson")]
+    pub poisson_ratio: f64,
+    /// Static friction coefficient against the pad.
+    pub friction_static: Spread,
+    /// Kinetic friction as a fraction of static (fixed per class; default 0.85).
+    #[serde(default = "default_kinetic_ratio")]
+    pub kinetic_ratio: f64,
+    /// Interfacial shear strength τ, Pa.
+    pub shear_strength_pa: Spread,
+    /// Normal force per finger at which an instance bruises permanently, N (none: elastic).
+    #[serde(default)]
+    pub yield_force_n: Option<Spread>,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub source: String,
+}
+
+fn default_poisson() -> f64 {
+    0.45
+}
+
+fn default_kinetic_ratio() -> f64 {
+    0.85
+}
+
+impl ObjectClass {
+    /// Draw one instance, named `<class>-<index>`.
+    pub fn sample(&self, index: usize, rng: &mut impl rand::Rng) -> ObjectSpec {
+        let mu = self.friction_static.sample(rng).clamp(0.05, 3.0);
+        ObjectSpec {
+            name: format!("{}-{index}", self.name),
+            mass_kg: self.mass_kg.sample(rng).max(1e-4),
+            width_m: self.width_m.sample(rng).max(1e-3),
+            radius_m: self.radius_m.sample(rng).max(1e-3),
+            elastic_modulus_pa: self.elastic_modulus_pa.sample(rng).max(1.0),
+            poisson_ratio: self.poisson_ratio,
+            friction_static: mu,
+            friction_kinetic: (mu * self.kinetic_ratio).max(1e-3),
+            shear_strength_pa: self.shear_strength_pa.sample(rng).max(0.0),
+            break_force_n: None,
+            yield_force_n: self.yield_force_n.map(|s| s.sample(rng).max(1e-3)),
+            class: self.name.clone(),
+            source: format!("sampled from class `{}`: {}", self.name, self.source),
+        }
+    }
+}
+
+/// A named list of object classes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassCatalog {
+    /// Catalog name.
+    pub name: String,
+    /// Where the numbers come from.
+    #[serde(default)]
+    pub source: String,
+    /// The classes.
+    pub classes: Vec<ObjectClass>,
+}
+
+const BUILTIN: &[(&str, &str)] = &[("produce", include_str!("../catalogs/produce-classes.toml"))];
+
+impl ClassCatalog {
+    /// Names of the built-in class catalogs.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A built-in class catalog by name.
+    pub fn builtin(name: &str) -> Result<Self, SimError> {
+        let (_, text) =
+            BUILTIN
+                .iter()
+                .find(|(n, _)| *n == name)
+                .ok_or_else(|| SimError::Unknown {
+                    what: "class catalog",
+                    name: name.to_string(),
+                    known: Self::builtin_names().join(", "),
+                })?;
+        Self::from_toml(text, &format!("<built-in class catalog {name}>"))
+    }
+
+    /// Read a class catalog file; errors name the file, line:column and key.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
+        let origin = path.as_ref().display().to_string();
+        let (catalog, text): (ClassCatalog, String) = toml_file::read(path.as_ref())?;
+        catalog.check(&text, &origin)?;
+        Ok(catalog)
+    }
+
+    /// Parse class catalog text; `origin` names it in messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
+        let catalog: ClassCatalog = toml_file::from_str(text, origin)?;
+        catalog.check(text, origin)?;
+        Ok(catalog)
+    }
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        for (i, c) in self.classes.iter().enumerate() {
+            let at = |key: &str| {
+                vec![
+                    KeySegment::Key("classes".into()),
+                    KeySegment::Index(i),
+                    KeySegment::Key(key.into()),
+                ]
+            };
+            let spreads = [
+                ("mass_kg", Some(c.mass_kg)),
+                ("width_m", Some(c.width_m)),
+                ("radius_m", Some(c.radius_m)),
+                ("elastic_modulus_pa", Some(c.elastic_modulus_pa)),
+                ("friction_static", Some(c.friction_static)),
+                ("shear_strength_pa", Some(c.shear_strength_pa)),
+                ("yield_force_n", c.yield_force_n),
+            ];
+            for (key, spread) in spreads {
+                if let Some(s) = spread
+                    && let Err(why) = s.check()
+                {
+                    return Err(FileError::at(
+                        text,
+                        origin,
+                        &at(key),
+                        format!("class `{}`: {why}", c.name),
+                    )
+                    .into());
+                }
+            }
+            if !(0.0..0.5).contains(&c.poisson_ratio) {
+                return Err(FileError::at(
+                    text,
+                    origin,
+                    &at("poisson_ratio"),
+                    "must be in [0, 0.5)",
+                )
+                .into());
+            }
+            if !(c.kinetic_ratio > 0.0 && c.kinetic_ratio <= 1.0) {
+                return Err(
+                    FileError::at(text, origin, &at("kinetic_ratio"), "must be in (0, 1]").into(),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The class called `name`.
+    pub fn get(&self, name: &str) -> Result<&ObjectClass, SimError> {
+        self.classes
+            .iter()
+            .find(|c| c.name == name)
+            .ok_or_else(|| SimError::Unknown {
+                what: "object class",
+                name: name.to_string(),
+                known: self
+                    .classes
+                    .iter()
+                    .map(|c| c.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn produce_classes_parse_and_sample_valid_objects() {
+        let c = ClassCatalog::builtin("produce").unwrap();
+        assert!(c.classes.len() >= 8);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        for class in &c.classes {
+            let masses: Vec<f64> = (0..200)
+                .map(|i| class.sample(i, &mut rng).mass_kg)
+                .collect();
+            let mean = masses.iter().sum::<f64>() / masses.len() as f64;
+            assert!(
+                (mean - class.mass_kg.mean).abs() < 0.25 * class.mass_kg.mean,
+                "{}: {mean}",
+                class.name
+            );
+            for i in 0..20 {
+                class
+                    .sample(i, &mut rng)
+                    .check()
+                    .unwrap_or_else(|(k, w)| panic!("{}: {k}: {w}", class.name));
+            }
+        }
+    }
+
+    #[test]
+    fn bad_spread_is_located() {
+        let text = "name = \"x\"\n[[classes]]\nname = \"c\"\nmass_kg = { mean = 0.1, sd = -1.0 }\nwidth_m = { mean = 0.05, sd = 0.0 }\nradius_m = { mean = 0.02, sd = 0.0 }\nelastic_modulus_pa = { mean = 1e6, sd = 0.0 }\nfriction_static = { mean = 0.5, sd = 0.0 }\nshear_strength_pa = { mean = 0.0, sd = 0.0 }\n";
+        let e = ClassCatalog::from_toml(text, "c.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("c.toml:4:") && e.contains("classes[0].mass_kg"),
+            "{e}"
+        );
+    }
+}
