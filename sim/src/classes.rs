@@ -115,6 +115,7 @@ impl ObjectClass {
             shear_strength_pa: self.shear_strength_pa.sample(rng).max(0.0),
             break_force_n: None,
             yield_force_n: self.yield_force_n.map(|s| s.sample(rng).max(1e-3)),
+            com_offset_m: 0.0,
             class: self.name.clone(),
             source: format!("sampled from class `{}`: {}", self.name, self.source),
         }

@@ -38,6 +38,10 @@ pub struct ObjectSpec {
     /// (perfectly plastic; none: elastic).
     #[serde(default)]
     pub yield_force_n: Option<f64>,
+    /// Horizontal offset of the centre of mass from the grasp axis, metres (default 0):
+    /// the weight then twists the object about the closing axis.
+    #[serde(default)]
+    pub com_offset_m: f64,
     /// Class label used by classifiers and experiments (material such as "metal",
     /// hardness, produce class); empty if none.
     #[serde(default)]
@@ -65,6 +69,7 @@ impl ObjectSpec {
             shear_strength_pa: 0.0,
             break_force_n: None,
             yield_force_n: None,
+            com_offset_m: 0.0,
             class: String::new(),
             source: "assumption: typical apple size, mass and flesh modulus".into(),
         }

@@ -63,6 +63,9 @@ pub struct Phase {
     /// Rotation rate of the grasp by the arm, rad/s (rotate phases; default 0).
     #[serde(default)]
     pub rotation_rate_rad_per_s: f64,
+    /// Rate at which the centre of mass moves sideways, m/s (contents sloshing; default 0).
+    #[serde(default)]
+    pub com_shift_rate_m_per_s: f64,
 }
 
 impl Phase {
@@ -75,6 +78,7 @@ impl Phase {
             pour_rate_kg_per_s: 0.0,
             push_force_n: 0.0,
             rotation_rate_rad_per_s: 0.0,
+            com_shift_rate_m_per_s: 0.0,
         }
     }
 }
@@ -214,6 +218,12 @@ impl Scenario {
                     format!("{} is outside [-10, 10] rad/s", p.rotation_rate_rad_per_s),
                 ));
             }
+            if !(p.com_shift_rate_m_per_s.is_finite() && p.com_shift_rate_m_per_s.abs() <= 1.0) {
+                return Err((
+                    at("com_shift_rate_m_per_s"),
+                    format!("{} is outside [-1, 1] m/s", p.com_shift_rate_m_per_s),
+                ));
+            }
             if !(p.push_force_n.is_finite() && p.push_force_n.abs() <= 1000.0) {
                 return Err((
                     at("push_force_n"),
@@ -280,6 +290,7 @@ impl Scenario {
             pour_rate_kg_per_s: p.pour_rate_kg_per_s,
             external_force_n: p.push_force_n,
             rotation_rate_rad_per_s: p.rotation_rate_rad_per_s,
+            com_shift_rate_m_per_s: p.com_shift_rate_m_per_s,
         })
     }
 }

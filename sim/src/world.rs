@@ -18,6 +18,9 @@
 //!   one pressed above its break force by any finger is broken for good.
 //! - Mass may grow (pouring), an external vertical force may push, and the grasp may
 //!   be rotated by θ (scenario rotation plus the wrist command).
+//! - A centre of mass off the grasp axis by e twists the object with torque Q·e;
+//!   beyond the torsional capacity Σ (3π/16) μ F a + (2π/3) τ a³ it twists in the
+//!   grasp (torsional slip), and past 45° it has turned out of the grasp (dropped).
 //!
 //! Simplification: the slide coordinate is along the pads and the table is only
 //! met near θ = 0 (rotations happen after lift-off).
@@ -64,6 +67,12 @@ pub struct Truth {
     pub external_force_n: f64,
     /// Grasp rotation θ, radians.
     pub rotation_rad: f64,
+    /// Centre-of-mass offset from the grasp axis now, metres.
+    pub com_offset_m: f64,
+    /// Twist of the object in the grasp about the closing axis, radians.
+    pub tilt_rad: f64,
+    /// Whether the object twists (torsional slip) this step.
+    pub twisting: bool,
     /// Object height above its resting place along the pads, metres.
     pub object_height_m: f64,
     /// Arm (gripper) height above its start, metres.
@@ -152,6 +161,8 @@ pub struct Drive {
     pub external_force_n: f64,
     /// Rotation of the grasp by the arm, rad/s.
     pub rotation_rate_rad_per_s: f64,
+    /// Sideways motion of the centre of mass, m/s (contents sloshing).
+    pub com_shift_rate_m_per_s: f64,
 }
 
 /// One object in a hand on an arm above a table.
@@ -169,6 +180,8 @@ pub struct World {
     arm_rotation_rad: f64,
     wrist_rad: f64,
     axial_load_n: f64,
+    com_offset_m: f64,
+    tilt_speed_rad_per_s: f64,
     arm_speed_m_per_s: f64,
     object_speed_m_per_s: f64,
     airborne_slip_m: f64,
@@ -219,6 +232,7 @@ impl World {
             hand.pad_radius_m,
         );
         let mass_kg = object.mass_kg;
+        let com_offset_m = object.com_offset_m;
         Ok(World {
             object,
             hand,
@@ -233,6 +247,8 @@ impl World {
             arm_rotation_rad: 0.0,
             wrist_rad: 0.0,
             axial_load_n: 0.0,
+            com_offset_m,
+            tilt_speed_rad_per_s: 0.0,
             arm_speed_m_per_s: 0.0,
             object_speed_m_per_s: 0.0,
             airborne_slip_m: 0.0,
@@ -537,7 +553,8 @@ impl World {
         if h <= 0.0 {
             h = 0.0;
             v_o = v_o.max(0.0);
-            if touching && arm_speed_t <= 0.0 {
+            // Resting on the table with the arm not rising: nothing slides.
+            if arm_speed_t <= 0.0 {
                 stuck = true;
             }
         }
@@ -558,6 +575,53 @@ impl World {
             }
         }
 
+        // Torsion: the weight's lever arm about the closing axis against the contacts'
+        // torsional capacity Σ (3π/16) μ F a + (2π/3) τ a³ (Hertz contact in full slip).
+        self.com_offset_m += drive.com_shift_rate_m_per_s * dt;
+        let torque = if touching && !(on_table && friction == 0.0) {
+            need * self.com_offset_m
+        } else {
+            0.0
+        };
+        let mut torsion_capacity = 0.0;
+        let mut torsion_kinetic = 0.0;
+        for i in 0..n {
+            let a = radius[i];
+            let tau_part = 2.0 * std::f64::consts::PI / 3.0 * tau * a * a * a;
+            torsion_capacity += 3.0 * std::f64::consts::PI / 16.0 * mu * f[i] * a + tau_part;
+            torsion_kinetic += 3.0 * std::f64::consts::PI / 16.0 * mu_k * f[i] * a + tau_part;
+        }
+        let inertia = 0.5 * m * (0.5 * self.object.width_m).powi(2);
+        let mut tilt = self.truth.tilt_rad;
+        let twisting = if self.tilt_speed_rad_per_s == 0.0 && torque.abs() <= torsion_capacity {
+            false
+        } else {
+            // Kinetic torsional friction opposes the twist; it stops once the twist would reverse.
+            let opposing = if self.tilt_speed_rad_per_s != 0.0 {
+                self.tilt_speed_rad_per_s.signum()
+            } else {
+                torque.signum()
+            };
+            let w_new =
+                self.tilt_speed_rad_per_s + (torque - opposing * torsion_kinetic) / inertia * dt;
+            self.tilt_speed_rad_per_s =
+                if w_new * opposing <= 0.0 && torque.abs() <= torsion_capacity {
+                    0.0
+                } else {
+                    w_new
+                };
+            tilt += self.tilt_speed_rad_per_s * dt;
+            self.tilt_speed_rad_per_s != 0.0
+        };
+        if !touching {
+            self.tilt_speed_rad_per_s = 0.0;
+        }
+        // An object twisted beyond 45° has turned out of the grasp.
+        if tilt.abs() > std::f64::consts::FRAC_PI_4 {
+            dropped = true;
+        }
+        let twist_rim_speed = self.tilt_speed_rad_per_s;
+
         self.truth = Truth {
             now,
             fingers: n,
@@ -573,6 +637,9 @@ impl World {
             mass_kg: m,
             external_force_n: f_ext,
             rotation_rad: theta,
+            com_offset_m: self.com_offset_m,
+            tilt_rad: tilt,
+            twisting,
             object_height_m: h,
             arm_height_m: self.truth.arm_height_m + arm_speed * dt,
             in_contact: touching,
@@ -607,7 +674,12 @@ impl World {
                 c.shear_force_n = Vector2::new(0.0, -q);
                 c.contact_radius_m = radius[i];
                 c.location_m = Vector2::zeros();
-                c.slip_velocity_m_per_s = Vector2::new(0.0, if f[i] > 0.0 { slip_v } else { 0.0 });
+                let rim = twist_rim_speed * radius[i];
+                c.slip_velocity_m_per_s = if f[i] > 0.0 {
+                    Vector2::new(rim, slip_v)
+                } else {
+                    Vector2::zeros()
+                };
                 c.indentation_m = d[i];
                 c.shear_displacement_m = Vector2::new(0.0, -shear);
                 c.load_ratio = load_ratio;

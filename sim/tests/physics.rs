@@ -20,6 +20,7 @@ fn rigid(mu: f64, tau: f64) -> ObjectSpec {
         shear_strength_pa: tau,
         break_force_n: None,
         yield_force_n: None,
+        com_offset_m: 0.0,
         class: String::new(),
         source: "test".into(),
     }
@@ -53,9 +54,13 @@ fn slip_while_accelerating(w: &mut World, accel: f64) -> f64 {
 
 #[test]
 fn settled_grip_force_is_the_commanded_hertz_force() {
-    let (w, _) = squeezed(rigid(0.5, 0.0), 3.0);
+    let (w, mut h) = squeezed(rigid(0.5, 0.0), 3.0);
     let f = w.truth().grip_force_n[0];
     assert!((f - 3.0).abs() < 1e-6, "{f}");
+    // On the table the pads carry no weight: no friction, no shear on the sensors.
+    assert_eq!(w.truth().friction_n, 0.0);
+    let c = h.contacts.latest(Time::MAX).item.value.fingers[0];
+    assert_eq!(c.shear_force_n.y, 0.0);
 }
 
 #[test]
@@ -260,4 +265,39 @@ fn pouring_past_capacity_makes_it_slip() {
         (m - limit).abs() / limit < 0.01,
         "slipped at {m} kg, limit {limit} kg"
     );
+}
+
+#[test]
+fn off_axis_mass_twists_iff_the_torque_beats_torsional_friction() {
+    // Hold at rest with the centre of mass at e: torque m g e against 2 (3π/16) μ F a.
+    let (mu, force, m) = (0.5, 3.0, 0.2);
+    let probe = rigid(mu, 0.0);
+    let (w0, _) = squeezed(probe.clone(), force);
+    let a = w0.hertz().radius_m(w0.hertz().indentation_m(force));
+    let capacity = 2.0 * 3.0 * std::f64::consts::PI / 16.0 * mu * force * a;
+    let e_limit = capacity / (m * GRAVITY_M_PER_S2);
+    for (factor, twists) in [(0.95, false), (1.05, true)] {
+        let mut object = probe.clone();
+        object.com_offset_m = factor * e_limit;
+        let (mut w, _) = squeezed(object, force);
+        w.set_arm_accel_limit(0.05);
+        for k in 0..1500 {
+            let v = if k < 1000 { 0.01 } else { 0.0 };
+            assert!(
+                k > 0 || w.truth().tilt_rad == 0.0,
+                "no twist while resting on the table"
+            );
+            w.step(Drive {
+                arm_speed_m_per_s: v,
+                ..Drive::default()
+            });
+        }
+        let t = w.truth();
+        assert_eq!(
+            t.tilt_rad.abs() > 1e-6,
+            twists,
+            "factor {factor}: tilt {}",
+            t.tilt_rad
+        );
+    }
 }

@@ -20,6 +20,7 @@ fn bottle() -> ObjectSpec {
         shear_strength_pa: 0.0,
         break_force_n: None,
         yield_force_n: None,
+        com_offset_m: 0.0,
         class: String::new(),
         source: "test".into(),
     }
