@@ -40,10 +40,10 @@ enum Command {
         /// The object to grasp, by name in the catalog.
         #[arg(long, default_value = "apple")]
         object: String,
-        /// A catalog file, or a built-in catalog name (default, gentle-grasping).
+        /// A catalog file, or a built-in catalog name (see `gentlegrip objects`).
         #[arg(long, default_value = "default")]
         catalog: String,
-        /// A scenario file, or a built-in scenario name (grasp-lift-hold, gentle-grasping, pour-and-push).
+        /// A scenario file, or a built-in scenario name (see `gentlegrip scenarios`).
         #[arg(long, default_value = "grasp-lift-hold")]
         scenario: String,
         /// Seed of the sensor noise.
@@ -86,6 +86,14 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// List the objects of a catalog (built-in catalogs when none is named).
+    Objects {
+        /// A catalog file or built-in name; without one, every built-in catalog.
+        #[arg(long)]
+        catalog: Option<String>,
+    },
+    /// List the built-in scenarios with their phases.
+    Scenarios,
     /// Reproduce a paper's evaluation (the paper issues add experiments here).
     #[command(subcommand)]
     Experiment(Experiment),
@@ -230,6 +238,54 @@ fn dispatch(command: Command) -> Result<()> {
             if let Some(dir) = out {
                 commands::batch::write(&dir, &report)?;
                 emitln!("results in {}", dir.display());
+            }
+        }
+        Command::Objects { catalog } => {
+            let catalogs = match catalog {
+                Some(c) => vec![commands::inputs::catalog(&c)?],
+                None => gentlegrip_sim::Catalog::builtin_names()
+                    .into_iter()
+                    .map(gentlegrip_sim::Catalog::builtin)
+                    .collect::<Result<Vec<_>, _>>()?,
+            };
+            for c in catalogs {
+                emitln!(
+                    "catalog `{}` ({} objects): {}",
+                    c.name,
+                    c.objects.len(),
+                    c.source
+                );
+                for o in &c.objects {
+                    emitln!(
+                        "  {:<20} {:>7.3} kg  w {:>5.1} mm  E {:>9.3e} Pa  μ {:.2}  τ {:>6.0} Pa{}{}{}",
+                        o.name,
+                        o.mass_kg,
+                        o.width_m * 1e3,
+                        o.elastic_modulus_pa,
+                        o.friction_static,
+                        o.shear_strength_pa,
+                        o.break_force_n
+                            .map_or(String::new(), |f| format!("  breaks > {f} N")),
+                        o.yield_force_n
+                            .map_or(String::new(), |f| format!("  yields > {f} N")),
+                        if o.class.is_empty() {
+                            String::new()
+                        } else {
+                            format!("  [{}]", o.class)
+                        }
+                    );
+                }
+            }
+        }
+        Command::Scenarios => {
+            for name in gentlegrip_sim::Scenario::builtin_names() {
+                let s = gentlegrip_sim::Scenario::builtin(name)?;
+                emitln!(
+                    "{:<26} {:>6.1} s  {}",
+                    s.name,
+                    s.duration().as_secs_f64(),
+                    s.description
+                );
             }
         }
         Command::Experiment(Experiment::List) => {

@@ -266,3 +266,15 @@ fn batch_writes_tables() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json.as_array().unwrap().len(), 2);
 }
+
+#[test]
+fn objects_and_scenarios_are_listed() {
+    let o = gentlegrip(&["objects"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    for name in ["potato-chip", "bottle-300ml-water", "soda-can"] {
+        assert!(out.contains(name), "{name} in {out}");
+    }
+    let o = gentlegrip(&["scenarios"]);
+    assert!(stdout(&o).contains("deformable-com-rotate"));
+}

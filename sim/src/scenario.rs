@@ -122,6 +122,7 @@ const BUILTIN: &[(&str, &str)] = &[
         "multi-finger-disturbance",
         include_str!("../scenarios/multi-finger-disturbance.toml"),
     ),
+    ("firm-grasp", include_str!("../scenarios/firm-grasp.toml")),
 ];
 
 impl Scenario {
