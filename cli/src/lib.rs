@@ -7,10 +7,14 @@ use std::path::PathBuf;
 
 // Name every plugin crate so the linker keeps their registrations (inventory
 // entries of an unreferenced crate are dropped); the registry test checks the list.
+use gentlegrip_admittance as _;
 use gentlegrip_baseline as _;
 use gentlegrip_biotac as _;
+use gentlegrip_force_ratio as _;
+use gentlegrip_force_search as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_optoforce as _;
+use gentlegrip_polynomial_calibration as _;
 use gentlegrip_sim as _;
 use gentlegrip_taxel_force as _;
 

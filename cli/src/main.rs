@@ -86,6 +86,31 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Fit a sensor calibration (paper 000: per-taxel cubic polynomial, 80/20 split).
+    Calibrate {
+        /// Which sensor.
+        #[arg(value_enum)]
+        sensor: CalibrateSensor,
+        /// A recorded session CSV (taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n); without it,
+        /// the simulator's calibration rig presses and shears each bare dome.
+        #[arg(long)]
+        session: Option<PathBuf>,
+        /// Seed of the simulated session and of the train/test split.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Presses per taxel of the simulated session.
+        #[arg(long, default_value_t = 150)]
+        presses: usize,
+        /// Largest normal force of the simulated presses, N.
+        #[arg(long, default_value_t = 6.0)]
+        max_normal_n: f64,
+        /// Write the calibration (JSON) here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write the session samples as CSV here.
+        #[arg(long)]
+        write_session: Option<PathBuf>,
+    },
     /// List the objects of a catalog (built-in catalogs when none is named).
     Objects {
         /// A catalog file or built-in name; without one, every built-in catalog.
@@ -97,6 +122,13 @@ enum Command {
     /// Reproduce a paper's evaluation (the paper issues add experiments here).
     #[command(subcommand)]
     Experiment(Experiment),
+}
+
+/// Sensors `calibrate` knows.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum CalibrateSensor {
+    /// The 2×2 MLX90393 magnetic fingertip (paper 000).
+    Magnetic,
 }
 
 #[derive(Subcommand)]
@@ -238,6 +270,39 @@ fn dispatch(command: Command) -> Result<()> {
             if let Some(dir) = out {
                 commands::batch::write(&dir, &report)?;
                 emitln!("results in {}", dir.display());
+            }
+        }
+        Command::Calibrate {
+            sensor: CalibrateSensor::Magnetic,
+            session,
+            seed,
+            presses,
+            max_normal_n,
+            out,
+            write_session,
+        } => {
+            use commands::calibrate::{Source, run, samples};
+            if !(max_normal_n.is_finite() && max_normal_n > 0.0 && max_normal_n <= 100.0) {
+                bail!("--max-normal-n {max_normal_n} is outside (0, 100] N");
+            }
+            let source = match &session {
+                Some(p) => Source::File(p),
+                None => Source::Simulated {
+                    presses,
+                    max_normal_n,
+                    seed,
+                },
+            };
+            let (data, origin) = samples(&source)?;
+            if let Some(p) = write_session {
+                commands::calibrate::write_session(&p, &data)?;
+                emitln!("session written to {}", p.display());
+            }
+            let (cal, report) = run(&data, &origin, seed)?;
+            emit!("{report}");
+            if let Some(p) = out {
+                cal.save(&p)?;
+                emitln!("calibration written to {}", p.display());
             }
         }
         Command::Objects { catalog } => {

@@ -278,3 +278,49 @@ fn objects_and_scenarios_are_listed() {
     let o = gentlegrip(&["scenarios"]);
     assert!(stdout(&o).contains("deformable-com-rotate"));
 }
+
+#[test]
+fn calibrate_magnetic_reports_scores_and_regenerates_the_committed_file() {
+    let out = std::env::temp_dir().join(format!("gentlegrip-cal-{}.json", std::process::id()));
+    let o = gentlegrip(&[
+        "calibrate",
+        "magnetic",
+        "--seed",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for axis in ["Fx: RMSE", "Fy: RMSE", "Fz: RMSE", "R²"] {
+        assert!(text.contains(axis), "{text}");
+    }
+    let fresh = gentlegrip_polynomial_calibration::Calibration::load(&out).unwrap();
+    let committed = gentlegrip_polynomial_calibration::Calibration::load(
+        &gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"),
+    )
+    .unwrap();
+    assert_eq!(
+        fresh, committed,
+        "pipelines/calibration/magnetic-sim.json is stale: regenerate it with `gentlegrip calibrate magnetic --seed 1 --out pipelines/calibration/magnetic-sim.json`"
+    );
+    for r2 in fresh.test.r2 {
+        assert!(r2 > 0.99, "{:?}", fresh.test);
+    }
+}
+
+#[test]
+fn calibrate_rejects_a_bad_session_file() {
+    let f = temp_file(
+        "session.csv",
+        "taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n\n0,1,2,oops,0,0,0\n",
+    );
+    let o = gentlegrip(&["calibrate", "magnetic", "--session", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["line 2, column 4"]);
+    let f = temp_file(
+        "short.csv",
+        "taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n\n0,1,2,3,0,0,1\n",
+    );
+    let o = gentlegrip(&["calibrate", "magnetic", "--session", f.to_str().unwrap()]);
+    assert_located_failure(&o, &f, &["taxel 0 has 1 sample(s)"]);
+}

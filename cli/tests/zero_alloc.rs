@@ -158,3 +158,53 @@ fn every_simulated_sensor_model_reads_without_allocating() {
         println!("{}: 0 allocations in {MEASURED_TICKS} reads", d.type_name);
     }
 }
+
+#[test]
+fn paper_000_stages_tick_without_allocating() {
+    // Force search (G1, G2, G3) and admittance, built in code around the magnetic
+    // fingertip until their presets land (issue 4).
+    use gentlegrip_admittance::Admittance;
+    use gentlegrip_force_ratio::ForceRatioDetector;
+    use gentlegrip_force_search::{ForceSearch, Method};
+    use gentlegrip_magnetic::SimMagnetic2x2;
+    use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
+    let cal =
+        Calibration::load(&gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"))
+            .unwrap();
+    for method in [Method::G1, Method::G2, Method::G3] {
+        let builder = gentlegrip_core::PipelineBuilder::new(
+            Box::new(SimMagnetic2x2::default()),
+            Box::new(ForceSearch::new(method)),
+            Box::new(Admittance::default()),
+            Box::new(gentlegrip_sim::SimParallelJaw::default()),
+        )
+        .estimator(Box::new(PolynomialCalibration::with_calibration(
+            cal.clone(),
+            0.05,
+        )))
+        .detector(Box::new(ForceRatioDetector::default()));
+        let hold_s = (WARMUP_TICKS + MEASURED_TICKS) as f64 / 50.0 + 1.0;
+        let scenario = Scenario::builtin("gentle-grasping")
+            .unwrap()
+            .with_hold_s(hold_s);
+        let mut run = SimRun::from_builder(builder, ObjectSpec::default_apple(), scenario, 3)
+            .unwrap()
+            .without_trace();
+        let mut ticks = 0;
+        while ticks < WARMUP_TICKS {
+            ticks += u64::from(run.step());
+        }
+        let mut measured = 0;
+        let (allocs, bytes) = counted(|| {
+            while measured < MEASURED_TICKS && !run.finished() {
+                measured += u64::from(run.step());
+            }
+        });
+        assert_eq!(measured, MEASURED_TICKS);
+        assert_eq!(
+            (allocs, bytes),
+            (0, 0),
+            "{method:?}: {allocs} allocation(s)"
+        );
+    }
+}

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod batch;
+pub mod calibrate;
 pub mod check;
 pub mod inputs;
 pub mod plugins;

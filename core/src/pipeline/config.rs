@@ -230,7 +230,7 @@ impl PipelineConfig {
             key: String::new(),
             kind: Box::new(ConfigErrorKind::Io(e)),
         })?;
-        Self::from_toml(&text, &origin)
+        crate::toml_file::with_base_dir(path.parent(), || Self::from_toml(&text, &origin))
     }
 
     /// Parse and check pipeline text; `origin` names it in messages (a path, "<inline>").

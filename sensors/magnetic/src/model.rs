@@ -15,8 +15,9 @@ pub const TAXELS: usize = 4;
 /// - B = B_rest,k + (`shear_gain_ut_per_n` · fx, `shear_gain_ut_per_n` · fy,
 ///   −`normal_gain_ut_per_n` · s) + `cross_gain_ut_per_n2` · (fx·s, fy·s, fx² + fy²)
 ///   (a weak nonlinear mixing, so a cubic fit is needed and not exact);
-/// - the silicone relaxes slowly: on unloading the force the dome sees decays
-///   towards the applied one with time constant `relaxation_s`; loading is immediate;
+/// - the silicone relaxes slowly: on unloading a share `relaxation_fraction` of the
+///   force removed lingers and decays with time constant `relaxation_s` (a standard
+///   linear solid's slow branch); loading is immediate;
 /// - each axis gets Gaussian noise `noise_ut` and is quantised to `lsb_ut`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -39,6 +40,8 @@ pub struct MagneticModel {
     pub skin_coupling: f64,
     /// Silicone relaxation time constant on unloading, s (default 0.6 s).
     pub relaxation_s: f64,
+    /// Share of a removed load that lingers while the silicone relaxes (default 0.15).
+    pub relaxation_fraction: f64,
     /// Noise per axis, µT (default 1.0 µT).
     pub noise_ut: f64,
     /// Quantisation step, µT (default 0.161 µT, an MLX90393 XY LSB at gain 7).
@@ -59,6 +62,7 @@ impl Default for MagneticModel {
             saturation_force_n: 6.0,
             skin_coupling: 0.12,
             relaxation_s: 0.6,
+            relaxation_fraction: 0.15,
             noise_ut: 1.0,
             lsb_ut: 0.161,
             rest_field_ut: -4000.0,
@@ -66,9 +70,11 @@ impl Default for MagneticModel {
     }
 }
 
-/// A taxel's memory: the force its dome currently sees (relaxation state).
+/// A taxel's memory for the silicone's relaxation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TaxelState {
+    /// The slowly relaxing envelope of the applied force, N.
+    pub envelope_n: Vector3<f64>,
     /// Force the dome sees, N.
     pub dome_force_n: Vector3<f64>,
 }
@@ -133,6 +139,14 @@ impl MagneticModel {
             0.0,
             60.0,
             "silicone relaxation on unloading",
+        ),
+        ParamSpec::float(
+            "relaxation_fraction",
+            "1",
+            0.15,
+            0.0,
+            1.0,
+            "share of a removed load that lingers",
         ),
         ParamSpec::float("noise_ut", "µT", 1.0, 0.0, 1000.0, "noise per axis"),
         ParamSpec::float("lsb_ut", "µT", 0.161, 0.0, 100.0, "quantisation step"),
@@ -209,16 +223,17 @@ impl MagneticModel {
         } else {
             1.0
         };
-        let seen = &mut state.dome_force_n;
         for i in 0..3 {
-            // Loading (moving away from zero) is immediate; unloading relaxes slowly.
-            if coupled[i].abs() >= seen[i].abs() || coupled[i].signum() != seen[i].signum() {
-                seen[i] = coupled[i];
+            let env = &mut state.envelope_n[i];
+            // The envelope follows loading at once and relaxes slowly on unloading.
+            if coupled[i].abs() >= env.abs() || coupled[i].signum() != env.signum() {
+                *env = coupled[i];
             } else {
-                seen[i] += (coupled[i] - seen[i]) * alpha;
+                *env += (coupled[i] - *env) * alpha;
             }
+            state.dome_force_n[i] = coupled[i] + self.relaxation_fraction * (*env - coupled[i]);
         }
-        *seen
+        state.dome_force_n
     }
 
     /// Quantise a field to the sensor's step.
@@ -272,16 +287,17 @@ mod tests {
         let mut s = TaxelState::default();
         m.through_skin(&mut s, Vector3::new(0.0, 0.0, 3.0), 0.01);
         let after = m.through_skin(&mut s, Vector3::zeros(), 0.01);
+        // 15 % of the removed 3 N lingers, less one step of decay.
         assert!(
-            after.z > 2.9,
-            "still near 3 N right after release: {}",
+            (after.z - 0.15 * 3.0).abs() < 0.01,
+            "right after release: {}",
             after.z
         );
         for _ in 0..600 {
             m.through_skin(&mut s, Vector3::zeros(), 0.01);
         }
         assert!(
-            s.dome_force_n.z < 0.01,
+            s.dome_force_n.z < 0.001,
             "relaxed after 6 s (10 time constants)"
         );
     }

@@ -91,9 +91,11 @@ fn release_relaxes_slowly() {
     let (_, t) = mean_field(&mut s, &mut tx, &mut f, t, 3.0, 0.0, 300);
     let (soon, t) = mean_field(&mut s, &mut tx, &mut f, t, 0.0, 0.0, 100);
     let (late, _) = mean_field(&mut s, &mut tx, &mut f, t + 3000, 0.0, 0.0, 400);
+    // 15 % of 0.75 N per taxel lingers, decaying with 0.6 s: ≈ 25 µT some 75 ms after release.
+    let lingering = rest.z - soon.z;
     assert!(
-        rest.z - soon.z > 100.0,
-        "just after release the dome still sees load"
+        lingering > 10.0 && lingering < 40.0,
+        "just after release the dome still sees load: {lingering} µT"
     );
     assert!((late.z - rest.z).abs() < 5.0, "relaxed after seconds");
 }

@@ -1,0 +1,219 @@
+//! # gentlegrip-admittance
+//!
+//! The finger controller of *gentle-grasping-magnetic-sensors* (paper 000, §II-B, eq 1):
+//!
+//! M_d (ẍ_d − ẍ_0) + D_d (ẋ_d − ẋ_0) + K_d (x_d − x_0) = f_tac − f_d,
+//!
+//! with x in millimetres, f in newtons, and the paper's M_d = 1, D_d = 5, K_d = 5
+//! at 50 Hz. With e = x_d − x_0 the offset of the commanded from the measured
+//! position, e obeys M ë + D ė + K e = u, where u is the force error. In gentlegrip
+//! positions close positive, so u = f_d − f_tac (a finger pressing too lightly
+//! closes further); the paper's sign reads for an opening-positive axis.
+//!
+//! **Discretisation.** Semi-implicit (symplectic) Euler at the control period h:
+//! ė ← ė + h (u − D ė − K e)/M, then e ← e + h ė; the command is x_d = x_0 + e.
+//! Its transition matrix [[1 − h²K/M, h − h²D/M], [−hK/M, 1 − hD/M]] has, for the
+//! paper's values and h = 20 ms, eigenvalues of modulus below 1 (0.974 and 0.924),
+//! so the discrete loop is stable; the unit test checks it. (The continuous system
+//! has poles −1.38 and −3.62 s⁻¹: overdamped.)
+//!
+//! Fingers without a sensor follow finger 0's command (a parallel jaw's other
+//! finger). Position setpoints pass through; `Open` opens; `Hold` keeps.
+//!
+//! Deviation, stated: the paper starts from a fixed pre-grasp posture next to the
+//! object; here the fingers start fully open, so until a finger first touches the
+//! object in a grasp it closes at `approach_speed_m_per_s` (ours), and eq 1 takes
+//! over from the first contact.
+//!
+//! | parameter | unit | default |
+//! |---|---|---|
+//! | `inertia` | N·s²/mm | 1 (M_d) |
+//! | `damping` | N·s/mm | 5 (D_d) |
+//! | `stiffness` | N/mm | 5 (K_d) |
+
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_core::{
+    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, ForceCommand, GripController,
+    Lifecycle, Provision, Requirement, StageError, TickContext,
+};
+use serde::{Deserialize, Serialize};
+
+const MAX_FINGERS: usize = 5;
+
+/// The admittance controller (`admittance`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Admittance {
+    /// M_d, N·s²/mm (default 1).
+    pub inertia: f64,
+    /// D_d, N·s/mm (default 5).
+    pub damping: f64,
+    /// K_d, N/mm (default 5).
+    pub stiffness: f64,
+    /// Closing speed before the first contact of a grasp, m/s (default 0.02 m/s).
+    pub approach_speed_m_per_s: f64,
+    #[serde(skip)]
+    state: [(f64, f64); MAX_FINGERS],
+    #[serde(skip)]
+    touched: bool,
+}
+
+impl Default for Admittance {
+    fn default() -> Self {
+        Admittance {
+            inertia: 1.0,
+            damping: 5.0,
+            stiffness: 5.0,
+            approach_speed_m_per_s: 0.02,
+            state: [(0.0, 0.0); MAX_FINGERS],
+            touched: false,
+        }
+    }
+}
+
+impl Admittance {
+    /// Parameters with units and ranges.
+    pub const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::float("inertia", "N·s²/mm", 1.0, 1e-6, 1e6, "M_d"),
+        ParamSpec::float("damping", "N·s/mm", 5.0, 0.0, 1e6, "D_d"),
+        ParamSpec::float("stiffness", "N/mm", 5.0, 0.0, 1e6, "K_d"),
+        ParamSpec::float(
+            "approach_speed_m_per_s",
+            "m/s",
+            0.02,
+            0.0,
+            1.0,
+            "closing speed before first contact",
+        ),
+    ];
+
+    /// The discrete transition matrix at period `h_s` (rows: e, ė).
+    pub fn transition(&self, h_s: f64) -> [[f64; 2]; 2] {
+        let (m, d, k, h) = (self.inertia, self.damping, self.stiffness, h_s);
+        [
+            [1.0 - h * h * k / m, h - h * h * d / m],
+            [-h * k / m, 1.0 - h * d / m],
+        ]
+    }
+
+    /// Advance one finger's offset by a period under force error `u` (N); returns e in mm.
+    fn step(&mut self, i: usize, u: f64, h: f64) -> f64 {
+        let (e, v) = &mut self.state[i];
+        *v += h * (u - self.damping * *v - self.stiffness * *e) / self.inertia;
+        *e += h * *v;
+        *e
+    }
+}
+
+impl Lifecycle for Admittance {
+    fn reset(&mut self) {
+        self.state = [(0.0, 0.0); MAX_FINGERS];
+        self.touched = false;
+    }
+}
+
+#[typetag::serde(name = "admittance")]
+impl GripController for Admittance {
+    fn requirements(&self) -> Vec<Requirement> {
+        vec![Requirement::Estimate(Provision::ContactForce)]
+    }
+
+    fn command_modes(&self) -> &'static [CommandMode] {
+        &[CommandMode::PositionM]
+    }
+
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        estimates: &Estimates,
+        target: &ForceCommand,
+        out: &mut ActuatorCommand,
+    ) -> Result<(), StageError> {
+        let h = ctx.period.as_secs_f64();
+        let sensed = estimates
+            .contacts
+            .first()
+            .filter(|c| c.valid)
+            .map(|c| c.normal_n());
+        self.touched |= estimates.contacts.iter().any(|c| c.valid && c.in_contact);
+        let mut lead = None;
+        for (i, value) in out.fingers.iter_mut().enumerate().take(MAX_FINGERS) {
+            let x0 = ctx.gripper.positions.get(i).copied().unwrap_or(*value);
+            match target.fingers[i] {
+                FingerSetpoint::Hold => {}
+                FingerSetpoint::Open => {
+                    self.state[i] = (0.0, 0.0);
+                    self.touched = false;
+                    *value = ctx.gripper_spec.command_min;
+                }
+                FingerSetpoint::Force(_) if !self.touched => {
+                    *value += self.approach_speed_m_per_s * h;
+                }
+                FingerSetpoint::Position(p) => *value = p,
+                FingerSetpoint::Force(f_d) => {
+                    let own = estimates
+                        .contacts
+                        .get(i)
+                        .filter(|c| c.valid)
+                        .map(|c| c.normal_n());
+                    match own.or(sensed) {
+                        Some(f_tac) => {
+                            let e_mm = self.step(i, f_d - f_tac, h);
+                            *value = x0 + e_mm * 1e-3;
+                            lead.get_or_insert(*value);
+                        }
+                        None => {
+                            if let Some(x) = lead {
+                                *value = x;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+gentlegrip_core::register_plugin!(Admittance, kind: Controller, name: "admittance",
+    paper: "gentle-grasping-magnetic-sensors (§II-B, eq 1; M_d = 1, D_d = 5, K_d = 5 at 50 Hz)",
+    equation: "M (ẍ_d − ẍ_0) + D (ẋ_d − ẋ_0) + K (x_d − x_0) = f_d − f_tac (closing positive)",
+    summary: "admittance control of finger position from tactile force",
+    params: Admittance::PARAMS);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eigen_moduli(a: [[f64; 2]; 2]) -> (f64, f64) {
+        let tr = a[0][0] + a[1][1];
+        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        let disc = tr * tr / 4.0 - det;
+        if disc >= 0.0 {
+            let s = disc.sqrt();
+            ((tr / 2.0 + s).abs(), (tr / 2.0 - s).abs())
+        } else {
+            (det.sqrt(), det.sqrt())
+        }
+    }
+
+    #[test]
+    fn the_papers_gains_are_stable_at_50_hz() {
+        let (a, b) = eigen_moduli(Admittance::default().transition(0.02));
+        assert!(a < 1.0 && b < 1.0, "{a} {b}");
+        assert!(
+            (a - 0.974).abs() < 1e-3 && (b - 0.924).abs() < 1e-3,
+            "{a} {b}"
+        );
+    }
+
+    #[test]
+    fn a_constant_error_settles_at_u_over_k() {
+        let mut c = Admittance::default();
+        let mut e = 0.0;
+        for _ in 0..2000 {
+            e = c.step(0, 1.0, 0.02);
+        }
+        assert!((e - 0.2).abs() < 1e-9, "{e} mm");
+    }
+}

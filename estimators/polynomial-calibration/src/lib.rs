@@ -1,0 +1,26 @@
+//! # gentlegrip-polynomial-calibration
+//!
+//! The calibration of *gentle-grasping-magnetic-sensors* (paper 000, §II-A): for each
+//! taxel, polynomial features up to degree 3 of the magnetic field (Bx, By, Bz) and a
+//! least-squares linear fit to the reference force (Fx, Fy, Fz), on a seeded random
+//! 80 %/20 % train/test split. The finger's force is the mean over its taxels (§II-D).
+//!
+//! - [`fit`] turns calibration samples into a [`Calibration`] with per-axis RMSE and
+//!   R² on the test split; [`Calibration::save`] / [`Calibration::load`] use JSON.
+//! - [`PolynomialCalibration`] (`polynomial_calibration`) is the
+//!   [`gentlegrip_core::ContactEstimator`] that applies a saved calibration in the tick.
+//!
+//! Deviation from the paper, stated: inputs are standardised (train mean and
+//! standard deviation per axis) before the cubic features, so the least-squares
+//! problem stays well conditioned with fields of thousands of µT; this rescales the
+//! basis and leaves the fitted function class the same.
+
+mod estimator;
+mod features;
+mod fit;
+
+pub use estimator::PolynomialCalibration;
+pub use features::{FEATURES, cubic_features};
+pub use fit::{
+    AxisScores, Calibration, CalibrationError, Sample, TaxelModel, fit, read_session_csv,
+};
