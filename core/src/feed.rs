@@ -17,6 +17,19 @@ pub struct ContactFeed {
     pub noise_seed: u64,
 }
 
+impl ContactFeed {
+    /// Take the feed from a stage's start context; without one (no simulated world
+    /// attached) the standard [`crate::ErrorKind::MissingResource`] error.
+    pub fn take_from(ctx: &mut crate::StartContext<'_>) -> Result<Self, crate::StageError> {
+        ctx.resources
+            .take::<ContactFeed>()
+            .ok_or(crate::StageError::new(
+                crate::ErrorKind::MissingResource,
+                "no simulated world is attached (run this pipeline with `gentlegrip run`)",
+            ))
+    }
+}
+
 /// Samples a [`ContactFeed`] at a sensor's own rate: the shared clockwork of
 /// every simulated sensor model.
 ///

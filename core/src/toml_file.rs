@@ -120,15 +120,27 @@ pub struct FileError {
     pub message: String,
 }
 
+/// Write `origin[:line:column][: key `key`]`, the prefix of every located message.
+pub fn write_location(
+    f: &mut fmt::Formatter<'_>,
+    origin: &str,
+    line: usize,
+    column: usize,
+    key: &str,
+) -> fmt::Result {
+    write!(f, "{origin}")?;
+    if line > 0 {
+        write!(f, ":{line}:{column}")?;
+    }
+    if !key.is_empty() {
+        write!(f, ": key `{key}`")?;
+    }
+    Ok(())
+}
+
 impl fmt::Display for FileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.origin)?;
-        if self.line > 0 {
-            write!(f, ":{}:{}", self.line, self.column)?;
-        }
-        if !self.key.is_empty() {
-            write!(f, ": key `{}`", self.key)?;
-        }
+        write_location(f, &self.origin, self.line, self.column, &self.key)?;
         write!(f, ": {}", self.message)
     }
 }

@@ -1,8 +1,9 @@
 //! Object catalogs: TOML files of objects with their properties and sources.
 
 use crate::error::SimError;
+use crate::files::InputFile;
 use crate::object::ObjectSpec;
-use gentlegrip_core::toml_file::{self, FileError, KeySegment};
+use gentlegrip_core::toml_file::{FileError, KeySegment};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -34,59 +35,28 @@ pub struct Catalog {
     pub objects: Vec<ObjectSpec>,
 }
 
-/// Catalogs shipped with the simulator, by name.
-const BUILTIN: &[(&str, &str)] = &[
-    ("default", include_str!("../catalogs/default.toml")),
-    (
-        "gentle-grasping",
-        include_str!("../catalogs/gentle-grasping.toml"),
-    ),
-    (
-        "deformable-com",
-        include_str!("../catalogs/deformable-com.toml"),
-    ),
-    (
-        "biotac-materials",
-        include_str!("../catalogs/biotac-materials.toml"),
-    ),
-];
-
 impl Catalog {
     /// Names of the built-in catalogs.
     pub fn builtin_names() -> Vec<&'static str> {
-        BUILTIN.iter().map(|(n, _)| *n).collect()
+        <Self as InputFile>::builtin_names()
     }
 
     /// A built-in catalog by name.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        let (_, text) =
-            BUILTIN
-                .iter()
-                .find(|(n, _)| *n == name)
-                .ok_or_else(|| SimError::Unknown {
-                    what: "catalog",
-                    name: name.to_string(),
-                    known: Self::builtin_names().join(", "),
-                })?;
-        Self::from_toml(text, &format!("<built-in catalog {name}>"))
+        <Self as InputFile>::builtin(name)
     }
 
     /// Read a catalog file; errors name the file, line:column and key.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let origin = path.as_ref().display().to_string();
-        let (catalog, text): (Catalog, String) = toml_file::read(path.as_ref())?;
-        catalog.check(&text, &origin)?;
-        Ok(catalog)
+        <Self as InputFile>::load(path.as_ref())
     }
 
     /// Parse catalog text; `origin` names it in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
-        let catalog: Catalog = toml_file::from_str(text, origin)?;
-        catalog.check(text, origin)?;
-        Ok(catalog)
+        <Self as InputFile>::parse(text, origin)
     }
 
-    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+    fn check_values(&self, text: &str, origin: &str) -> Result<(), SimError> {
         if self.objects.is_empty() {
             return Err(FileError::at(
                 text,
@@ -141,6 +111,29 @@ impl Catalog {
                     .collect::<Vec<_>>()
                     .join(", "),
             })
+    }
+}
+
+impl InputFile for Catalog {
+    const WHAT: &'static str = "catalog";
+    const BUILTIN: &'static [(&'static str, &'static str)] = &[
+        ("default", include_str!("../catalogs/default.toml")),
+        (
+            "gentle-grasping",
+            include_str!("../catalogs/gentle-grasping.toml"),
+        ),
+        (
+            "deformable-com",
+            include_str!("../catalogs/deformable-com.toml"),
+        ),
+        (
+            "biotac-materials",
+            include_str!("../catalogs/biotac-materials.toml"),
+        ),
+    ];
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        self.check_values(text, origin)
     }
 }
 

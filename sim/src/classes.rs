@@ -2,8 +2,9 @@
 //! instances from them.
 
 use crate::error::SimError;
+use crate::files::InputFile;
 use crate::object::ObjectSpec;
-use gentlegrip_core::toml_file::{self, FileError, KeySegment};
+use gentlegrip_core::toml_file::{FileError, KeySegment};
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -135,44 +136,28 @@ pub struct ClassCatalog {
     pub classes: Vec<ObjectClass>,
 }
 
-const BUILTIN: &[(&str, &str)] = &[("produce", include_str!("../catalogs/produce-classes.toml"))];
-
 impl ClassCatalog {
     /// Names of the built-in class catalogs.
     pub fn builtin_names() -> Vec<&'static str> {
-        BUILTIN.iter().map(|(n, _)| *n).collect()
+        <Self as InputFile>::builtin_names()
     }
 
     /// A built-in class catalog by name.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        let (_, text) =
-            BUILTIN
-                .iter()
-                .find(|(n, _)| *n == name)
-                .ok_or_else(|| SimError::Unknown {
-                    what: "class catalog",
-                    name: name.to_string(),
-                    known: Self::builtin_names().join(", "),
-                })?;
-        Self::from_toml(text, &format!("<built-in class catalog {name}>"))
+        <Self as InputFile>::builtin(name)
     }
 
     /// Read a class catalog file; errors name the file, line:column and key.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let origin = path.as_ref().display().to_string();
-        let (catalog, text): (ClassCatalog, String) = toml_file::read(path.as_ref())?;
-        catalog.check(&text, &origin)?;
-        Ok(catalog)
+        <Self as InputFile>::load(path.as_ref())
     }
 
     /// Parse class catalog text; `origin` names it in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
-        let catalog: ClassCatalog = toml_file::from_str(text, origin)?;
-        catalog.check(text, origin)?;
-        Ok(catalog)
+        <Self as InputFile>::parse(text, origin)
     }
 
-    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+    fn check_values(&self, text: &str, origin: &str) -> Result<(), SimError> {
         for (i, c) in self.classes.iter().enumerate() {
             let at = |key: &str| {
                 vec![
@@ -236,6 +221,16 @@ impl ClassCatalog {
                     .collect::<Vec<_>>()
                     .join(", "),
             })
+    }
+}
+
+impl InputFile for ClassCatalog {
+    const WHAT: &'static str = "class catalog";
+    const BUILTIN: &'static [(&'static str, &'static str)] =
+        &[("produce", include_str!("../catalogs/produce-classes.toml"))];
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        self.check_values(text, origin)
     }
 }
 

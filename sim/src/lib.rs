@@ -20,6 +20,7 @@ pub mod batch;
 mod catalog;
 mod classes;
 mod error;
+mod files;
 mod force_sensor;
 mod hand;
 pub mod hertz;

@@ -1,6 +1,7 @@
 //! Scenario scripts: what the task asks, and how the arm and the world move, over time.
 
 use crate::error::SimError;
+use crate::files::InputFile;
 use crate::world::Drive;
 use gentlegrip_core::toml_file::{self, KeySegment};
 use gentlegrip_core::{TaskContext, TaskPhase, Time};
@@ -96,35 +97,6 @@ pub struct Scenario {
     pub phases: Vec<Phase>,
 }
 
-/// Scenario files shipped with the simulator, by name.
-const BUILTIN: &[(&str, &str)] = &[
-    (
-        "grasp-lift-hold",
-        include_str!("../scenarios/grasp-lift-hold.toml"),
-    ),
-    (
-        "gentle-grasping",
-        include_str!("../scenarios/gentle-grasping.toml"),
-    ),
-    (
-        "pour-and-push",
-        include_str!("../scenarios/pour-and-push.toml"),
-    ),
-    (
-        "deformable-com-pour",
-        include_str!("../scenarios/deformable-com-pour.toml"),
-    ),
-    (
-        "deformable-com-rotate",
-        include_str!("../scenarios/deformable-com-rotate.toml"),
-    ),
-    (
-        "multi-finger-disturbance",
-        include_str!("../scenarios/multi-finger-disturbance.toml"),
-    ),
-    ("firm-grasp", include_str!("../scenarios/firm-grasp.toml")),
-];
-
 impl Scenario {
     /// Close for 2 s, lift 2 cm at 10 mm/s, hold for 2 s.
     pub fn grasp_lift_hold() -> Self {
@@ -143,38 +115,25 @@ impl Scenario {
 
     /// Names of the built-in scenarios.
     pub fn builtin_names() -> Vec<&'static str> {
-        BUILTIN.iter().map(|(n, _)| *n).collect()
+        <Self as InputFile>::builtin_names()
     }
 
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        let (_, text) =
-            BUILTIN
-                .iter()
-                .find(|(n, _)| *n == name)
-                .ok_or_else(|| SimError::Unknown {
-                    what: "scenario",
-                    name: name.to_string(),
-                    known: Self::builtin_names().join(", "),
-                })?;
-        Self::from_toml(text, &format!("<built-in scenario {name}>"))
+        <Self as InputFile>::builtin(name)
     }
 
-    /// Read a scenario file; errors name the file, line and key.
+    /// Read a scenario file; errors name the file, line:column and key.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let (scenario, text): (Scenario, String) = toml_file::read(path.as_ref())?;
-        scenario.check(&text, &path.as_ref().display().to_string())?;
-        Ok(scenario)
+        <Self as InputFile>::load(path.as_ref())
     }
 
     /// Parse scenario text; `origin` names it in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, SimError> {
-        let scenario: Scenario = toml_file::from_str(text, origin)?;
-        scenario.check(text, origin)?;
-        Ok(scenario)
+        <Self as InputFile>::parse(text, origin)
     }
 
-    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+    fn check_values(&self, text: &str, origin: &str) -> Result<(), SimError> {
         self.validate()
             .map_err(|(path, why)| toml_file::FileError::at(text, origin, &path, why).into())
     }
@@ -293,6 +252,41 @@ impl Scenario {
             rotation_rate_rad_per_s: p.rotation_rate_rad_per_s,
             com_shift_rate_m_per_s: p.com_shift_rate_m_per_s,
         })
+    }
+}
+
+impl InputFile for Scenario {
+    const WHAT: &'static str = "scenario";
+    const BUILTIN: &'static [(&'static str, &'static str)] = &[
+        (
+            "grasp-lift-hold",
+            include_str!("../scenarios/grasp-lift-hold.toml"),
+        ),
+        (
+            "gentle-grasping",
+            include_str!("../scenarios/gentle-grasping.toml"),
+        ),
+        (
+            "pour-and-push",
+            include_str!("../scenarios/pour-and-push.toml"),
+        ),
+        (
+            "deformable-com-pour",
+            include_str!("../scenarios/deformable-com-pour.toml"),
+        ),
+        (
+            "deformable-com-rotate",
+            include_str!("../scenarios/deformable-com-rotate.toml"),
+        ),
+        (
+            "multi-finger-disturbance",
+            include_str!("../scenarios/multi-finger-disturbance.toml"),
+        ),
+        ("firm-grasp", include_str!("../scenarios/firm-grasp.toml")),
+    ];
+
+    fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {
+        self.check_values(text, origin)
     }
 }
 

@@ -212,10 +212,7 @@ impl Serialize for SimBioTac {
 
 impl Lifecycle for SimBioTac {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        let feed = ctx.resources.take::<ContactFeed>().ok_or(StageError::new(
-            ErrorKind::MissingResource,
-            "no simulated world is attached (run this pipeline with `gentlegrip run`)",
-        ))?;
+        let feed = ContactFeed::take_from(ctx)?;
         self.live = Some(Live {
             sampler: FeedSampler::new(feed.contacts, self.model.rate_hz),
             rng: ChaCha8Rng::seed_from_u64(feed.noise_seed),
