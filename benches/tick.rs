@@ -149,9 +149,60 @@ fn world_real_time_magnetic(c: &mut Criterion) {
     group.finish();
 }
 
+/// Tick latency of paper 000's stages (calibration, Δfy/Δfz, force search G3,
+/// admittance), built in code until their presets land.
+fn tick_latency_paper000(c: &mut Criterion) {
+    use gentlegrip_admittance::Admittance;
+    use gentlegrip_force_ratio::ForceRatioDetector;
+    use gentlegrip_force_search::{ForceSearch, Method};
+    use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
+    let cal =
+        Calibration::load(&gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"))
+            .expect("committed calibration loads");
+    let mut group = c.benchmark_group("tick");
+    group.bench_function("paper000-g3-admittance", |b| {
+        b.iter_custom(|iters| {
+            let builder = gentlegrip_core::PipelineBuilder::new(
+                Box::new(gentlegrip_magnetic::SimMagnetic2x2::default()),
+                Box::new(ForceSearch::new(Method::G3)),
+                Box::new(Admittance::default()),
+                Box::new(gentlegrip_sim::SimParallelJaw::default()),
+            )
+            .estimator(Box::new(PolynomialCalibration::with_calibration(
+                cal.clone(),
+                0.05,
+            )))
+            .detector(Box::new(ForceRatioDetector::default()));
+            let scenario = Scenario::builtin("gentle-grasping")
+                .expect("built in")
+                .with_hold_s(1.0e5);
+            let mut run = SimRun::from_builder(builder, ObjectSpec::default_apple(), scenario, 1)
+                .expect("attaches")
+                .without_trace();
+            let mut warm = 0;
+            while warm < 600 {
+                warm += u64::from(run.step());
+            }
+            let mut total = Duration::ZERO;
+            let mut done = 0;
+            while done < iters {
+                if run.advance_world() {
+                    let t = Instant::now();
+                    run.tick();
+                    total += t.elapsed();
+                    done += 1;
+                }
+            }
+            total
+        });
+    });
+    group.finish();
+}
+
 criterion_group!(
     benches,
     tick_latency,
+    tick_latency_paper000,
     world_real_time,
     world_real_time_magnetic
 );
