@@ -202,6 +202,21 @@ pub struct PluginDescriptor {
 
 inventory::collect!(PluginDescriptor);
 
+/// The first numeric parameter in `values` outside its allowed range, with its value.
+pub fn out_of_range<'a>(
+    params: &'a [ParamSpec],
+    values: &toml::Table,
+) -> Option<(&'a ParamSpec, f64)> {
+    params.iter().find_map(|p| {
+        let value = match values.get(p.name) {
+            Some(toml::Value::Float(v)) => *v,
+            Some(toml::Value::Integer(v)) => *v as f64,
+            _ => return None,
+        };
+        (!p.allows(value)).then_some((p, value))
+    })
+}
+
 /// Serialize `T::default()` as a TOML table; used as [`PluginDescriptor::default_config`].
 pub fn default_config_of<T: Default + Serialize>() -> Result<String, String> {
     toml::to_string(&T::default()).map_err(|e| e.to_string())

@@ -4,6 +4,7 @@ use crate::msg::{
 };
 use crate::pipeline::check::unmet;
 use crate::pipeline::tick::Pipeline;
+use crate::registry::PluginKind;
 use crate::resources::Resources;
 use crate::spec::{CommandMode, GripperSpec, Provision, Requirement, SensorSpec};
 use crate::stage::{
@@ -106,6 +107,20 @@ pub enum BuildError {
         /// What the gripper takes.
         mode: CommandMode,
     },
+    /// A parameter of a stage (or of the supervisor) is outside its allowed range.
+    #[error("{} `{stage}`: parameter `{key}` = {value} is out of range: allowed {range}", role.map_or("supervisor".to_string(), |r| r.to_string()))]
+    OutOfRange {
+        /// Where the stage sits (`None`: the supervisor).
+        role: Option<StageRole>,
+        /// The stage's type name, or "supervisor".
+        stage: String,
+        /// The parameter.
+        key: String,
+        /// The value set.
+        value: f64,
+        /// The allowed range with its unit.
+        range: String,
+    },
     /// A stage's start failed.
     #[error("{role} `{stage}` failed to start: {source}")]
     Start {
@@ -125,6 +140,7 @@ impl BuildError {
             BuildError::Unmet { role, .. } | BuildError::Start { role, .. } => Some(*role),
             BuildError::CommandMode { .. } => Some(StageRole::Controller),
             BuildError::FingerMismatch { .. } => Some(StageRole::Sensor),
+            BuildError::OutOfRange { role, .. } => *role,
             BuildError::InvalidRate { .. } => None,
         }
     }
@@ -197,6 +213,7 @@ impl PipelineBuilder {
     /// Check rates, finger counts, every requirement and the command mode, without
     /// starting anything. Returns the sensor's and gripper's specs.
     pub fn validate(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {
+        supervisor_ranges(&self.supervisor)?;
         validate_parts(
             self.control_rate_hz,
             self.sensor.as_ref(),
@@ -342,6 +359,46 @@ pub(crate) fn validate_parts(
             gripper_fingers: gripper.fingers,
         });
     }
+    ranges(
+        StageRole::Sensor,
+        PluginKind::Sensor,
+        sensor.typetag_name(),
+        sensor,
+    )?;
+    for (i, e) in estimators.iter().enumerate() {
+        ranges(
+            StageRole::Estimator(i),
+            PluginKind::Estimator,
+            e.typetag_name(),
+            e.as_ref(),
+        )?;
+    }
+    if let Some(d) = detector {
+        ranges(
+            StageRole::Detector,
+            PluginKind::Detector,
+            d.typetag_name(),
+            d,
+        )?;
+    }
+    ranges(
+        StageRole::Target,
+        PluginKind::Target,
+        target.typetag_name(),
+        target,
+    )?;
+    ranges(
+        StageRole::Controller,
+        PluginKind::Controller,
+        controller.typetag_name(),
+        controller,
+    )?;
+    ranges(
+        StageRole::Actuator,
+        PluginKind::Actuator,
+        actuator.typetag_name(),
+        actuator,
+    )?;
     let check = |role: StageRole, stage: &str, reqs: Vec<Requirement>, provided: &[Provision]| {
         for req in &reqs {
             if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
@@ -399,4 +456,47 @@ pub(crate) fn validate_parts(
         });
     }
     Ok((sensor_spec, gripper))
+}
+
+/// A stage's parameters against its registered ranges (stages built in code skip the
+/// file loader's checks, so the builder repeats them). Unregistered stages pass.
+fn ranges<T: serde::Serialize + ?Sized>(
+    role: StageRole,
+    kind: PluginKind,
+    name: &str,
+    stage: &T,
+) -> Result<(), BuildError> {
+    let Some(desc) = crate::registry::find(kind, name) else {
+        return Ok(());
+    };
+    let Ok(toml::Value::Table(values)) = toml::Value::try_from(stage) else {
+        return Ok(());
+    };
+    match crate::registry::out_of_range(desc.params, &values) {
+        Some((p, value)) => Err(BuildError::OutOfRange {
+            role: Some(role),
+            stage: name.to_string(),
+            key: p.name.to_string(),
+            value,
+            range: p.range_text(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The supervisor's limits against their ranges.
+pub(crate) fn supervisor_ranges(config: &SupervisorConfig) -> Result<(), BuildError> {
+    let Ok(toml::Value::Table(values)) = toml::Value::try_from(config) else {
+        return Ok(());
+    };
+    match crate::registry::out_of_range(SupervisorConfig::PARAMS, &values) {
+        Some((p, value)) => Err(BuildError::OutOfRange {
+            role: None,
+            stage: "supervisor".to_string(),
+            key: p.name.to_string(),
+            value,
+            range: p.range_text(),
+        }),
+        None => Ok(()),
+    }
 }

@@ -337,26 +337,21 @@ impl PipelineConfig {
         let table: toml::Table = toml::from_str(text)
             .map_err(|e| err(None, &[], ConfigErrorKind::Syntax(e.message().to_string())))?;
         let check = |path: Vec<Seg>, values: &toml::Table, params: &[ParamSpec]| {
-            for p in params {
-                let value = match values.get(p.name) {
-                    Some(toml::Value::Float(v)) => *v,
-                    Some(toml::Value::Integer(v)) => *v as f64,
-                    _ => continue,
-                };
-                if !p.allows(value) {
+            match registry::out_of_range(params, values) {
+                Some((p, value)) => {
                     let mut path = path.clone();
                     path.push(Seg::Key(p.name.into()));
-                    return Err(err(
+                    Err(err(
                         Some(span_at(&root, &path).start),
                         &path,
                         ConfigErrorKind::OutOfRange {
                             value,
                             range: p.range_text(),
                         },
-                    ));
+                    ))
                 }
+                None => Ok(()),
             }
-            Ok(())
         };
         if let Some(toml::Value::Table(t)) = table.get("supervisor") {
             check(
