@@ -145,7 +145,7 @@ fn check_keys(
     type_name: &str,
     params: &[ParamSpec],
     path: &[Seg],
-) -> Result<(), (usize, Vec<Seg>, ConfigErrorKind)> {
+) -> Result<(), Box<(usize, Vec<Seg>, ConfigErrorKind)>> {
     let Some(entries) = table.get_ref().as_table() else {
         return Ok(());
     };
@@ -163,13 +163,13 @@ fn check_keys(
             } else {
                 known.join(", ")
             };
-            return Err((
+            return Err(Box::new((
                 value.span().start,
                 here,
                 ConfigErrorKind::Invalid(format!(
                     "`{type_name}` has no parameter `{key}`; its parameters: {known}"
                 )),
-            ));
+            )));
         };
         let v = value.get_ref();
         let fits = match p.default {
@@ -190,7 +190,7 @@ fn check_keys(
             } else {
                 format!(" in {}", p.unit)
             };
-            return Err((
+            return Err(Box::new((
                 value.span().start,
                 here,
                 ConfigErrorKind::Invalid(format!(
@@ -198,7 +198,7 @@ fn check_keys(
                     p.doc,
                     v.type_str()
                 )),
-            ));
+            )));
         }
     }
     Ok(())
@@ -292,8 +292,10 @@ impl PipelineConfig {
                     ));
                 };
                 path.pop();
-                check_keys(table, desc.type_name, desc.params, &path)
-                    .map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
+                check_keys(table, desc.type_name, desc.params, &path).map_err(|b| {
+                    let (span, path, kind) = *b;
+                    err(Some(span), &path, kind)
+                })?;
             }
         }
 
@@ -304,7 +306,10 @@ impl PipelineConfig {
                 SupervisorConfig::PARAMS,
                 &[Seg::Key("supervisor".into())],
             )
-            .map_err(|(span, path, kind)| err(Some(span), &path, kind))?;
+            .map_err(|b| {
+                let (span, path, kind) = *b;
+                err(Some(span), &path, kind)
+            })?;
         }
 
         let de = toml::Deserializer::parse(text).map_err(|e| {
