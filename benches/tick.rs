@@ -23,6 +23,27 @@ fn new_run(path: &std::path::Path, hold_s: f64) -> SimRun {
     .without_trace()
 }
 
+/// Step `run` through `warmup` ticks, then return the time spent in the next
+/// `iters` ticks alone (the world is stepped outside the timing).
+fn time_ticks(mut run: SimRun, warmup: u64, iters: u64) -> Duration {
+    let mut warm = 0;
+    while warm < warmup {
+        warm += u64::from(run.step());
+    }
+    let mut total = Duration::ZERO;
+    let mut done = 0;
+    while done < iters {
+        if run.advance_world() {
+            let t = Instant::now();
+            run.tick();
+            total += t.elapsed();
+            done += 1;
+        }
+    }
+    black_box(run.truth());
+    total
+}
+
 fn tick_latency(c: &mut Criterion) {
     let mut group = c.benchmark_group("tick");
     for path in gentlegrip_cli::presets().expect("pipelines/ readable") {
@@ -31,26 +52,8 @@ fn tick_latency(c: &mut Criterion) {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         group.bench_function(&name, |b| {
-            b.iter_custom(|iters| {
-                // A fresh, long run: warm-up past the grasp, then time `iters` ticks.
-                let mut run = new_run(&path, 1.0e5);
-                let mut warm = 0;
-                while warm < 300 {
-                    warm += u64::from(run.step());
-                }
-                let mut total = Duration::ZERO;
-                let mut done = 0;
-                while done < iters {
-                    if run.advance_world() {
-                        let t = Instant::now();
-                        run.tick();
-                        total += t.elapsed();
-                        done += 1;
-                    }
-                }
-                black_box(run.truth());
-                total
-            });
+            // A fresh, long run per sample: warm up past the grasp, then time ticks.
+            b.iter_custom(|iters| time_ticks(new_run(&path, 1.0e5), 300, iters));
         });
     }
     group.finish();
@@ -176,24 +179,10 @@ fn tick_latency_paper000(c: &mut Criterion) {
             let scenario = Scenario::builtin("gentle-grasping")
                 .expect("built in")
                 .with_hold_s(1.0e5);
-            let mut run = SimRun::from_builder(builder, ObjectSpec::default_apple(), scenario, 1)
+            let run = SimRun::from_builder(builder, ObjectSpec::default_apple(), scenario, 1)
                 .expect("attaches")
                 .without_trace();
-            let mut warm = 0;
-            while warm < 600 {
-                warm += u64::from(run.step());
-            }
-            let mut total = Duration::ZERO;
-            let mut done = 0;
-            while done < iters {
-                if run.advance_world() {
-                    let t = Instant::now();
-                    run.tick();
-                    total += t.elapsed();
-                    done += 1;
-                }
-            }
-            total
+            time_ticks(run, 600, iters)
         });
     });
     group.finish();
