@@ -27,6 +27,7 @@ pub mod hertz;
 mod object;
 mod run;
 mod scenario;
+pub mod stats;
 mod world;
 
 pub use catalog::Catalog;
