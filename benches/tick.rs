@@ -107,10 +107,7 @@ impl gentlegrip_core::ContactEstimator for LinearFieldForce {
                 -d.z / m.normal_gain_ut_per_n,
             );
         }
-        let c = &mut est.contacts[0];
-        c.valid = true;
-        c.force_n = f;
-        c.in_contact = f.z > 0.05;
+        est.contacts[0].set_force(f, 0.05);
         Ok(())
     }
 }

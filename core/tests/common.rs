@@ -128,10 +128,7 @@ impl ContactEstimator for TaxelForce {
         est: &mut Estimates,
     ) -> Result<(), StageError> {
         for f in 0..frame.fingers() {
-            let c = &mut est.contacts[f];
-            c.valid = true;
-            c.force_n = frame.taxels_of(f)[0];
-            c.in_contact = c.force_n.z > 0.05;
+            est.contacts[f].set_force(frame.taxels_of(f)[0], 0.05);
         }
         Ok(())
     }

@@ -22,6 +22,14 @@ pub struct ContactEstimate {
 }
 
 impl ContactEstimate {
+    /// Write this tick's estimate from a pad-frame force: valid, that force, and in
+    /// contact when its normal part exceeds `contact_threshold_n` (N). Real-time safe.
+    pub fn set_force(&mut self, force_n: Vector3<f64>, contact_threshold_n: f64) {
+        self.valid = true;
+        self.force_n = force_n;
+        self.in_contact = force_n.z > contact_threshold_n;
+    }
+
     /// Normal force in newtons (pad z).
     pub fn normal_n(&self) -> f64 {
         self.force_n.z

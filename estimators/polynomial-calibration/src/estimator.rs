@@ -149,10 +149,7 @@ impl ContactEstimator for PolynomialCalibration {
                 sum += Vector3::new(f[0], f[1], f[2]);
             }
             let force = sum / cal.taxels.len().max(1) as f64;
-            let c = &mut estimates.contacts[finger];
-            c.valid = true;
-            c.force_n = force;
-            c.in_contact = force.z > self.contact_threshold_n;
+            estimates.contacts[finger].set_force(force, self.contact_threshold_n);
         }
         Ok(())
     }

@@ -94,10 +94,7 @@ impl ContactEstimator for TaxelForceEstimator {
                 Combine::Mean => total / taxels.len() as f64,
                 Combine::Sum => total,
             };
-            let c = &mut estimates.contacts[finger];
-            c.valid = true;
-            c.force_n = force;
-            c.in_contact = force.z > self.contact_threshold_n;
+            estimates.contacts[finger].set_force(force, self.contact_threshold_n);
         }
         Ok(())
     }
