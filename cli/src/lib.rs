@@ -19,6 +19,7 @@ use gentlegrip_sim as _;
 use gentlegrip_taxel_force as _;
 
 pub mod commands;
+pub mod experiments;
 pub mod plot;
 
 /// The folder of preset pipelines shipped with the workspace.

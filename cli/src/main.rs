@@ -135,6 +135,35 @@ enum CalibrateSensor {
 enum Experiment {
     /// List the experiments this build can run.
     List,
+    /// Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9.
+    GentleGrasping {
+        /// Trials per object and method (the paper: 15).
+        #[arg(long, default_value_t = 15)]
+        trials: u64,
+        /// Seed of the experiment.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Only these objects (comma-separated names of the `gentle-grasping` catalog).
+        #[arg(long, value_delimiter = ',')]
+        objects: Vec<String>,
+        /// Folder for objects.csv, trials.csv, report.json and the Fig 9 plots.
+        #[arg(long, default_value = "results/gentle-grasping")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+}
+
+/// Size rayon's global pool when `--threads` was given.
+fn set_threads(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global()
+            .context("configuring worker threads")?;
+    }
+    Ok(())
 }
 
 /// Write to stdout; a closed pipe (`| head`) ends output quietly instead of panicking.
@@ -242,12 +271,7 @@ fn dispatch(command: Command) -> Result<()> {
             if trials == 0 {
                 bail!("--trials must be at least 1");
             }
-            if let Some(n) = threads {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n.max(1))
-                    .build_global()
-                    .context("configuring worker threads")?;
-            }
+            set_threads(threads)?;
             let catalog = commands::inputs::catalog(&catalog)?;
             let chosen = if objects.is_empty() {
                 catalog.objects.clone()
@@ -354,7 +378,28 @@ fn dispatch(command: Command) -> Result<()> {
             }
         }
         Command::Experiment(Experiment::List) => {
-            emitln!("no experiments are built in yet: each paper's issue adds its own");
+            for (name, paper, what) in gentlegrip_cli::experiments::EXPERIMENTS {
+                emitln!("{name:<18} {paper}\n{:<18} {what}", "");
+            }
+        }
+        Command::Experiment(Experiment::GentleGrasping {
+            trials,
+            seed,
+            objects,
+            out,
+            threads,
+        }) => {
+            use gentlegrip_cli::experiments::gentle_grasping;
+            set_threads(threads)?;
+            let report = gentle_grasping::run(&gentle_grasping::Options {
+                trials,
+                seed,
+                objects,
+                out: Some(out),
+                progress: true,
+            })?;
+            emit!("{}", gentle_grasping::text(&report));
+            emitln!("on {} worker thread(s)", rayon::current_num_threads());
         }
     }
     Ok(())

@@ -35,6 +35,17 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// A tick label without floating-point residue (0.30000000000000004 → 0.3).
+fn label(t: f64) -> String {
+    let s = format!("{t:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
 /// "Nice" tick values covering [lo, hi].
 fn ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = (hi - lo).max(1e-12);
@@ -121,9 +132,10 @@ pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
             );
             let _ = writeln!(
                 s,
-                r#"<text x="{}" y="{:.1}" text-anchor="end">{t}</text>"#,
+                r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
                 LEFT - 5.0,
-                y + 4.0
+                y + 4.0,
+                label(t)
             );
         }
         for t in ticks(x0, x1) {
@@ -135,8 +147,9 @@ pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
             );
             let _ = writeln!(
                 s,
-                r#"<text x="{x:.1}" y="{}" text-anchor="middle">{t}</text>"#,
-                top + PANEL_H + 15.0
+                r#"<text x="{x:.1}" y="{}" text-anchor="middle">{}</text>"#,
+                top + PANEL_H + 15.0,
+                label(t)
             );
         }
         let _ = writeln!(
@@ -204,6 +217,14 @@ mod tests {
     fn ticks_are_round() {
         assert_eq!(ticks(0.0, 10.0), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
         assert_eq!(ticks(0.05, 0.95).first(), Some(&0.2));
+    }
+
+    #[test]
+    fn labels_carry_no_float_residue() {
+        assert_eq!(label(0.1 + 0.2), "0.3");
+        assert_eq!(label(-0.0), "0");
+        assert_eq!(label(20.0), "20");
+        assert_eq!(label(-0.05), "-0.05");
     }
 
     #[test]

@@ -179,9 +179,52 @@ fn missing_file_fails() {
 }
 
 #[test]
-fn experiment_group_exists() {
+fn experiment_list_names_the_built_in_experiments() {
     let o = gentlegrip(&["experiment", "list"]);
     assert!(o.status.success());
+    assert!(stdout(&o).contains("gentle-grasping"), "{}", stdout(&o));
+}
+
+#[test]
+fn gentle_grasping_experiment_reports_and_plots() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-exp000-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "experiment",
+        "gentle-grasping",
+        "--trials",
+        "2",
+        "--objects",
+        "potato-chip,cake",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "potato-chip",
+        "cake",
+        "Wilcoxon",
+        "paper Fig 10",
+        "12 trials in",
+    ] {
+        assert!(out.contains(needle), "missing {needle:?} in\n{out}");
+    }
+    let csv = std::fs::read_to_string(dir.join("objects.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 3, "{csv}");
+    // G1's fixed 1 N (taxel mean, about 4 N of grip) crushes the potato chip (breaks above 0.5 N).
+    let g1_chip = csv
+        .lines()
+        .find(|l| l.contains(",potato-chip,") && l.contains(",G1,"))
+        .unwrap();
+    let broken: usize = g1_chip.split(',').nth(6).unwrap().parse().unwrap();
+    assert_eq!(broken, 2, "{g1_chip}");
+    for object in ["potato-chip", "cake"] {
+        let svg = std::fs::read_to_string(dir.join(format!("fig9-{object}.svg"))).unwrap();
+        assert!(svg.contains("G2 on") && svg.contains("G3 on") && svg.contains("f_y"));
+    }
+    let bad = gentlegrip(&["experiment", "gentle-grasping", "--objects", "unicorn"]);
+    assert!(!bad.status.success());
+    assert!(stderr(&bad).contains("unicorn"), "{}", stderr(&bad));
 }
 
 #[test]
@@ -241,6 +284,20 @@ fn bad_catalog_file_is_located() {
         "a",
     ]);
     assert_located_failure(&o, &f, &[":4:", "objects[0].mass_kg"]);
+}
+
+#[test]
+fn batch_resolves_a_presets_calibration_file_beside_the_preset() {
+    let o = gentlegrip(&[
+        "batch",
+        "--pipeline",
+        &preset("baseline-magnetic.toml"),
+        "--objects",
+        "apple",
+        "--trials",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]

@@ -26,6 +26,7 @@ pub mod error;
 pub mod feed;
 pub mod handoff;
 pub mod msg;
+pub mod noise_floor;
 pub mod pipeline;
 pub mod registry;
 pub mod resources;
@@ -38,6 +39,7 @@ pub mod toml_file;
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;
+pub use noise_floor::ReleasedNoise;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,
     PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageRole, TickRecord,

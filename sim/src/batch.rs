@@ -18,6 +18,8 @@ pub struct PipelineSource {
     pub origin: String,
     /// The TOML text.
     pub text: String,
+    /// The folder relative paths in the text (calibration files) resolve against.
+    pub base_dir: Option<std::path::PathBuf>,
 }
 
 impl PipelineSource {
@@ -34,7 +36,11 @@ impl PipelineSource {
                 message: format!("cannot read file: {e}"),
             })
         })?;
-        Ok(PipelineSource { origin, text })
+        Ok(PipelineSource {
+            origin,
+            text,
+            base_dir: path.parent().map(std::path::Path::to_path_buf),
+        })
     }
 }
 
@@ -91,21 +97,35 @@ pub fn run_trials(
     specs: &[TrialSpec],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<(TrialOutcome, Vec<TraceRow>)>, SimError> {
+    run_trials_map(specs, progress, |outcome, trace| (outcome, trace))
+}
+
+/// [`run_trials`], reducing each trial with `reduce(outcome, trace)` on its worker
+/// as soon as it ends, so a large batch never holds every time series at once.
+pub fn run_trials_map<T: Send>(
+    specs: &[TrialSpec],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    reduce: impl Fn(TrialOutcome, Vec<TraceRow>) -> T + Sync,
+) -> Result<Vec<T>, SimError> {
     let done = AtomicUsize::new(0);
     let total = specs.len();
     specs
         .par_iter()
         .map(|spec| {
-            let config = PipelineConfig::from_toml(&spec.pipeline.text, &spec.pipeline.origin)?;
+            let source = &spec.pipeline;
+            let config =
+                gentlegrip_core::toml_file::with_base_dir(source.base_dir.as_deref(), || {
+                    PipelineConfig::from_toml(&source.text, &source.origin)
+                })?;
             let run = SimRun::new(
                 config,
                 spec.object.clone(),
                 (*spec.scenario).clone(),
                 spec.seed,
             )?;
-            let result = run.run();
+            let (outcome, trace) = run.run();
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(result)
+            Ok(reduce(outcome, trace))
         })
         .collect()
 }

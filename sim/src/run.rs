@@ -28,6 +28,13 @@ pub struct TraceRow {
     pub true_force_n: f64,
     /// The pipeline's estimated normal force of finger 0, newtons (NaN if none).
     pub measured_force_n: f64,
+    /// The pipeline's estimated tangential force of finger 0 along the lift, newtons:
+    /// the load the object hangs on the pad (−y in the pad frame; NaN if none).
+    pub measured_load_n: f64,
+    /// The slip detector's metric for finger 0 (α_d for `force_ratio`; 0 when none).
+    pub slip_metric: f64,
+    /// Whether the slip detector judged finger 0 slipping.
+    pub slip_flag: bool,
     /// The force target's setpoint for finger 0, newtons (NaN if not a force).
     pub target_force_n: f64,
     /// True friction force on the object, newtons.
@@ -339,10 +346,14 @@ impl SimRun {
                 _ => f64::NAN,
             };
             let c = &r.estimates.contacts[0];
+            let slip = r.slip.first().copied().unwrap_or_default();
             self.trace.push(TraceRow {
                 t_s: self.now.as_secs_f64(),
                 true_force_n: truth.grip_force_n[0],
                 measured_force_n: if c.valid { c.normal_n() } else { f64::NAN },
+                measured_load_n: if c.valid { -c.force_n.y } else { f64::NAN },
+                slip_metric: slip.metric,
+                slip_flag: slip.is_slipping(),
                 target_force_n: target,
                 friction_n: truth.friction_n,
                 finger_pos_m: truth.finger_pos_m[0],

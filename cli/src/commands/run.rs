@@ -135,15 +135,18 @@ pub fn run(
 /// Write the time series as CSV.
 pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
     let mut s = String::from(
-        "t_s,true_force_n,measured_force_n,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s\n",
+        "t_s,true_force_n,measured_force_n,measured_load_n,slip_metric,slip_flag,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s\n",
     );
     for r in trace {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.t_s,
             r.true_force_n,
             r.measured_force_n,
+            r.measured_load_n,
+            r.slip_metric,
+            u8::from(r.slip_flag),
             r.target_force_n,
             r.friction_n,
             r.finger_pos_m,

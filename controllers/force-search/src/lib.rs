@@ -36,8 +36,8 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, Requirement,
-    SlipEstimate, StageError, StartContext, TaskPhase, TickContext, Time,
+    ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, ReleasedNoise,
+    Requirement, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -87,8 +87,7 @@ pub struct ForceSearch {
 
 #[derive(Debug, Clone, PartialEq, Default)]
 struct State {
-    noise_max_n: f64,
-    released_for: Time,
+    noise: ReleasedNoise,
     f0_n: Option<f64>,
     f_d_n: f64,
     start_pos_m: Option<f64>,
@@ -247,13 +246,17 @@ impl Lifecycle for ForceSearch {
         }
         let n = ((self.mean_window_s / period).round() as usize).max(1);
         self.state.window = vec![0.0; n];
+        self.state.noise = ReleasedNoise::new(self.f0_window_s);
         Ok(())
     }
 
     fn reset(&mut self) {
         let window = std::mem::take(&mut self.state.window);
+        let mut noise = self.state.noise;
+        noise.reset();
         self.state = State {
             window,
+            noise,
             ..State::default()
         };
         self.state.window.fill(0.0);
@@ -299,10 +302,7 @@ impl ForceSearch {
             .map_or(0.0, |c| c.normal_n());
         match ctx.task.phase {
             TaskPhase::Idle => {
-                if st.released_for.as_secs_f64() < self.f0_window_s {
-                    st.noise_max_n = st.noise_max_n.max(fz.abs());
-                    st.released_for += ctx.period;
-                }
+                st.noise.observe(fz, ctx.period);
                 out.set_all(FingerSetpoint::Open);
                 return;
             }
@@ -312,11 +312,11 @@ impl ForceSearch {
             }
             TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {}
         }
-        let f0 = *st.f0_n.get_or_insert(if st.released_for > Time::ZERO {
-            st.noise_max_n + self.f0_margin_n
-        } else {
-            self.f0_default_n
-        });
+        let f0 = *st.f0_n.get_or_insert(
+            st.noise
+                .floor(self.f0_margin_n)
+                .unwrap_or(self.f0_default_n),
+        );
         if st.start_pos_m.is_none() {
             st.start_pos_m = ctx.gripper.positions.first().copied();
             st.f_d_n = match self.method {

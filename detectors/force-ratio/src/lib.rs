@@ -17,18 +17,26 @@
 //! | parameter | unit | default | meaning |
 //! |---|---|---|---|
 //! | `threshold` | 1 | 0.0 | o_s, "approaching zero" in the paper |
-//! | `min_delta_n` | N | 0.01 | noise floor of the differences (our guard, see below) |
+//! | `noise_window_s` | s | 4.0 | released period that measures the noise n_i (§III-A) |
+//! | `noise_margin_n` | N | 0.05 | α_s = f_0 = n_i + 0.05 N (§III-A) |
+//! | `min_delta_n` | N | 0.01 | the change floor when no released period was seen (ours) |
 //!
-//! Deviation, stated: the paper does not say how Δf_z ≈ 0 is handled. Here a
-//! difference smaller than `min_delta_n` counts as no change: when both are below
-//! it the finger is judged stable, and |Δf_z| is floored at `min_delta_n` (keeping
-//! its sign) so the ratio never divides by zero. The default is about 2.5 σ of the
-//! simulated fingertip's calibrated tick-to-tick noise.
+//! **The change floor α_s.** The paper sets α_s = f_0 and reads it as "a change in
+//! grasping force between t and t + 1 larger than f_0 indicates slip" (§III-A). So a
+//! tick whose |Δf_y| and |Δf_z| are both below α_s is no decision (stable): without
+//! this, sensor noise alone makes Δf_y/Δf_z negative on about half the ticks. The
+//! detector measures n_i itself, exactly as the force search measures f_0: the largest
+//! |f_z| over the first `noise_window_s` of the released (idle) phase. |Δf_z| below
+//! the floor is floored at it (keeping its sign), so the ratio never divides by zero.
+//!
+//! Deviation, stated: the paper does not say how Δf_z ≈ 0 is handled; flooring the
+//! denominator is ours, as is `min_delta_n` for pipelines that never see a released
+//! phase (about 2.5 σ of the simulated fingertip's calibrated tick-to-tick noise).
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, Lifecycle, Provision, Requirement, SlipDetector, SlipEstimate, SlipState,
-    StageError, TactileFrame, TickContext,
+    Estimates, Lifecycle, Provision, ReleasedNoise, Requirement, SlipDetector, SlipEstimate,
+    SlipState, StageError, StartContext, TactileFrame, TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -40,18 +48,27 @@ const MAX_FINGERS: usize = 5;
 pub struct ForceRatioDetector {
     /// o_s: slip when Δf_y/Δf_z falls below it (default 0).
     pub threshold: f64,
-    /// Differences below this are no change, N (default 0.01 N).
+    /// Released period that measures the noise n_i, s (default 4 s).
+    pub noise_window_s: f64,
+    /// α_s = n_i + this margin, N (default 0.05 N).
+    pub noise_margin_n: f64,
+    /// The change floor when no released period was seen, N (default 0.01 N).
     pub min_delta_n: f64,
     #[serde(skip)]
     last: [Option<(f64, f64)>; MAX_FINGERS],
+    #[serde(skip)]
+    noise: ReleasedNoise,
 }
 
 impl Default for ForceRatioDetector {
     fn default() -> Self {
         ForceRatioDetector {
             threshold: 0.0,
+            noise_window_s: 4.0,
+            noise_margin_n: 0.05,
             min_delta_n: 0.01,
             last: [None; MAX_FINGERS],
+            noise: ReleasedNoise::new(4.0),
         }
     }
 }
@@ -68,19 +85,35 @@ impl ForceRatioDetector {
             "o_s: slip when Δf_y/Δf_z < o_s",
         ),
         ParamSpec::float(
+            "noise_window_s",
+            "s",
+            4.0,
+            0.0,
+            60.0,
+            "released period measuring the noise n_i",
+        ),
+        ParamSpec::float("noise_margin_n", "N", 0.05, 0.0, 10.0, "α_s = n_i + margin"),
+        ParamSpec::float(
             "min_delta_n",
             "N",
             0.01,
             0.0,
             10.0,
-            "noise floor of the force differences",
+            "change floor without a released period",
         ),
     ];
 
+    /// α_s: the change floor in use, N (n_i + margin once a released period was seen).
+    pub fn change_floor_n(&self) -> f64 {
+        self.noise
+            .floor(self.noise_margin_n)
+            .unwrap_or(self.min_delta_n)
+    }
+
     /// The ratio and the slip decision for one finger's change (Δf_y, Δf_z).
-    /// Returns `None` when both changes are below the noise floor.
+    /// Returns `None` when both changes are below the change floor α_s.
     pub fn judge(&self, d_fy: f64, d_fz: f64) -> Option<(f64, bool)> {
-        let floor = self.min_delta_n;
+        let floor = self.change_floor_n();
         if d_fy.abs() < floor && d_fz.abs() < floor {
             return None;
         }
@@ -95,8 +128,14 @@ impl ForceRatioDetector {
 }
 
 impl Lifecycle for ForceRatioDetector {
+    fn start(&mut self, _ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        self.noise = ReleasedNoise::new(self.noise_window_s);
+        Ok(())
+    }
+
     fn reset(&mut self) {
         self.last = [None; MAX_FINGERS];
+        self.noise.reset();
     }
 }
 
@@ -113,6 +152,13 @@ impl SlipDetector for ForceRatioDetector {
         estimates: &Estimates,
         slip: &mut [SlipEstimate],
     ) -> Result<(), StageError> {
+        if let Some(c) = estimates
+            .contacts
+            .first()
+            .filter(|c| c.valid && ctx.task.phase == TaskPhase::Idle)
+        {
+            self.noise.observe(c.normal_n(), ctx.period);
+        }
         for (i, (c, out)) in estimates
             .contacts
             .iter()
@@ -166,7 +212,7 @@ impl SlipDetector for ForceRatioDetector {
 
 gentlegrip_core::register_plugin!(ForceRatioDetector, kind: Detector, name: "force_ratio",
     paper: "gentle-grasping-magnetic-sensors (§II-C, eq 2)",
-    equation: "s_c = 1 if Δf_y/Δf_z < o_s; α_d = |Δf_y/Δf_z|",
+    equation: "s_c = 1 if Δf_y/Δf_z < o_s (changes below α_s = f_0 ignored); α_d = |Δf_y/Δf_z|",
     summary: "slip from the ratio of tangential to normal force changes",
     params: ForceRatioDetector::PARAMS);
 

@@ -11,7 +11,10 @@ pub const TAXELS: usize = 4;
 /// For taxel k with dome force f = (fx, fy, fz) in newtons:
 /// - normal response saturates: s = fz / (1 + fz / `saturation_force_n`);
 /// - through the silicone skin (in use, not during calibration) the dome also sees a
-///   shear f_y + `skin_coupling` · f_z — the normal/shear coupling paper 000 §II-A notes;
+///   shear f_y − `skin_coupling` · f_z — the normal/shear coupling paper 000 §II-A notes.
+///   The sign follows the paper's account (§II-D, §III-B): the coupled reading moves
+///   with the load the object hangs on the pad (−y in gentlegrip's pad frame), so
+///   squeezing alone makes Δf_y/Δf_z small and positive, not a slip;
 /// - B = B_rest,k + (`shear_gain_ut_per_n` · fx, `shear_gain_ut_per_n` · fy,
 ///   −`normal_gain_ut_per_n` · s) + `cross_gain_ut_per_n2` · (fx·s, fy·s, fx² + fy²)
 ///   (a weak nonlinear mixing, so a cubic fit is needed and not exact);
@@ -215,7 +218,7 @@ impl MagneticModel {
     ) -> Vector3<f64> {
         let coupled = Vector3::new(
             applied_n.x,
-            applied_n.y + self.skin_coupling * applied_n.z.max(0.0),
+            applied_n.y - self.skin_coupling * applied_n.z.max(0.0),
             applied_n.z,
         );
         let alpha = if self.relaxation_s > 0.0 {
@@ -278,7 +281,8 @@ mod tests {
         let m = MagneticModel::default();
         let mut s = TaxelState::default();
         let seen = m.through_skin(&mut s, Vector3::new(0.0, 0.0, 2.0), 0.01);
-        assert!((seen.y - 0.24).abs() < 1e-12);
+        // Pressing reads as load along −y (the direction an object pulls the pad).
+        assert!((seen.y + 0.24).abs() < 1e-12, "{}", seen.y);
     }
 
     #[test]

@@ -106,6 +106,6 @@ impl TactileSensor for SimMagnetic2x2 {
 
 gentlegrip_core::register_plugin!(SimMagnetic2x2, kind: Sensor, name: "sim_magnetic_2x2",
     paper: "gentle-grasping-magnetic-sensors (§II-A: 2×2 MLX90393 fingertip, 100 Hz)",
-    equation: "B = B_rest + G·[fx, fy + c·fz, fz/(1 + fz/f_sat)] + mixing + noise, quantised; slow skin relaxation",
+    equation: "B = B_rest + G·[fx, fy − c·fz, fz/(1 + fz/f_sat)] + mixing + noise, quantised; slow skin relaxation",
     summary: "simulated magnetic 2x2 fingertip: raw 3-axis field per taxel in µT",
     params: MagneticModel::PARAMS);

@@ -79,9 +79,10 @@ fn pressing_shows_the_skins_shear_coupling() {
     let (rest, t) = mean_field(&mut s, &mut tx, &mut f, 0, 0.0, 0.0, 400);
     let (pressed, _) = mean_field(&mut s, &mut tx, &mut f, t, 3.0, 0.0, 400);
     // Pure normal load, yet B_y moves: a centred 3 N contact puts 0.75 N on each
-    // taxel, and the skin turns it into 0.12 × 0.75 N × 150 µT/N ≈ 13.5 µT of shear field.
+    // taxel, and the skin turns it into 0.12 × 0.75 N × 150 µT/N ≈ 13.5 µT of shear field,
+    // along −y: it reads as load in the lift direction, as paper 000 §II-D describes.
     let shift = pressed.y - rest.y;
-    assert!((shift - 13.5).abs() < 1.5, "{shift} µT");
+    assert!((shift + 13.5).abs() < 1.5, "{shift} µT");
 }
 
 #[test]

@@ -1,0 +1,724 @@
+//! `gentlegrip experiment gentle-grasping`: paper 000's grasping experiment (§III-C).
+//!
+//! The paper's protocol: 28 everyday objects (catalog `gentle-grasping`, in the
+//! paper's id order), 15 trials each, with G1 (fixed 1 N), G2 (fixed step δf = f_0/5)
+//! and G3 (dynamic step, eq 5) on a parallel gripper lifting at 1 mm/s (scenario
+//! `gentle-grasping`). The paper's metrics, computed from the fingertip's reading
+//! as the paper does (§III-C):
+//!
+//! - s_r: share of trials that lift the object without breaking or dropping it
+//!   (scored against the simulator's ground truth);
+//! - f_g: the mean sensor normal force f_z (taxel mean, N) over the final 4-s hold
+//!   of a successful trial;
+//! - t_g: the time from the start of the lift (f̂_d = f_0) until f_z first comes
+//!   within 5 % of f_g, seconds (our reading of "the time from f_0 to f_g during
+//!   lifting").
+//!
+//! G2 and G3 are compared with the two-sided Wilcoxon signed-rank test over objects,
+//! on the per-object success rate and on the per-object mean t_g (objects where
+//! both methods succeeded at least once), as in the paper's Fig 10.
+
+use anyhow::{Context, Result, bail};
+use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
+use gentlegrip_sim::stats::{Wilcoxon, wilcoxon_signed_rank};
+use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow, TrialOutcome};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The three methods, in the order of the paper's tables.
+pub const METHODS: [&str; 3] = ["G1", "G2", "G3"];
+
+/// The objects of the paper's Fig 9 (force traces of G2 and G3).
+pub const FIG9_OBJECTS: [&str; 4] = ["orange", "potato-chip", "cake", "fish"];
+
+/// The paper's Fig 10 p-values (Wilcoxon, G2 vs G3): success rate, t_g.
+pub const PAPER_P_VALUES: (f64, f64) = (0.00032, 0.00020);
+
+/// Ids of the objects the paper reports G1 destroying (§III-D1: banana, tofu,
+/// potato chip, fish).
+pub const PAPER_G1_BROKEN_IDS: [usize; 4] = [9, 11, 17, 21];
+
+/// Band around f_g that ends t_g.
+const T_G_BAND: f64 = 0.05;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Trials per object and method (paper: 15).
+    pub trials: u64,
+    /// Seed of the experiment (each trial's seed derives from it).
+    pub seed: u64,
+    /// Only these objects (all 28 when empty).
+    pub objects: Vec<String>,
+    /// Folder for objects.csv, report.json and the Fig 9 plots (none: no files).
+    pub out: Option<PathBuf>,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+/// One trial, reduced to the paper's metrics.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialMetrics {
+    /// 0, 1, 2 for G1, G2, G3.
+    #[serde(skip)]
+    pub method: usize,
+    /// Object name.
+    pub object: String,
+    /// Lifted, not broken, not dropped.
+    pub success: bool,
+    /// Broke.
+    pub broken: bool,
+    /// Slid out.
+    pub dropped: bool,
+    /// f_g: mean sensor f_z over the final hold, N (NaN unless successful).
+    pub f_g_n: f64,
+    /// t_g: lift start to f_z within 5 % of f_g, s (NaN unless successful).
+    pub t_g_s: f64,
+    /// Control ticks the slip detector flagged after the lift began.
+    pub slip_ticks: u32,
+    /// Mean true grip force over the final hold, N.
+    pub true_f_g_n: f64,
+}
+
+/// One method on one object.
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodStats {
+    /// Trials run.
+    pub trials: usize,
+    /// s_r, 0–1.
+    pub success_rate: f64,
+    /// Trials that broke the object.
+    pub broken: usize,
+    /// Trials that dropped it.
+    pub dropped: usize,
+    /// f_g over successful trials: mean, sd (N, taxel mean).
+    pub f_g_n: (f64, f64),
+    /// t_g over successful trials: mean, sd (s).
+    pub t_g_s: (f64, f64),
+    /// Mean slip-flagged ticks per trial after the lift began.
+    pub slip_ticks: f64,
+}
+
+/// One object's row of the table.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObjectRow {
+    /// The paper's id (1-based, catalog order).
+    pub id: usize,
+    /// Name.
+    pub object: String,
+    /// Whether the catalog gives it a break force.
+    pub fragile: bool,
+    /// G1, G2, G3.
+    pub methods: [MethodStats; 3],
+}
+
+/// One method over all objects.
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodSummary {
+    /// "G1", "G2" or "G3".
+    pub method: &'static str,
+    /// Mean of the per-object success rates, 0–1.
+    pub mean_success_rate: f64,
+    /// Objects lifted in at least one trial.
+    pub objects_with_success: usize,
+    /// Fragile objects broken in at least one trial, by id.
+    pub fragile_broken_ids: Vec<usize>,
+    /// Trials that broke an object.
+    pub broken_trials: usize,
+    /// Mean f_g over successful trials, N.
+    pub mean_f_g_n: f64,
+    /// Mean t_g over successful trials, s.
+    pub mean_t_g_s: f64,
+}
+
+/// The experiment's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Per object.
+    pub rows: Vec<ObjectRow>,
+    /// Per method.
+    pub summary: Vec<MethodSummary>,
+    /// Wilcoxon G2 vs G3 on per-object success rates.
+    pub wilcoxon_success: Option<Wilcoxon>,
+    /// Wilcoxon G2 vs G3 on per-object mean t_g.
+    pub wilcoxon_t_g: Option<Wilcoxon>,
+    /// Objects entering the t_g test.
+    pub t_g_pairs: usize,
+    /// Trials run.
+    pub trials_run: usize,
+    /// Wall time of the trials, s.
+    pub wall_s: f64,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// The paper's metrics of one trial from its outcome and time series.
+pub fn trial_metrics(
+    method: usize,
+    outcome: &TrialOutcome,
+    trace: &[TraceRow],
+    lift_start_s: f64,
+    hold_start_s: f64,
+) -> TrialMetrics {
+    let hold: Vec<f64> = trace
+        .iter()
+        .filter(|r| r.t_s >= hold_start_s && r.measured_force_n.is_finite())
+        .map(|r| r.measured_force_n)
+        .collect();
+    let (f_g, t_g) = if outcome.success && !hold.is_empty() {
+        let f_g = hold.iter().sum::<f64>() / hold.len() as f64;
+        let t_g = trace
+            .iter()
+            .filter(|r| r.t_s >= lift_start_s)
+            .find(|r| r.measured_force_n >= (1.0 - T_G_BAND) * f_g)
+            .map_or(f64::NAN, |r| r.t_s - lift_start_s);
+        (f_g, t_g)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    TrialMetrics {
+        method,
+        object: outcome.object.clone(),
+        success: outcome.success,
+        broken: outcome.broken,
+        dropped: outcome.dropped,
+        f_g_n: f_g,
+        t_g_s: t_g,
+        slip_ticks: trace
+            .iter()
+            .filter(|r| r.t_s >= lift_start_s && r.slip_flag)
+            .count() as u32,
+        true_f_g_n: outcome.mean_hold_force_n,
+    }
+}
+
+fn method_stats(trials: &[&TrialMetrics]) -> MethodStats {
+    let ok: Vec<&&TrialMetrics> = trials.iter().filter(|t| t.success).collect();
+    let n = trials.len().max(1) as f64;
+    MethodStats {
+        trials: trials.len(),
+        success_rate: ok.len() as f64 / n,
+        broken: trials.iter().filter(|t| t.broken).count(),
+        dropped: trials.iter().filter(|t| t.dropped).count(),
+        f_g_n: mean_sd(&ok.iter().map(|t| t.f_g_n).collect::<Vec<_>>()),
+        t_g_s: mean_sd(
+            &ok.iter()
+                .map(|t| t.t_g_s)
+                .filter(|v| v.is_finite())
+                .collect::<Vec<_>>(),
+        ),
+        slip_ticks: trials.iter().map(|t| f64::from(t.slip_ticks)).sum::<f64>() / n,
+    }
+}
+
+fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
+    let v: Vec<f64> = values.filter(|v| v.is_finite()).collect();
+    mean_sd(&v).0
+}
+
+/// Run the experiment.
+pub fn run(opts: &Options) -> Result<Report> {
+    if opts.trials == 0 {
+        bail!("--trials must be at least 1");
+    }
+    let catalog = Catalog::builtin("gentle-grasping")?;
+    let scenario = Scenario::builtin("gentle-grasping")?;
+    let lift_start_s = scenario
+        .start_of_last(PhaseKind::Lift)
+        .context("scenario `gentle-grasping` has no lift phase")?
+        .as_secs_f64();
+    let hold_start_s = scenario
+        .start_of_last(PhaseKind::Hold)
+        .context("scenario `gentle-grasping` has no hold phase")?
+        .as_secs_f64();
+    let objects: Vec<_> = if opts.objects.is_empty() {
+        catalog.objects.clone()
+    } else {
+        opts.objects
+            .iter()
+            .map(|name| catalog.get(name).cloned())
+            .collect::<Result<_, _>>()?
+    };
+    let presets = crate::pipelines_dir();
+    let sources = METHODS
+        .iter()
+        .map(|m| {
+            let path = presets.join(format!("gentle-{}.toml", m.to_lowercase()));
+            PipelineSource::load(&path)
+                .map(Arc::new)
+                .with_context(|| format!("cannot load the preset {}", path.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let specs = batch::grid(
+        &sources,
+        &objects,
+        Arc::new(scenario),
+        opts.trials,
+        opts.seed,
+    );
+    let fig9_seed = trial_seed(opts.seed, 0);
+
+    let bar = if opts.progress {
+        ProgressBar::new(specs.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} trials {bar:40} {pos}/{len} ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    // Each trial is reduced to its metrics on its worker; only Fig 9's traces are kept.
+    let results = batch::run_trials_map(
+        &specs,
+        &|done, _| bar.set_position(done as u64),
+        |outcome, trace| {
+            let method = METHODS
+                .iter()
+                .position(|m| outcome.pipeline == format!("gentle-{}", m.to_lowercase()))
+                .unwrap_or(0);
+            let metrics = trial_metrics(method, &outcome, &trace, lift_start_s, hold_start_s);
+            let keep = method > 0
+                && outcome.seed == fig9_seed
+                && FIG9_OBJECTS.contains(&outcome.object.as_str());
+            (metrics, keep.then_some(trace))
+        },
+    )?;
+    bar.finish_and_clear();
+    let wall_s = started.elapsed().as_secs_f64();
+
+    let mut metrics = Vec::with_capacity(results.len());
+    let mut fig9: Vec<(String, usize, Vec<TraceRow>)> = Vec::new();
+    for (m, trace) in results {
+        if let Some(trace) = trace {
+            fig9.push((m.object.clone(), m.method, trace));
+        }
+        metrics.push(m);
+    }
+
+    let rows: Vec<ObjectRow> = catalog
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| objects.iter().any(|x| x.name == o.name))
+        .map(|(k, o)| {
+            let of = |m: usize| -> Vec<&TrialMetrics> {
+                metrics
+                    .iter()
+                    .filter(|t| t.method == m && t.object == o.name)
+                    .collect()
+            };
+            ObjectRow {
+                id: k + 1,
+                object: o.name.clone(),
+                fragile: o.break_force_n.is_some(),
+                methods: [
+                    method_stats(&of(0)),
+                    method_stats(&of(1)),
+                    method_stats(&of(2)),
+                ],
+            }
+        })
+        .collect();
+
+    let summary = (0..3)
+        .map(|m| MethodSummary {
+            method: METHODS[m],
+            mean_success_rate: finite_mean(rows.iter().map(|r| r.methods[m].success_rate)),
+            objects_with_success: rows
+                .iter()
+                .filter(|r| r.methods[m].success_rate > 0.0)
+                .count(),
+            fragile_broken_ids: rows
+                .iter()
+                .filter(|r| r.fragile && r.methods[m].broken > 0)
+                .map(|r| r.id)
+                .collect(),
+            broken_trials: rows.iter().map(|r| r.methods[m].broken).sum(),
+            mean_f_g_n: finite_mean(
+                metrics
+                    .iter()
+                    .filter(|t| t.method == m && t.success)
+                    .map(|t| t.f_g_n),
+            ),
+            mean_t_g_s: finite_mean(
+                metrics
+                    .iter()
+                    .filter(|t| t.method == m && t.success)
+                    .map(|t| t.t_g_s),
+            ),
+        })
+        .collect();
+
+    let sr2: Vec<f64> = rows.iter().map(|r| r.methods[1].success_rate).collect();
+    let sr3: Vec<f64> = rows.iter().map(|r| r.methods[2].success_rate).collect();
+    let (tg2, tg3): (Vec<f64>, Vec<f64>) = rows
+        .iter()
+        .map(|r| (r.methods[1].t_g_s.0, r.methods[2].t_g_s.0))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .unzip();
+
+    let mut report = Report {
+        wilcoxon_success: wilcoxon_signed_rank(&sr2, &sr3),
+        wilcoxon_t_g: wilcoxon_signed_rank(&tg2, &tg3),
+        t_g_pairs: tg2.len(),
+        rows,
+        summary,
+        trials_run: metrics.len(),
+        wall_s,
+        files: Vec::new(),
+    };
+    if let Some(dir) = &opts.out {
+        report.files = write_files(dir, &report, &metrics, &fig9)?;
+    }
+    Ok(report)
+}
+
+fn write_files(
+    dir: &Path,
+    report: &Report,
+    metrics: &[TrialMetrics],
+    fig9: &[(String, usize, Vec<TraceRow>)],
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut files = Vec::new();
+    let mut write = |name: &str, text: String| -> Result<()> {
+        let path = dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        files.push(path);
+        Ok(())
+    };
+    let mut csv = String::from(
+        "id,object,fragile,method,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,slip_ticks\n",
+    );
+    for r in &report.rows {
+        for (m, s) in r.methods.iter().enumerate() {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                r.id,
+                r.object,
+                r.fragile,
+                METHODS[m],
+                s.trials,
+                s.success_rate,
+                s.broken,
+                s.dropped,
+                s.f_g_n.0,
+                s.f_g_n.1,
+                s.t_g_s.0,
+                s.t_g_s.1,
+                s.slip_ticks
+            );
+        }
+    }
+    write("objects.csv", csv)?;
+    let mut trials =
+        String::from("method,object,success,broken,dropped,f_g_n,t_g_s,slip_ticks,true_f_g_n\n");
+    for t in metrics {
+        let _ = writeln!(
+            trials,
+            "{},{},{},{},{},{},{},{},{}",
+            METHODS[t.method],
+            t.object,
+            t.success,
+            t.broken,
+            t.dropped,
+            t.f_g_n,
+            t.t_g_s,
+            t.slip_ticks,
+            t.true_f_g_n
+        );
+    }
+    write("trials.csv", trials)?;
+    write(
+        "report.json",
+        serde_json::to_string_pretty(report).context("cannot encode the report")?,
+    )?;
+    for object in FIG9_OBJECTS {
+        let traces: Vec<(usize, &[TraceRow])> = fig9
+            .iter()
+            .filter(|(o, _, _)| o == object)
+            .map(|(_, m, t)| (*m, t.as_slice()))
+            .collect();
+        if !traces.is_empty() {
+            write(&format!("fig9-{object}.svg"), fig9_svg(object, &traces))?;
+        }
+    }
+    Ok(files)
+}
+
+/// The paper's Fig 9 for one object: f̂_d, f_y and f_z over time, one panel per method.
+pub fn fig9_svg(object: &str, traces: &[(usize, &[TraceRow])]) -> String {
+    use crate::plot::{Panel, Series, svg};
+    let titles: Vec<String> = traces
+        .iter()
+        .map(|(m, _)| format!("{} on {object}: fingertip forces (taxel mean)", METHODS[*m]))
+        .collect();
+    let panels: Vec<Panel<'_>> = traces
+        .iter()
+        .zip(&titles)
+        .map(|((_, trace), title)| {
+            let pts = |f: fn(&TraceRow) -> f64| -> Vec<(f64, f64)> {
+                trace.iter().map(|r| (r.t_s, f(r))).collect()
+            };
+            Panel {
+                title,
+                y_label: "force [N]",
+                series: vec![
+                    Series {
+                        name: "f_d (desired)",
+                        color: "#2ca02c",
+                        points: pts(|r| r.target_force_n),
+                    },
+                    Series {
+                        name: "f_z (normal)",
+                        color: "#1f77b4",
+                        points: pts(|r| r.measured_force_n),
+                    },
+                    Series {
+                        name: "f_y (lift load)",
+                        color: "#ff7f0e",
+                        points: pts(|r| r.measured_load_n),
+                    },
+                ],
+            }
+        })
+        .collect();
+    svg(
+        &format!("paper 000 Fig 9 reproduction: {object}"),
+        "time [s]",
+        &panels,
+    )
+}
+
+fn pct(v: f64) -> String {
+    format!("{:.0}%", 100.0 * v)
+}
+
+fn pm(v: (f64, f64), digits: usize) -> String {
+    if v.0.is_finite() {
+        format!("{:.*}±{:.*}", digits, v.0, digits, v.1)
+    } else {
+        "–".to_string()
+    }
+}
+
+fn p_text(w: &Option<Wilcoxon>) -> String {
+    match w {
+        Some(w) => format!(
+            "p = {:.5} (n = {}, W = {}, {})",
+            w.p_value,
+            w.n,
+            w.statistic,
+            if w.exact { "exact" } else { "normal approx." }
+        ),
+        None => "not computable (no non-zero paired difference)".to_string(),
+    }
+}
+
+/// The report as text: the per-object table, the per-method summary, the tests and
+/// the paper's findings beside ours.
+pub fn text(report: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>3} {:<15} {:>4} {:>11} {:>4} {:>11} {:>11} {:>4} {:>11} {:>11}",
+        "id", "object", "G1", "f_g [N]", "G2", "f_g [N]", "t_g [s]", "G3", "f_g [N]", "t_g [s]"
+    );
+    for r in &report.rows {
+        let [g1, g2, g3] = &r.methods;
+        let _ = writeln!(
+            s,
+            "{:>3} {:<15} {:>4} {:>11} {:>4} {:>11} {:>11} {:>4} {:>11} {:>11}{}",
+            r.id,
+            r.object,
+            pct(g1.success_rate),
+            pm(g1.f_g_n, 2),
+            pct(g2.success_rate),
+            pm(g2.f_g_n, 2),
+            pm(g2.t_g_s, 1),
+            pct(g3.success_rate),
+            pm(g3.f_g_n, 2),
+            pm(g3.t_g_s, 1),
+            if r.fragile {
+                format!(
+                    "  fragile; broken G1 {} G2 {} G3 {}",
+                    g1.broken, g2.broken, g3.broken
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "(s_r: success rate; f_g: mean fingertip f_z over the final 4 s, taxel mean; t_g: lift start to f_z within 5 % of f_g; mean ± sd over successful trials)\n"
+    );
+    let _ = writeln!(
+        s,
+        "{:<6} {:>8} {:>15} {:>14} {:>16} {:>10} {:>10}",
+        "method",
+        "mean s_r",
+        "objects lifted",
+        "broken trials",
+        "fragile broken",
+        "mean f_g",
+        "mean t_g"
+    );
+    for m in &report.summary {
+        let _ = writeln!(
+            s,
+            "{:<6} {:>8} {:>12}/{:<2} {:>14} {:>16} {:>8.3} N {:>8.2} s",
+            m.method,
+            pct(m.mean_success_rate),
+            m.objects_with_success,
+            report.rows.len(),
+            m.broken_trials,
+            m.fragile_broken_ids.len(),
+            m.mean_f_g_n,
+            m.mean_t_g_s
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Wilcoxon signed-rank, G2 vs G3 over objects (two-sided):\n  success rate: {}   paper Fig 10: p = {}\n  t_g ({} objects lifted by both): {}   paper Fig 10: p = {}",
+        p_text(&report.wilcoxon_success),
+        PAPER_P_VALUES.0,
+        report.t_g_pairs,
+        p_text(&report.wilcoxon_t_g),
+        PAPER_P_VALUES.1
+    );
+    let [g1, g2, g3] = [&report.summary[0], &report.summary[1], &report.summary[2]];
+    let fragile = report.rows.iter().filter(|r| r.fragile).count();
+    let ids = |v: &[usize]| {
+        v.iter()
+            .map(|i| format!("id{i}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "\npaper 000 finding                              | this run"
+    );
+    let _ = writeln!(
+        s,
+        "G1 (1 N) breaks fragile items (ids 9, 11, 17, 21) | G1 broke {} of {} fragile objects at least once ({})",
+        g1.fragile_broken_ids.len(),
+        fragile,
+        ids(&g1.fragile_broken_ids)
+    );
+    let _ = writeln!(
+        s,
+        "G2 breaks none but fails some (ids 9, 11)        | G2 broke {} fragile objects ({}); lifted {}/{} objects, mean s_r {}",
+        g2.fragile_broken_ids.len(),
+        ids(&g2.fragile_broken_ids),
+        g2.objects_with_success,
+        report.rows.len(),
+        pct(g2.mean_success_rate)
+    );
+    let _ = writeln!(
+        s,
+        "G3: higher s_r than G2, lower t_g (p < 0.05)     | G3 mean s_r {} vs G2 {}; mean t_g {:.2} s vs {:.2} s; p = {} and {}",
+        pct(g3.mean_success_rate),
+        pct(g2.mean_success_rate),
+        g3.mean_t_g_s,
+        g2.mean_t_g_s,
+        report
+            .wilcoxon_success
+            .map_or("–".to_string(), |w| format!("{:.5}", w.p_value)),
+        report
+            .wilcoxon_t_g
+            .map_or("–".to_string(), |w| format!("{:.5}", w.p_value)),
+    );
+    let flags: Vec<String> = (0..3)
+        .map(|m| {
+            let mean = finite_mean(report.rows.iter().map(|r| r.methods[m].slip_ticks));
+            format!("{} {:.1}", METHODS[m], mean)
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "\nslip-flagged ticks per trial after the lift began (what drives the search): {}",
+        flags.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "{} trials in {:.2} s wall",
+        report.trials_run, report.wall_s
+    );
+    for f in &report.files {
+        let _ = writeln!(s, "wrote {}", f.display());
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(t: f64, fz: f64) -> TraceRow {
+        TraceRow {
+            t_s: t,
+            measured_force_n: fz,
+            ..TraceRow::default()
+        }
+    }
+
+    #[test]
+    fn f_g_is_the_hold_mean_and_t_g_runs_from_the_lift_to_the_band() {
+        let trace: Vec<TraceRow> = (0..200)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                row(
+                    t,
+                    if t < 5.0 {
+                        0.1
+                    } else {
+                        0.1 + (t - 5.0).min(4.0) * 0.1
+                    },
+                )
+            })
+            .collect();
+        let outcome = TrialOutcome {
+            object: "x".into(),
+            pipeline: "gentle-g3".into(),
+            seed: 1,
+            lifted: true,
+            broken: false,
+            dropped: false,
+            success: true,
+            max_grip_force_n: 0.0,
+            mean_hold_force_n: 0.0,
+            time_to_grip_s: 0.0,
+            minimum_force_n: 0.0,
+            overload_n: 0.0,
+            squeeze_work_j: 0.0,
+            excess_impulse_n_s: 0.0,
+            max_indentation_m: 0.0,
+            permanent_indentation_m: 0.0,
+            max_deformation_pct: 0.0,
+            slip_distance_m: 0.0,
+            final_height_m: 0.0,
+            final_mass_kg: 0.0,
+            interventions: Default::default(),
+            faulted_ticks: 0,
+            ticks: 0,
+            sim_time_s: 0.0,
+        };
+        let m = trial_metrics(2, &outcome, &trace, 5.0, 15.0);
+        assert!((m.f_g_n - 0.5).abs() < 1e-9, "{}", m.f_g_n);
+        // f_z reaches 0.95 × 0.5 = 0.475 N at t = 8.75 s; the first sample at or above is 8.8 s.
+        assert!((m.t_g_s - 3.8).abs() < 1e-9, "{}", m.t_g_s);
+        let failed = TrialOutcome {
+            success: false,
+            ..outcome
+        };
+        assert!(trial_metrics(2, &failed, &trace, 5.0, 15.0).f_g_n.is_nan());
+    }
+}

@@ -1,0 +1,74 @@
+//! The released-state noise floor of a force signal.
+//!
+//! Paper 000 (Algorithm 1, §III-A) sets its initial force and its slip-change
+//! threshold from the same measurement: the largest |f| the tactile sensor reports
+//! over the first seconds with the gripper open, plus a small margin
+//! (f_0 = n_i + 0.05 N, and α_s = f_0). Every stage that needs that number keeps a
+//! [`ReleasedNoise`] and feeds it the same ticks, so they agree on it.
+
+use crate::Time;
+
+/// The largest absolute value of a signal over its first `window` of released ticks.
+/// Real-time safe: no allocation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReleasedNoise {
+    window: Time,
+    seen: Time,
+    max_abs: f64,
+}
+
+impl ReleasedNoise {
+    /// A floor measured over the first `window_s` seconds of released ticks.
+    pub fn new(window_s: f64) -> Self {
+        ReleasedNoise {
+            window: Time::from_secs_f64(window_s),
+            ..ReleasedNoise::default()
+        }
+    }
+
+    /// Record one released tick of length `period` with value `value` (newtons).
+    /// Ticks after the window, and non-finite values, are ignored.
+    pub fn observe(&mut self, value: f64, period: Time) {
+        if self.seen < self.window && value.is_finite() {
+            self.max_abs = self.max_abs.max(value.abs());
+            self.seen = self.seen.saturating_add(period);
+        }
+    }
+
+    /// n_i + `margin`, once any released tick was seen; `None` before.
+    pub fn floor(&self, margin: f64) -> Option<f64> {
+        (self.seen > Time::ZERO).then_some(self.max_abs + margin)
+    }
+
+    /// Forget what was seen (a new trial).
+    pub fn reset(&mut self) {
+        *self = ReleasedNoise::new(0.0).with_window(self.window);
+    }
+
+    fn with_window(mut self, window: Time) -> Self {
+        self.window = window;
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_floor_is_the_largest_magnitude_in_the_window_plus_the_margin() {
+        let mut n = ReleasedNoise::new(0.04);
+        assert_eq!(n.floor(0.05), None);
+        let tick = Time::from_millis(20);
+        for v in [0.01, -0.03, 0.02] {
+            n.observe(v, tick);
+        }
+        // The third sample falls after the 40 ms window.
+        assert!((n.floor(0.05).unwrap_or(0.0) - 0.08).abs() < 1e-12);
+        n.observe(f64::NAN, tick);
+        n.reset();
+        assert_eq!(n.floor(0.05), None);
+        n.observe(0.5, tick);
+        assert!((n.floor(0.0).unwrap_or(0.0) - 0.5).abs() < 1e-12);
+    }
+}
