@@ -511,10 +511,10 @@ fn pm(v: (f64, f64), digits: usize) -> String {
 fn p_text(w: &Option<Wilcoxon>) -> String {
     match w {
         Some(w) => format!(
-            "p = {:.5} (n = {}, W = {}, {})",
+            "p = {:.5} (n = {}, W = {:.1}, {})",
             w.p_value,
             w.n,
-            w.statistic,
+            w.statistic + 0.0,
             if w.exact { "exact" } else { "normal approx." }
         ),
         None => "not computable (no non-zero paired difference)".to_string(),

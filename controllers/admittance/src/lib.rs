@@ -17,6 +17,18 @@
 //! so the discrete loop is stable; the unit test checks it. (The continuous system
 //! has poles −1.38 and −3.62 s⁻¹: overdamped.)
 //!
+//! **Closed loop (measured, not tuned).** With x_0 the finger's *measured* position,
+//! as the paper defines it, each tick moves the finger by e, so the finger position
+//! integrates the filter's output: eq 1 acts as an integral force controller (no
+//! steady-state error). Against a contact whose taxel-mean force grows k_c N per mm of
+//! closing, and a gripper that reaches each command within a tick, the loop
+//! (x, e, ė) has spectral radius below 1 only for k_c ≲ 0.56 N/mm at the paper's
+//! gains and 50 Hz (0.9991 at 0.5, 1.0056 at 1.0 N/mm; the continuous Routh bound is
+//! D·K/(M/h) = 0.5 N/mm). Hertz contacts stiffen with load, so on firm objects the
+//! grip settles into a slow oscillation of a few hundredths of a newton around f_d
+//! (visible in the Fig 9 plots of `gentlegrip experiment gentle-grasping`); we keep
+//! the paper's gains and report it rather than retune them.
+//!
 //! Fingers without a sensor follow finger 0's command (a parallel jaw's other
 //! finger). Position setpoints pass through; `Open` opens; `Hold` keeps.
 //!
