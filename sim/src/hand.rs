@@ -138,6 +138,7 @@ impl HandPort {
         state.positions.copy_from_slice(&s.positions);
         state.forces_n.copy_from_slice(&s.forces_n);
         state.wrist_angle_rad = s.wrist_angle_rad;
+        state.grasp_rotation_rad = s.grasp_rotation_rad;
         Ok(())
     }
 

@@ -687,6 +687,7 @@ impl World {
         });
         let hand = &self.hand;
         let wrist = self.wrist_rad;
+        let theta = self.arm_rotation_rad + self.wrist_rad;
         self.ports.gripper.publish_with(now, |s| {
             s.stamp = now;
             for (i, pos) in s.positions.iter_mut().enumerate() {
@@ -695,6 +696,7 @@ impl World {
             // None of the simulated hands reports its own force.
             s.forces_n.fill(f64::NAN);
             s.wrist_angle_rad = wrist;
+            s.grasp_rotation_rad = theta;
         });
     }
 }

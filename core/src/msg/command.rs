@@ -82,6 +82,10 @@ pub struct GripperState {
     pub forces_n: Vec<f64>,
     /// Current wrist angle in radians.
     pub wrist_angle_rad: f64,
+    /// Rotation θ of the whole grasp from upright about the axis normal to the closing
+    /// plane (arm orientation plus wrist), radians; what world-frame force conversions
+    /// use. A hardware driver fills it from the arm's kinematics; 0 when unknown.
+    pub grasp_rotation_rad: f64,
 }
 
 impl GripperState {
@@ -92,6 +96,7 @@ impl GripperState {
             positions: vec![0.0; fingers],
             forces_n: vec![f64::NAN; fingers],
             wrist_angle_rad: 0.0,
+            grasp_rotation_rad: 0.0,
         }
     }
 }

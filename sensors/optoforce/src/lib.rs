@@ -17,6 +17,16 @@
 //! | `noise_n` | N | 0.02 per axis (assumption) |
 //! | `sensitivity_counts_per_n` | counts/N | 100 (assumption of the order of an OMD-20 sheet) |
 //! | `report` | – | `"newtons"` or `"counts"` |
+//! | `lowpass_hz` | Hz | 15 (paper 001 §IV); 0 turns the filter off |
+//!
+//! Each axis of each finger then passes the paper's 15 Hz low-pass stage,
+//! [`filter::Butterworth2`] (second-order Butterworth; type and order are ours, the
+//! paper names only the cut-off). A hardware driver reuses [`filter::LowPass3`].
+//!
+//! Frames: the sensor frame is the pad's (x lateral, y along the lift, z = f_N
+//! normal; f_T = (x, y)). World-frame forces (f_x, f_y, f_z, z up) follow from each
+//! finger's orientation and the grasp rotation; the `friction_weight` estimator
+//! (crate `gentlegrip-friction-weight`) writes them.
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
@@ -28,6 +38,11 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
+
+pub mod filter;
+use filter::LowPass3;
+
+const MAX_FINGERS: usize = 5;
 
 /// What the sensor reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -53,6 +68,8 @@ pub struct OptoForceModel {
     pub sensitivity_counts_per_n: f64,
     /// Newtons or counts (default newtons).
     pub report: Report,
+    /// Cut-off of the low-pass stage, Hz (default 15 Hz, paper 001; 0: off).
+    pub lowpass_hz: f64,
 }
 
 impl Default for OptoForceModel {
@@ -63,6 +80,7 @@ impl Default for OptoForceModel {
             noise_n: 0.02,
             sensitivity_counts_per_n: 100.0,
             report: Report::Newtons,
+            lowpass_hz: 15.0,
         }
     }
 }
@@ -89,6 +107,14 @@ impl OptoForceModel {
             "counts per newton",
         ),
         ParamSpec::text("report", "newtons", "\"newtons\" or \"counts\""),
+        ParamSpec::float(
+            "lowpass_hz",
+            "Hz",
+            15.0,
+            0.0,
+            5_000.0,
+            "low-pass cut-off (0: off)",
+        ),
     ];
 }
 
@@ -97,11 +123,16 @@ impl OptoForceModel {
 pub struct SimOptoForce {
     model: OptoForceModel,
     live: Option<(FeedSampler, ChaCha8Rng)>,
+    filters: [Option<LowPass3>; MAX_FINGERS],
 }
 
 impl From<OptoForceModel> for SimOptoForce {
     fn from(model: OptoForceModel) -> Self {
-        SimOptoForce { model, live: None }
+        SimOptoForce {
+            model,
+            live: None,
+            filters: [None; MAX_FINGERS],
+        }
     }
 }
 
@@ -119,12 +150,31 @@ impl Serialize for SimOptoForce {
 
 impl Lifecycle for SimOptoForce {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        if self.model.fingers > MAX_FINGERS {
+            return Err(StageError::new(
+                ErrorKind::OutOfRange,
+                "at most 5 OptoForce fingers",
+            ));
+        }
+        self.filters = [None; MAX_FINGERS];
+        if self.model.lowpass_hz > 0.0 {
+            let f =
+                LowPass3::new(self.model.lowpass_hz, self.model.rate_hz).ok_or(StageError::new(
+                    ErrorKind::OutOfRange,
+                    "lowpass_hz must lie below half of rate_hz",
+                ))?;
+            self.filters[..self.model.fingers].fill(Some(f));
+        }
         let feed = ContactFeed::take_from(ctx)?;
         self.live = Some((
             FeedSampler::new(feed.contacts, self.model.rate_hz),
             ChaCha8Rng::seed_from_u64(feed.noise_seed),
         ));
         Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.filters.iter_mut().flatten().for_each(LowPass3::reset);
     }
 }
 
@@ -165,9 +215,13 @@ impl TactileSensor for SimOptoForce {
             let noisy =
                 force + Vector3::from_fn(|_, _| m.noise_n * rng.sample::<f64, _>(StandardNormal));
             let counts = (noisy * m.sensitivity_counts_per_n).map(f64::round);
-            frame.taxels_of_mut(i)[0] = match m.report {
+            let reported = match m.report {
                 Report::Counts => counts,
                 Report::Newtons => counts / m.sensitivity_counts_per_n,
+            };
+            frame.taxels_of_mut(i)[0] = match &mut self.filters[i] {
+                Some(f) => f.step(reported),
+                None => reported,
             };
         }
         Ok(ReadStatus::Fresh)
@@ -176,6 +230,6 @@ impl TactileSensor for SimOptoForce {
 
 gentlegrip_core::register_plugin!(SimOptoForce, kind: Sensor, name: "sim_optoforce",
     paper: "kaboli-deformable-dynamic-com (§IV: OptoForce per finger, 333 Hz)",
-    equation: "counts = round(s · (f + n)), n ~ N(0, σ²); f = counts / s",
+    equation: "counts = round(s · (f + n)), n ~ N(0, σ²); f = counts / s; 2nd-order Butterworth low-pass at 15 Hz",
     summary: "simulated OptoForce 3-axis sensor per finger",
     params: OptoForceModel::PARAMS);

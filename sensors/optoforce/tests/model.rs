@@ -45,8 +45,10 @@ fn rest_is_within_noise_and_load_is_linear() {
 
 #[test]
 fn counts_are_whole_and_scaled() {
+    // Raw counts are whole only before the low-pass stage.
     let model = OptoForceModel {
         report: Report::Counts,
+        lowpass_hz: 0.0,
         ..OptoForceModel::default()
     };
     assert_eq!(
@@ -57,4 +59,24 @@ fn counts_are_whole_and_scaled() {
     assert!(v.iter().all(|x| x.z.fract() == 0.0));
     let mean = v.iter().map(|x| x.z).sum::<f64>() / v.len() as f64;
     assert!((mean - 150.0).abs() < 1.0, "{mean}");
+}
+
+#[test]
+fn the_low_pass_stage_cuts_the_noise_and_keeps_the_mean() {
+    let raw = OptoForceModel {
+        lowpass_hz: 0.0,
+        ..OptoForceModel::default()
+    };
+    let (r, _) = run(raw, 1.5);
+    let (f, _) = run(OptoForceModel::default(), 1.5);
+    let sd = |v: &[nalgebra::Vector3<f64>]| {
+        let tail = &v[v.len() / 2..];
+        let m = tail.iter().map(|x| x.z).sum::<f64>() / tail.len() as f64;
+        let var = tail.iter().map(|x| (x.z - m).powi(2)).sum::<f64>() / tail.len() as f64;
+        (m, var.sqrt())
+    };
+    let ((m_raw, sd_raw), (m_f, sd_f)) = (sd(&r), sd(&f));
+    assert!((m_f - m_raw).abs() < 0.01, "{m_f} vs {m_raw}");
+    // 15 Hz of a 166 Hz noise band keeps about √(15·π/2 / 166) ≈ 0.38 of white noise's σ.
+    assert!(sd_f < 0.5 * sd_raw, "{sd_f} vs {sd_raw}");
 }
