@@ -12,10 +12,13 @@ use gentlegrip_baseline as _;
 use gentlegrip_biotac as _;
 use gentlegrip_force_ratio as _;
 use gentlegrip_force_search as _;
+use gentlegrip_friction_weight as _;
+use gentlegrip_kaboli_regulation as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_optoforce as _;
 use gentlegrip_polynomial_calibration as _;
 use gentlegrip_sim as _;
+use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 
 pub mod commands;

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 /// Fingers without a sensor (a gripper with one sensorised finger, as in
 /// paper 000) use the mean force of the sensed fingers: a symmetric grasp.
 /// Position setpoints pass through; `Open` goes to the open end; `Hold` keeps
-/// the last command. Stable while k · (contact stiffness) · Δt < 2; with the
+/// the last command. A wrist angle the target asks for passes through. Stable while k · (contact stiffness) · Δt < 2; with the
 /// defaults and a 50 Hz loop that holds up to a contact stiffness of 50 kN/m.
 ///
 /// | parameter | unit | default | range |
@@ -141,6 +141,7 @@ impl GripController for ForceToPosition {
                 },
             }
         }
+        out.wrist_angle_rad = target.wrist_angle_rad;
         Ok(())
     }
 }

@@ -1,0 +1,48 @@
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_core::{
+    Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, SlipEstimate, StageError,
+    TaskPhase, TickContext,
+};
+use serde::{Deserialize, Serialize};
+
+/// The gripper's built-in adaptive grasp: command every finger fully closed while
+/// grasping, lifting and holding, and let the gripper's own force limit stop each
+/// finger on the object (the simulated Robotiq stops at about 15 N, paper 001's
+/// first baseline). Opens on release; holds while idle. No parameters.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CloseFully {}
+
+impl CloseFully {
+    /// Parameters (none).
+    pub const PARAMS: &'static [ParamSpec] = &[];
+}
+
+impl Lifecycle for CloseFully {}
+
+#[typetag::serde(name = "close_fully")]
+impl ForceTarget for CloseFully {
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        _estimates: &Estimates,
+        _slip: &[SlipEstimate],
+        out: &mut ForceCommand,
+    ) -> Result<(), StageError> {
+        out.set_all(match ctx.task.phase {
+            TaskPhase::Idle => FingerSetpoint::Hold,
+            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {
+                FingerSetpoint::Position(ctx.gripper_spec.command_max)
+            }
+            TaskPhase::Release => FingerSetpoint::Open,
+        });
+        out.wrist_angle_rad = ctx.task.wrist_angle_rad;
+        Ok(())
+    }
+}
+
+gentlegrip_core::register_plugin!(CloseFully, kind: Target, name: "close_fully",
+    paper: "baseline (paper 001's built-in adaptive grasp of the Robotiq gripper)",
+    equation: "P_i = P_max; the gripper's force limit stops each finger",
+    summary: "close every finger fully and let the gripper's force limit stop it",
+    params: CloseFully::PARAMS);

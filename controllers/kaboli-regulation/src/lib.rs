@@ -1,0 +1,372 @@
+//! # gentlegrip-kaboli-regulation
+//!
+//! Position-level slip correction and grip-force regulation of
+//! *kaboli-deformable-dynamic-com* (paper 001, §III-B/C, Algorithms 1 and 2), as the
+//! force target `kaboli_regulation`. It moves each finger of a count-commanded
+//! gripper (Robotiq 3-finger: 0 open … 255 closed) by whole counts per control tick
+//! (50 Hz in the paper) and emits `FingerSetpoint::Position`; a position-passing
+//! controller (`force_to_position`) forwards them, and the wrist angle for Algorithm 2.
+//!
+//! **Initialisation (Algorithm 1 lines 1–18).** While closing, every finger whose
+//! |f_N| ≤ f_Nε closes one count per tick. While lifting, the first slip from the
+//! slip detector (`tangential_increment`) ends the initialisation; if the lift ends
+//! without one, all fingers open one count per tick until a slip appears. Then every
+//! finger closes one count and the minimum normal forces are recorded. μ_i and |W|
+//! come from the object belief (the `friction_weight` estimator sets them at the same
+//! first slip).
+//!
+//! **Control loop (Algorithm 1 lines 19–31), per tick, first rule that applies:**
+//! 1. a finger with |f_N,i| ≤ f_Nε closes one count (contact lost);
+//! 2. a finger with |f_N,i| ≥ f̄_N opens one count (deformation bound);
+//! 3. a finger with |f_T,i|/|f_N,i| ≥ μ_i closes one count (friction-cone slip);
+//! 4. if |Σ f_z| > (1 + ε_W)|W|, the finger with the largest |f_N| opens one count;
+//! 5. otherwise the grasp is stable (the estimator updates |W|).
+//!
+//! **Algorithm 2** replaces rule 2 for heavy deformable objects: at the bound, a
+//! slipping grasp rotates the wrist by Δθ (θ ≤ π/2) instead of squeezing, and a
+//! non-slipping one opens the bounded finger.
+//!
+//! Deviation, stated: the paper's initial closing is a loop that runs until every
+//! finger touches, with no time limit; our scenarios close for 3 s, so the first
+//! closing moves `closing_step_counts` per tick (3 counts at 50 Hz: the full stroke
+//! in 1.7 s). Every later move is the paper's one count.
+//!
+//! `mode = "minimum_force"` (the paper's second baseline) runs the initialisation
+//! only and then holds the fingers where it left them.
+//!
+//! | parameter | unit | default | source |
+//! |---|---|---|---|
+//! | `algorithm` | – | 1 | Algorithm 1 or 2 |
+//! | `mode` | – | `"regulate"` | or `"minimum_force"` |
+//! | `contact_force_n` | N | 0.3 | f_Nε ∈ [0.2, 0.5] N (§IV-B) |
+//! | `normal_bound_n` | N | 3.0 | f̄_N ∈ [2, 5] N (§IV-C) |
+//! | `weight_margin` | 1 | 0.4 | ε_W = 40 % (§IV-C) |
+//! | `step_counts` | counts | 1 | one position count (§III-B) |
+//! | `closing_step_counts` | counts | 3 | ours: counts per tick while first closing |
+//! | `rotation_step_rad` | rad | 0.01 | Δθ per tick (ours; the paper gives none) |
+//! | `rotation_max_rad` | rad | π/2 | θ ≤ π/2 (Algorithm 2) |
+//! | `contact_threshold_n` | N | 0.05 | ours: no force ratio at or below it |
+
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_core::{
+    CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle,
+    Provision, Requirement, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
+};
+use gentlegrip_tangential_increment::force_ratio;
+use serde::{Deserialize, Serialize};
+
+const MAX_FINGERS: usize = 5;
+
+/// Which of the paper's two controllers runs after the initialisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Algorithm {
+    /// Algorithm 1: bound the normal force by opening.
+    #[serde(rename = "1")]
+    One,
+    /// Algorithm 2: at the bound, rotate a slipping grasp.
+    #[serde(rename = "2")]
+    Two,
+}
+
+/// Full regulation or the minimum-force baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Initialisation, then the control loop.
+    Regulate,
+    /// Initialisation only (paper 001 §IV-B).
+    MinimumForce,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+enum Stage {
+    #[default]
+    Open,
+    Closing,
+    AwaitSlip,
+    Releasing,
+    Regulating,
+    Holding,
+}
+
+/// The regulation (`kaboli_regulation`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KaboliRegulation {
+    /// Algorithm 1 or 2 (default 1).
+    pub algorithm: Algorithm,
+    /// Regulate, or the minimum-force baseline (default regulate).
+    pub mode: Mode,
+    /// f_Nε, N (default 0.3 N).
+    pub contact_force_n: f64,
+    /// f̄_N, N (default 3 N).
+    pub normal_bound_n: f64,
+    /// ε_W (default 0.4).
+    pub weight_margin: f64,
+    /// Counts per move (default 1).
+    pub step_counts: f64,
+    /// Counts per tick while first closing onto the object (default 3).
+    pub closing_step_counts: f64,
+    /// Δθ per tick, rad (default 0.01 rad).
+    pub rotation_step_rad: f64,
+    /// Largest θ, rad (default π/2).
+    pub rotation_max_rad: f64,
+    /// No force ratio at or below this normal force, N (default 0.05 N).
+    pub contact_threshold_n: f64,
+    #[serde(skip)]
+    state: State,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct State {
+    stage: Stage,
+    positions: [f64; MAX_FINGERS],
+    min_normal_n: [f64; MAX_FINGERS],
+    theta_rad: f64,
+    limits: (f64, f64),
+}
+
+impl Default for KaboliRegulation {
+    fn default() -> Self {
+        KaboliRegulation {
+            algorithm: Algorithm::One,
+            mode: Mode::Regulate,
+            contact_force_n: 0.3,
+            normal_bound_n: 3.0,
+            weight_margin: 0.4,
+            step_counts: 1.0,
+            closing_step_counts: 3.0,
+            rotation_step_rad: 0.01,
+            rotation_max_rad: std::f64::consts::FRAC_PI_2,
+            contact_threshold_n: 0.05,
+            state: State::default(),
+        }
+    }
+}
+
+impl KaboliRegulation {
+    /// Parameters with units and ranges.
+    pub const PARAMS: &'static [ParamSpec] = &[
+        ParamSpec::text("algorithm", "1", "\"1\" or \"2\""),
+        ParamSpec::text("mode", "regulate", "\"regulate\" or \"minimum_force\""),
+        ParamSpec::float(
+            "contact_force_n",
+            "N",
+            0.3,
+            0.0,
+            100.0,
+            "f_Nε: contact force",
+        ),
+        ParamSpec::float("normal_bound_n", "N", 3.0, 0.0, 100.0, "f̄_N: normal bound"),
+        ParamSpec::float("weight_margin", "1", 0.4, 0.0, 10.0, "ε_W"),
+        ParamSpec::float("step_counts", "counts", 1.0, 0.0, 255.0, "counts per move"),
+        ParamSpec::float(
+            "closing_step_counts",
+            "counts",
+            3.0,
+            0.0,
+            255.0,
+            "counts per tick while first closing",
+        ),
+        ParamSpec::float(
+            "rotation_step_rad",
+            "rad",
+            0.01,
+            0.0,
+            1.0,
+            "Δθ per tick (Algorithm 2)",
+        ),
+        ParamSpec::float(
+            "rotation_max_rad",
+            "rad",
+            std::f64::consts::FRAC_PI_2,
+            0.0,
+            std::f64::consts::PI,
+            "largest θ (Algorithm 2)",
+        ),
+        ParamSpec::float(
+            "contact_threshold_n",
+            "N",
+            0.05,
+            0.0,
+            100.0,
+            "no force ratio at or below this normal force",
+        ),
+    ];
+
+    fn step(&mut self, i: usize, sign: f64) {
+        self.move_by(i, sign * self.step_counts);
+    }
+
+    fn move_by(&mut self, i: usize, counts: f64) {
+        let (lo, hi) = self.state.limits;
+        let p = &mut self.state.positions[i];
+        *p = (*p + counts).clamp(lo, hi);
+    }
+
+    /// One tick of the control loop (Algorithm 1 lines 20–31 or Algorithm 2).
+    fn regulate(&mut self, estimates: &Estimates, n: usize) {
+        let normal = |i: usize| {
+            estimates
+                .contacts
+                .get(i)
+                .filter(|c| c.valid)
+                .map_or(0.0, |c| c.normal_n())
+        };
+        let cone = |i: usize| {
+            let c = &estimates.contacts[i];
+            let ratio = force_ratio(c.tangential_n(), c.normal_n(), self.contact_threshold_n);
+            let mu = estimates.belief.friction.get(i).and_then(|m| m.get());
+            matches!((ratio, mu), (Some(r), Some(m)) if c.valid && r >= m)
+        };
+        let lost: [bool; MAX_FINGERS] =
+            std::array::from_fn(|i| i < n && normal(i) <= self.contact_force_n);
+        if lost.iter().any(|&b| b) {
+            (0..n).filter(|&i| lost[i]).for_each(|i| self.step(i, 1.0));
+            return;
+        }
+        let bounded: [bool; MAX_FINGERS] =
+            std::array::from_fn(|i| i < n && normal(i) >= self.normal_bound_n);
+        let slipping: [bool; MAX_FINGERS] = std::array::from_fn(|i| i < n && cone(i));
+        if bounded.iter().any(|&b| b) {
+            if self.algorithm == Algorithm::Two && slipping.iter().any(|&s| s) {
+                self.state.theta_rad =
+                    (self.state.theta_rad + self.rotation_step_rad).min(self.rotation_max_rad);
+            } else {
+                (0..n)
+                    .filter(|&i| bounded[i])
+                    .for_each(|i| self.step(i, -1.0));
+            }
+            return;
+        }
+        if slipping.iter().any(|&s| s) {
+            (0..n)
+                .filter(|&i| slipping[i])
+                .for_each(|i| self.step(i, 1.0));
+            return;
+        }
+        let sum_fz: f64 = estimates
+            .contacts
+            .iter()
+            .filter(|c| c.valid)
+            .map(|c| c.force_world_n.z)
+            .sum();
+        if let Some(w) = estimates.belief.weight_n.get()
+            && sum_fz.abs() > (1.0 + self.weight_margin) * w
+            && let Some(im) = (0..n).max_by(|&a, &b| normal(a).total_cmp(&normal(b)))
+        {
+            self.step(im, -1.0);
+        }
+    }
+}
+
+impl Lifecycle for KaboliRegulation {
+    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        if ctx.gripper.fingers > MAX_FINGERS {
+            return Err(StageError::new(ErrorKind::OutOfRange, "at most 5 fingers"));
+        }
+        self.state = State {
+            limits: (ctx.gripper.command_min, ctx.gripper.command_max),
+            ..State::default()
+        };
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        let limits = self.state.limits;
+        self.state = State {
+            limits,
+            ..State::default()
+        };
+    }
+}
+
+#[typetag::serde(name = "kaboli_regulation")]
+impl ForceTarget for KaboliRegulation {
+    fn requirements(&self) -> Vec<Requirement> {
+        let mut r = vec![
+            Requirement::Estimate(Provision::ContactForce),
+            Requirement::Estimate(Provision::Friction),
+            Requirement::Estimate(Provision::Weight),
+            Requirement::CommandMode(CommandMode::PositionCounts),
+        ];
+        if self.algorithm == Algorithm::Two {
+            r.push(Requirement::Wrist);
+        }
+        r
+    }
+
+    fn process(
+        &mut self,
+        ctx: &TickContext<'_>,
+        estimates: &Estimates,
+        slip: &[SlipEstimate],
+        out: &mut ForceCommand,
+    ) -> Result<(), StageError> {
+        let n = out.fingers.len().min(MAX_FINGERS);
+        let normal = |i: usize| {
+            estimates
+                .contacts
+                .get(i)
+                .filter(|c| c.valid)
+                .map_or(0.0, |c| c.normal_n())
+        };
+        let any_slip = slip.iter().take(n).any(SlipEstimate::is_slipping);
+        let st = self.state.stage;
+        self.state.stage = match (ctx.task.phase, st) {
+            (TaskPhase::Idle | TaskPhase::Release, _) => Stage::Open,
+            (TaskPhase::Grasp, Stage::Open) => {
+                for (i, p) in self.state.positions.iter_mut().enumerate().take(n) {
+                    *p = ctx.gripper.positions.get(i).copied().unwrap_or(0.0);
+                }
+                Stage::Closing
+            }
+            (TaskPhase::Lift | TaskPhase::Hold, Stage::Closing | Stage::Open) => Stage::AwaitSlip,
+            (TaskPhase::Hold, Stage::AwaitSlip) if !any_slip => Stage::Releasing,
+            (_, s) => s,
+        };
+        match self.state.stage {
+            Stage::Open => {
+                out.set_all(FingerSetpoint::Open);
+                out.wrist_angle_rad = None;
+                self.state.theta_rad = 0.0;
+                return Ok(());
+            }
+            Stage::Closing => {
+                for i in 0..n {
+                    if normal(i) <= self.contact_force_n {
+                        self.move_by(i, self.closing_step_counts);
+                    }
+                }
+            }
+            Stage::AwaitSlip | Stage::Releasing => {
+                if any_slip {
+                    // Algorithm 1 lines 15–18: re-grip one count, note the minimum forces.
+                    for i in 0..n {
+                        self.step(i, 1.0);
+                        self.state.min_normal_n[i] = normal(i);
+                    }
+                    self.state.stage = match self.mode {
+                        Mode::Regulate => Stage::Regulating,
+                        Mode::MinimumForce => Stage::Holding,
+                    };
+                } else if self.state.stage == Stage::Releasing {
+                    (0..n).for_each(|i| self.step(i, -1.0));
+                }
+            }
+            Stage::Regulating => self.regulate(estimates, n),
+            Stage::Holding => {}
+        }
+        for i in 0..n {
+            out.fingers[i] = FingerSetpoint::Position(self.state.positions[i]);
+        }
+        out.wrist_angle_rad = (self.algorithm == Algorithm::Two).then_some(self.state.theta_rad);
+        Ok(())
+    }
+}
+
+gentlegrip_core::register_plugin!(KaboliRegulation, kind: Target, name: "kaboli_regulation",
+    paper: "kaboli-deformable-dynamic-com (§III-B/C, Algorithms 1 and 2; f_Nε 0.2-0.5 N, f̄_N 2-5 N, ε_W 40 %)",
+    equation: "per tick: contact → +1; |f_N| ≥ f̄_N → −1 (Alg 2: rotate if slipping); |f_T|/|f_N| ≥ μ → +1; |Σf_z| > (1+ε_W)|W| → −1 on argmax f_N",
+    summary: "position-level slip correction and grip-force regulation of a 3-finger gripper",
+    params: KaboliRegulation::PARAMS);
