@@ -19,6 +19,21 @@ pub struct BatchReport {
     pub wall_s: f64,
 }
 
+/// A progress bar over `trials` trials (hidden unless `show`; indicatif also hides it
+/// when stderr is not a terminal).
+pub fn trial_bar(trials: usize, show: bool) -> ProgressBar {
+    let bar = if show {
+        ProgressBar::new(trials as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} trials {bar:40} {pos}/{len} ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// Run every pipeline on every object `trials` times through `scenario`.
 pub fn run(
     pipelines: &[&Path],
@@ -33,15 +48,7 @@ pub fn run(
         .map(|p| PipelineSource::load(p).map(Arc::new))
         .collect::<Result<Vec<_>, _>>()?;
     let specs = batch::grid(&sources, objects, Arc::new(scenario), trials, seed);
-    let bar = if progress {
-        ProgressBar::new(specs.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} trials {bar:40} {pos}/{len} ({eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = trial_bar(specs.len(), progress);
     let started = Instant::now();
     let results = batch::run_trials(&specs, &|done, _| bar.set_position(done as u64))?;
     bar.finish_and_clear();

@@ -22,7 +22,6 @@ use anyhow::{Context, Result, bail};
 use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
 use gentlegrip_sim::stats::{Wilcoxon, wilcoxon_signed_rank};
 use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow, TrialOutcome};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -262,15 +261,7 @@ pub fn run(opts: &Options) -> Result<Report> {
     );
     let fig9_seed = trial_seed(opts.seed, 0);
 
-    let bar = if opts.progress {
-        ProgressBar::new(specs.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} trials {bar:40} {pos}/{len} ({eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = crate::commands::batch::trial_bar(specs.len(), opts.progress);
     let started = Instant::now();
     // Each trial is reduced to its metrics on its worker; only Fig 9's traces are kept.
     let results = batch::run_trials_map(
