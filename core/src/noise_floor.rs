@@ -42,12 +42,8 @@ impl ReleasedNoise {
 
     /// Forget what was seen (a new trial).
     pub fn reset(&mut self) {
-        *self = ReleasedNoise::new(0.0).with_window(self.window);
-    }
-
-    fn with_window(mut self, window: Time) -> Self {
-        self.window = window;
-        self
+        self.seen = Time::ZERO;
+        self.max_abs = 0.0;
     }
 }
 

@@ -52,10 +52,19 @@ use gentlegrip_core::{
     CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle,
     Provision, Requirement, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
 };
-use gentlegrip_tangential_increment::force_ratio;
+use gentlegrip_tangential_increment::outside_cone;
 use serde::{Deserialize, Serialize};
 
 const MAX_FINGERS: usize = 5;
+
+/// Finger `i`'s normal force this tick, N (0 without a valid estimate).
+fn normal_n(estimates: &Estimates, i: usize) -> f64 {
+    estimates
+        .contacts
+        .get(i)
+        .filter(|c| c.valid)
+        .map_or(0.0, |c| c.normal_n())
+}
 
 /// Which of the paper's two controllers runs after the initialisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -121,7 +130,6 @@ pub struct KaboliRegulation {
 struct State {
     stage: Stage,
     positions: [f64; MAX_FINGERS],
-    min_normal_n: [f64; MAX_FINGERS],
     theta_rad: f64,
     limits: (f64, f64),
 }
@@ -206,18 +214,13 @@ impl KaboliRegulation {
 
     /// One tick of the control loop (Algorithm 1 lines 20–31 or Algorithm 2).
     fn regulate(&mut self, estimates: &Estimates, n: usize) {
-        let normal = |i: usize| {
-            estimates
-                .contacts
-                .get(i)
-                .filter(|c| c.valid)
-                .map_or(0.0, |c| c.normal_n())
-        };
+        let normal = |i: usize| normal_n(estimates, i);
         let cone = |i: usize| {
-            let c = &estimates.contacts[i];
-            let ratio = force_ratio(c.tangential_n(), c.normal_n(), self.contact_threshold_n);
-            let mu = estimates.belief.friction.get(i).and_then(|m| m.get());
-            matches!((ratio, mu), (Some(r), Some(m)) if c.valid && r >= m)
+            outside_cone(
+                &estimates.contacts[i],
+                estimates.belief.friction.get(i),
+                self.contact_threshold_n,
+            )
         };
         let lost: [bool; MAX_FINGERS] =
             std::array::from_fn(|i| i < n && normal(i) <= self.contact_force_n);
@@ -304,13 +307,7 @@ impl ForceTarget for KaboliRegulation {
         out: &mut ForceCommand,
     ) -> Result<(), StageError> {
         let n = out.fingers.len().min(MAX_FINGERS);
-        let normal = |i: usize| {
-            estimates
-                .contacts
-                .get(i)
-                .filter(|c| c.valid)
-                .map_or(0.0, |c| c.normal_n())
-        };
+        let normal = |i: usize| normal_n(estimates, i);
         let any_slip = slip.iter().take(n).any(SlipEstimate::is_slipping);
         let st = self.state.stage;
         self.state.stage = match (ctx.task.phase, st) {
@@ -341,11 +338,9 @@ impl ForceTarget for KaboliRegulation {
             }
             Stage::AwaitSlip | Stage::Releasing => {
                 if any_slip {
-                    // Algorithm 1 lines 15–18: re-grip one count, note the minimum forces.
-                    for i in 0..n {
-                        self.step(i, 1.0);
-                        self.state.min_normal_n[i] = normal(i);
-                    }
+                    // Algorithm 1 lines 15–18: re-grip one count. (Line 18 records the
+                    // minimum normal forces, which neither algorithm reads afterwards.)
+                    (0..n).for_each(|i| self.step(i, 1.0));
                     self.state.stage = match self.mode {
                         Mode::Regulate => Stage::Regulating,
                         Mode::MinimumForce => Stage::Holding,

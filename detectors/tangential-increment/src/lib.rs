@@ -28,8 +28,8 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactEstimate, ErrorKind, Estimates, Lifecycle, Provision, Requirement, SlipDetector,
-    SlipEstimate, SlipState, StageError, StartContext, TactileFrame, TickContext,
+    BeliefValue, ContactEstimate, ErrorKind, Estimates, Lifecycle, Provision, Requirement,
+    SlipDetector, SlipEstimate, SlipState, StageError, StartContext, TactileFrame, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +38,22 @@ use serde::{Deserialize, Serialize};
 pub fn force_ratio(tangential_n: f64, normal_n: f64, threshold_n: f64) -> Option<f64> {
     (normal_n.is_finite() && tangential_n.is_finite() && normal_n > threshold_n.max(0.0))
         .then(|| tangential_n.abs() / normal_n)
+}
+
+/// |f_T| / |f_N| of a contact estimate written this tick, when it presses (see
+/// [`force_ratio`]); `None` for an invalid estimate or no contact.
+pub fn contact_ratio(c: &ContactEstimate, threshold_n: f64) -> Option<f64> {
+    c.valid
+        .then(|| force_ratio(c.tangential_n(), c.normal_n(), threshold_n))
+        .flatten()
+}
+
+/// The friction-cone slip test (Algorithm 1 line 25): |f_T|/|f_N| ≥ μ_i, once μ_i is known.
+pub fn outside_cone(c: &ContactEstimate, mu: Option<&BeliefValue>, threshold_n: f64) -> bool {
+    matches!(
+        (contact_ratio(c, threshold_n), mu.and_then(BeliefValue::get)),
+        (Some(r), Some(m)) if r >= m
+    )
 }
 
 /// The Δt-window increment test for every finger: one ring of past |f_T| per finger.
@@ -203,9 +219,10 @@ impl SlipDetector for TangentialIncrementDetector {
                 let Some(out) = slip.get_mut(i) else {
                     return;
                 };
-                let c = contacts.get(i).filter(|c| c.valid);
-                let ratio = c.and_then(|c| force_ratio(c.tangential_n(), c.normal_n(), threshold));
-                let Some(ratio) = ratio else {
+                let Some(c) = contacts.get(i) else {
+                    return;
+                };
+                let Some(ratio) = contact_ratio(c, threshold) else {
                     *out = SlipEstimate {
                         state: SlipState::NoContact,
                         metric: 0.0,
@@ -214,10 +231,7 @@ impl SlipDetector for TangentialIncrementDetector {
                     };
                     return;
                 };
-                let cone_slip = friction
-                    .get(i)
-                    .and_then(|mu| mu.get())
-                    .is_some_and(|mu| ratio >= mu);
+                let cone_slip = outside_cone(c, friction.get(i), threshold);
                 *out = SlipEstimate {
                     state: if increment_slip || cone_slip {
                         SlipState::Slipping

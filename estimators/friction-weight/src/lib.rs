@@ -39,7 +39,7 @@ use gentlegrip_core::{
     ContactEstimator, Estimates, Lifecycle, Provision, Requirement, StageError, StartContext,
     TactileFrame, TickContext,
 };
-use gentlegrip_tangential_increment::{TangentialIncrement, force_ratio};
+use gentlegrip_tangential_increment::{TangentialIncrement, contact_ratio, outside_cone};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -198,11 +198,7 @@ impl ContactEstimator for FrictionWeight {
         if !known {
             if any_increment {
                 for (mu, c) in belief.friction.iter_mut().zip(contacts) {
-                    if let Some(r) = c
-                        .valid
-                        .then(|| force_ratio(c.tangential_n(), c.normal_n(), threshold))
-                        .flatten()
-                    {
+                    if let Some(r) = contact_ratio(c, threshold) {
                         mu.set(r, 0.0, now);
                     }
                 }
@@ -210,10 +206,10 @@ impl ContactEstimator for FrictionWeight {
             }
             return Ok(());
         }
-        let cone_slip = contacts.iter().zip(&belief.friction).any(|(c, mu)| {
-            let ratio = force_ratio(c.tangential_n(), c.normal_n(), threshold);
-            matches!((ratio, mu.get()), (Some(r), Some(m)) if r >= m)
-        });
+        let cone_slip = contacts
+            .iter()
+            .zip(&belief.friction)
+            .any(|(c, mu)| outside_cone(c, Some(mu), threshold));
         let within = belief
             .weight_n
             .get()
