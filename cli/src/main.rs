@@ -153,6 +153,25 @@ enum Experiment {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate,
+    /// drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6).
+    DeformableCom {
+        /// Trials per object, strategy and disturbance (the paper gives no count).
+        #[arg(long, default_value_t = 5)]
+        trials: u64,
+        /// Seed of the experiment.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Only these objects (comma-separated names of the `deformable-com` catalog).
+        #[arg(long, value_delimiter = ',')]
+        objects: Vec<String>,
+        /// Folder for objects.csv, trials.csv, report.json and the Fig 5–7 plots.
+        #[arg(long, default_value = "results/deformable-com")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 /// Size rayon's global pool when `--threads` was given.
@@ -399,6 +418,25 @@ fn dispatch(command: Command) -> Result<()> {
                 progress: true,
             })?;
             emit!("{}", gentle_grasping::text(&report));
+            emitln!("on {} worker thread(s)", rayon::current_num_threads());
+        }
+        Command::Experiment(Experiment::DeformableCom {
+            trials,
+            seed,
+            objects,
+            out,
+            threads,
+        }) => {
+            use gentlegrip_cli::experiments::deformable_com;
+            set_threads(threads)?;
+            let report = deformable_com::run(&deformable_com::Options {
+                trials,
+                seed,
+                objects,
+                out: Some(out),
+                progress: true,
+            })?;
+            emit!("{}", deformable_com::text(&report));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());
         }
     }

@@ -209,6 +209,116 @@ pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
     s
 }
 
+/// One group of a bar chart: a category label and one value per series.
+pub struct BarGroup<'a> {
+    /// Category label under the bars (an object name).
+    pub label: &'a str,
+    /// One value per series, in the order of the chart's series; NaN draws no bar.
+    pub values: Vec<f64>,
+}
+
+/// A grouped bar chart (`series`: legend name and colour per bar of a group) with
+/// the y axis from 0, as one SVG document.
+pub fn bars(
+    title: &str,
+    y_label: &str,
+    series: &[(&str, &str)],
+    groups: &[BarGroup<'_>],
+) -> String {
+    let height = TOP + PANEL_H + 150.0;
+    let pw = W - LEFT - RIGHT;
+    let top = TOP + 10.0;
+    let hi = groups
+        .iter()
+        .flat_map(|g| g.values.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let hi = if hi > 0.0 { hi * 1.05 } else { 1.0 };
+    let py = |y: f64| top + PANEL_H - y / hi * PANEL_H;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{height}" viewBox="0 0 {W} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="18" font-size="15" text-anchor="middle">{}</text>"#,
+        W / 2.0,
+        escape(title)
+    );
+    let _ = writeln!(
+        s,
+        r##"<rect x="{LEFT}" y="{top}" width="{pw}" height="{PANEL_H}" fill="none" stroke="#444"/>"##
+    );
+    for t in ticks(0.0, hi) {
+        let y = py(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#ddd"/>"##,
+            LEFT + pw
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            LEFT - 5.0,
+            y + 4.0,
+            label(t)
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text transform="translate({},{}) rotate(-90)" text-anchor="middle">{}</text>"#,
+        18.0,
+        top + PANEL_H / 2.0,
+        escape(y_label)
+    );
+    let slot = pw / groups.len().max(1) as f64;
+    let bar_w = 0.8 * slot / series.len().max(1) as f64;
+    for (k, group) in groups.iter().enumerate() {
+        let x0 = LEFT + k as f64 * slot + 0.1 * slot;
+        for (j, v) in group.values.iter().enumerate() {
+            let Some((_, color)) = series.get(j) else {
+                continue;
+            };
+            if v.is_finite() {
+                let y = py(v.max(0.0));
+                let _ = writeln!(
+                    s,
+                    r#"<rect x="{:.1}" y="{y:.1}" width="{bar_w:.1}" height="{:.1}" fill="{color}"/>"#,
+                    x0 + j as f64 * bar_w,
+                    top + PANEL_H - y
+                );
+            }
+        }
+        let cx = LEFT + (k as f64 + 0.5) * slot;
+        let ly = top + PANEL_H + 12.0;
+        let _ = writeln!(
+            s,
+            r#"<text transform="translate({cx:.1},{ly:.1}) rotate(40)" text-anchor="start">{}</text>"#,
+            escape(group.label)
+        );
+    }
+    for (j, (name, color)) in series.iter().enumerate() {
+        let ly = top + 15.0 + 18.0 * j as f64;
+        let lx = LEFT + pw + 12.0;
+        let _ = writeln!(
+            s,
+            r#"<rect x="{lx}" y="{}" width="20" height="10" fill="{color}"/>"#,
+            ly - 5.0
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{}">{}</text>"#,
+            lx + 26.0,
+            ly + 4.0,
+            escape(name)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -252,5 +362,23 @@ mod tests {
         assert!(doc.starts_with("<svg") && doc.trim_end().ends_with("</svg>"));
         assert_eq!(doc.matches("<path").count(), 2);
         assert!(doc.contains("a&lt;b"));
+    }
+
+    #[test]
+    fn bars_draw_one_rect_per_finite_value() {
+        let groups = [
+            BarGroup {
+                label: "cup",
+                values: vec![2.0, 1.0],
+            },
+            BarGroup {
+                label: "can",
+                values: vec![4.0, f64::NAN],
+            },
+        ];
+        let doc = bars("t", "mm", &[("a", "#111"), ("b", "#222")], &groups);
+        // Background, three bars, two legend swatches.
+        assert_eq!(doc.matches("<rect").count(), 1 + 1 + 3 + 2, "{doc}");
+        assert!(doc.contains(">cup<") && doc.contains(">can<"));
     }
 }

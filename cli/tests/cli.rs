@@ -228,6 +228,82 @@ fn gentle_grasping_experiment_reports_and_plots() {
 }
 
 #[test]
+fn deformable_com_experiment_reports_paper_001s_measures_and_figures() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-exp001-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "experiment",
+        "deformable-com",
+        "--trials",
+        "1",
+        "--objects",
+        "bottle-300ml-water,tea-box",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "bottle-300ml-water",
+        "tea-box",
+        "paper 001 finding",
+        "Fig 6: plastic-jar",
+        "14 trials in",
+    ] {
+        assert!(out.contains(needle), "missing {needle:?} in\n{out}");
+    }
+    // 2 objects × 2 disturbances × 3 strategies.
+    let csv = std::fs::read_to_string(dir.join("objects.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 12, "{csv}");
+    let deformation = |object: &str, disturbance: &str, strategy: &str| -> f64 {
+        let line = csv
+            .lines()
+            .find(|l| {
+                l.starts_with(&format!("{object},"))
+                    && l.contains(&format!(",{disturbance},{strategy},"))
+            })
+            .unwrap();
+        line.split(',').nth(12).unwrap().parse().unwrap()
+    };
+    for object in ["bottle-300ml-water", "tea-box"] {
+        for disturbance in ["pour", "rotate"] {
+            let built_in = deformation(object, disturbance, "built-in");
+            let alg1 = deformation(object, disturbance, "Algorithm 1");
+            assert!(
+                built_in > 2.0 * alg1,
+                "{object} {disturbance}: built-in {built_in} % vs Algorithm 1 {alg1} %"
+            );
+        }
+    }
+    // Fig 6: Algorithm 2 holds the jar that Algorithm 1 loses, at eq 3's equilibrium.
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let heavy = report["heavy"].as_array().unwrap();
+    let run = |label: &str| heavy.iter().find(|h| h["strategy"] == label).unwrap();
+    assert_eq!(run("Algorithm 2")["metrics"]["held"], true);
+    assert_eq!(run("Algorithm 1")["metrics"]["held"], false);
+    let a2 = run("Algorithm 2");
+    let (lhs, rhs) = (
+        a2["normal_imbalance_n"].as_f64().unwrap(),
+        a2["weight_normal_share_n"].as_f64().unwrap(),
+    );
+    assert!(
+        rhs > 1.0 && (lhs - rhs).abs() < 0.1 * rhs,
+        "eq 3: {lhs} vs {rhs}"
+    );
+    for file in [
+        "fig5-bottle-300ml-water.svg",
+        "fig6-plastic-jar-algorithm2.svg",
+        "fig7b-deformation-pct.svg",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(svg.starts_with("<svg"), "{file}");
+    }
+    let bad = gentlegrip(&["experiment", "deformable-com", "--objects", "unicorn"]);
+    assert!(!bad.status.success());
+    assert!(stderr(&bad).contains("unicorn"), "{}", stderr(&bad));
+}
+
+#[test]
 fn run_takes_object_catalog_scenario_and_plots() {
     let svg = std::env::temp_dir().join(format!("gentlegrip-plot-{}.svg", std::process::id()));
     let o = gentlegrip(&[

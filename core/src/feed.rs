@@ -36,11 +36,18 @@ impl ContactFeed {
 /// [`FeedSampler::sample`] returns the newest contact state when a sample is
 /// due at `now` (the sample instants are the multiples of the period), else
 /// `None`. Real-time safe.
+///
+/// A pipeline reads its sensor once per control tick, which may be slower than
+/// the sensor's rate; [`FeedSample::instants`] says how many of the sensor's
+/// sample instants have passed since the previous sample, so a model that filters
+/// at its own rate (a low-pass designed for 333 Hz) can step its filter that many
+/// times instead of once per tick.
 pub struct FeedSampler {
     feed: Subscriber<ContactState>,
     period: crate::Time,
     next_sample: crate::Time,
     sequence: u64,
+    last_instant: Option<u64>,
 }
 
 /// One due sample of the feed.
@@ -51,6 +58,10 @@ pub struct FeedSample<'a> {
     pub stamp: crate::Time,
     /// The sample's sequence number, from 0.
     pub sequence: u64,
+    /// How many of the sensor's sample instants passed since the previous sample
+    /// (1 when read at the sensor's rate or on the first sample; more when read
+    /// slower). The world's newest state stands for all of them.
+    pub instants: u64,
 }
 
 impl FeedSampler {
@@ -61,6 +72,7 @@ impl FeedSampler {
             period: crate::Time::period_of_hz(rate_hz),
             next_sample: crate::Time::ZERO,
             sequence: 0,
+            last_instant: None,
         }
     }
 
@@ -75,7 +87,12 @@ impl FeedSampler {
             return None;
         }
         let p = self.period.as_nanos().max(1);
-        self.next_sample = crate::Time::from_nanos((now.as_nanos() / p + 1).saturating_mul(p));
+        let instant = now.as_nanos() / p;
+        self.next_sample = crate::Time::from_nanos((instant + 1).saturating_mul(p));
+        let instants = self
+            .last_instant
+            .map_or(1, |last| instant.saturating_sub(last).max(1));
+        self.last_instant = Some(instant);
         let sequence = self.sequence;
         self.sequence += 1;
         let latest = self.feed.latest(now);
@@ -83,6 +100,7 @@ impl FeedSampler {
             state: &latest.item.value,
             stamp: latest.item.stamp,
             sequence,
+            instants,
         })
     }
 }
@@ -140,5 +158,31 @@ mod tests {
             }
         }
         assert_eq!(due, 10, "100 Hz over 100 ms");
+    }
+
+    #[test]
+    fn counts_the_instants_a_slow_reader_missed() {
+        let (mut tx, rx) = handoff(ContactState::new(1));
+        // 333 Hz read at 50 Hz: 6 or 7 sensor instants per 20 ms tick, 333 per second.
+        let mut s = FeedSampler::new(rx, 333.0);
+        let mut total = 0;
+        let mut per_tick = Vec::new();
+        for tick in 0..=50 {
+            let now = Time::from_millis(20 * tick);
+            tx.publish(now, ContactState::new(1));
+            let sample = s
+                .sample(now)
+                .expect("a 50 Hz reader always finds a due sample");
+            per_tick.push(sample.instants);
+            if tick > 0 {
+                total += sample.instants;
+            }
+        }
+        assert_eq!(per_tick[0], 1, "the first sample stands for one instant");
+        assert!(
+            per_tick[1..].iter().all(|&k| k == 6 || k == 7),
+            "{per_tick:?}"
+        );
+        assert_eq!(total, 333, "one second at 333 Hz");
     }
 }

@@ -39,6 +39,6 @@ pub use hand::{
     SimRobotiq3f, SimTorqueHand, TorqueHandModel,
 };
 pub use object::ObjectSpec;
-pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TraceRow, TrialOutcome};
+pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome};
 pub use scenario::{Phase, PhaseKind, Scenario};
 pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};

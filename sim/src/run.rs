@@ -1,7 +1,7 @@
 //! One simulated trial: a world, a pipeline and a scenario stepped together.
 
 use crate::error::SimError;
-use crate::hand::HandLink;
+use crate::hand::{HandLink, Side};
 use crate::hertz::minimum_grip_force_n;
 use crate::object::ObjectSpec;
 use crate::scenario::{PhaseKind, Scenario};
@@ -18,6 +18,10 @@ use std::sync::{Arc, OnceLock};
 
 /// Physics step of the world (1 kHz).
 pub const PHYSICS_STEP: Time = Time::from_millis(1);
+
+/// Fingers whose own forces a [`TraceRow`] records (every simulated hand has at
+/// most three; absent fingers read NaN).
+pub const TRACE_FINGERS: usize = 3;
 
 /// One row of a trial's time series, taken at every control tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -49,10 +53,24 @@ pub struct TraceRow {
     pub arm_height_m: f64,
     /// Object velocity relative to the pads, m/s.
     pub slip_velocity_m_per_s: f64,
+    /// The pipeline's estimated normal force |f_N| per finger, newtons (NaN if none).
+    pub finger_normal_n: [f64; TRACE_FINGERS],
+    /// The pipeline's estimated tangential force |f_T| per finger, newtons (NaN if none).
+    pub finger_tangential_n: [f64; TRACE_FINGERS],
+    /// Whether the slip detector judged any finger slipping.
+    pub any_slip: bool,
+    /// Distance between the pads of the two sides from the finger positions,
+    /// metres: open width − mean side-A position − mean side-B position (paper 001's
+    /// deformation indicator P1 vs (P2 + P3)/2, in metres).
+    pub pad_separation_m: f64,
+    /// Grasp rotation θ (arm plus wrist), radians.
+    pub rotation_rad: f64,
+    /// Object mass now (it grows while pouring), kilograms.
+    pub mass_kg: f64,
 }
 
 /// What happened in a trial, scored against ground truth.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct TrialOutcome {
     /// Object name.
     pub object: String,
@@ -347,6 +365,15 @@ impl SimRun {
             };
             let c = &r.estimates.contacts[0];
             let slip = r.slip.first().copied().unwrap_or_default();
+            let per_finger = |f: fn(&gentlegrip_core::ContactEstimate) -> f64| {
+                std::array::from_fn(|i| {
+                    r.estimates
+                        .contacts
+                        .get(i)
+                        .filter(|c| c.valid)
+                        .map_or(f64::NAN, f)
+                })
+            };
             self.trace.push(TraceRow {
                 t_s: self.now.as_secs_f64(),
                 true_force_n: truth.grip_force_n[0],
@@ -361,8 +388,29 @@ impl SimRun {
                 object_height_m: truth.object_height_m,
                 arm_height_m: truth.arm_height_m,
                 slip_velocity_m_per_s: truth.slip_velocity_m_per_s,
+                finger_normal_n: per_finger(|c| c.normal_n()),
+                finger_tangential_n: per_finger(|c| c.tangential_n()),
+                any_slip: r.slip.iter().any(|s| s.is_slipping()),
+                pad_separation_m: self.pad_separation_m(&truth),
+                rotation_rad: truth.rotation_rad,
+                mass_kg: truth.mass_kg,
             });
         }
+    }
+
+    /// Distance between the two sides' pads from the finger positions, metres.
+    fn pad_separation_m(&self, truth: &Truth) -> f64 {
+        let hand = self.world.hand();
+        let mean_of = |side: Side| {
+            let (sum, k) = hand
+                .sides
+                .iter()
+                .zip(&truth.finger_pos_m)
+                .filter(|(s, _)| **s == side)
+                .fold((0.0, 0.0), |(sum, k), (_, p)| (sum + p, k + 1.0));
+            if k > 0.0 { sum / k } else { 0.0 }
+        };
+        hand.open_width_m - mean_of(Side::A) - mean_of(Side::B)
     }
 
     /// Run to the end of the scenario and score it; returns the outcome and the time series.

@@ -279,6 +279,10 @@ impl InputFile for Scenario {
             include_str!("../scenarios/deformable-com-rotate.toml"),
         ),
         (
+            "deformable-com-heavy-pour",
+            include_str!("../scenarios/deformable-com-heavy-pour.toml"),
+        ),
+        (
             "multi-finger-disturbance",
             include_str!("../scenarios/multi-finger-disturbance.toml"),
         ),

@@ -41,7 +41,8 @@ fn same_seed_same_trace() {
         let a = trace(11, scenario);
         let b = trace(11, scenario);
         assert!(!a.is_empty());
-        assert_eq!(a, b, "{scenario}");
+        // Compared as text: absent fingers read NaN, and NaN ≠ NaN.
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "{scenario}");
     }
 }
 

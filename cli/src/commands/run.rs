@@ -2,7 +2,9 @@
 
 use anyhow::{Context, Result};
 use gentlegrip_core::PipelineConfig;
-use gentlegrip_sim::{GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TraceRow, TrialOutcome};
+use gentlegrip_sim::{
+    GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -135,10 +137,14 @@ pub fn run(
 /// Write the time series as CSV.
 pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
     let mut s = String::from(
-        "t_s,true_force_n,measured_force_n,measured_load_n,slip_metric,slip_flag,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s\n",
+        "t_s,true_force_n,measured_force_n,measured_load_n,slip_metric,slip_flag,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s",
     );
+    for i in 0..TRACE_FINGERS {
+        let _ = write!(s, ",normal_{i}_n,tangential_{i}_n");
+    }
+    s.push_str(",any_slip,pad_separation_m,rotation_rad,mass_kg\n");
     for r in trace {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.t_s,
@@ -154,6 +160,17 @@ pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
             r.object_height_m,
             r.arm_height_m,
             r.slip_velocity_m_per_s
+        );
+        for i in 0..TRACE_FINGERS {
+            let _ = write!(s, ",{},{}", r.finger_normal_n[i], r.finger_tangential_n[i]);
+        }
+        let _ = writeln!(
+            s,
+            ",{},{},{},{}",
+            u8::from(r.any_slip),
+            r.pad_separation_m,
+            r.rotation_rad,
+            r.mass_kg
         );
     }
     std::fs::write(path, s).with_context(|| format!("cannot write {}", path.display()))

@@ -143,7 +143,7 @@ impl Default for KaboliRegulation {
             normal_bound_n: 3.0,
             weight_margin: 0.4,
             step_counts: 1.0,
-            closing_step_counts: 3.0,
+            closing_step_counts: 1.0,
             rotation_step_rad: 0.01,
             rotation_max_rad: std::f64::consts::FRAC_PI_2,
             contact_threshold_n: 0.05,
@@ -171,7 +171,7 @@ impl KaboliRegulation {
         ParamSpec::float(
             "closing_step_counts",
             "counts",
-            3.0,
+            1.0,
             0.0,
             255.0,
             "counts per tick while first closing",
@@ -365,3 +365,210 @@ gentlegrip_core::register_plugin!(KaboliRegulation, kind: Target, name: "kaboli_
     equation: "per tick: contact → +1; |f_N| ≥ f̄_N → −1 (Alg 2: rotate if slipping); |f_T|/|f_N| ≥ μ → +1; |Σf_z| > (1+ε_W)|W| → −1 on argmax f_N",
     summary: "position-level slip correction and grip-force regulation of a 3-finger gripper",
     params: KaboliRegulation::PARAMS);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gentlegrip_core::{
+        CommandMode, GripperSpec, GripperState, SensorSpec, SlipState, TaskContext, Time,
+    };
+    use nalgebra::Vector3;
+
+    const START: f64 = 100.0;
+
+    /// A regulation already in its control loop, fingers at 100 counts, μ_i = 0.5, |W| = 2 N.
+    fn regulating(algorithm: Algorithm) -> KaboliRegulation {
+        let mut r = KaboliRegulation {
+            algorithm,
+            ..KaboliRegulation::default()
+        };
+        r.state = State {
+            stage: Stage::Regulating,
+            positions: [START; MAX_FINGERS],
+            theta_rad: 0.0,
+            limits: (0.0, 255.0),
+        };
+        r
+    }
+
+    /// Estimates with per-finger (normal, tangential) forces in newtons and world z forces.
+    fn estimates(forces: [(f64, f64); 3], sum_fz_n: f64) -> Estimates {
+        let mut e = Estimates::new(3);
+        for (c, (n, t)) in e.contacts.iter_mut().zip(forces) {
+            c.set_force(Vector3::new(0.0, t, n), 0.05);
+            c.force_world_n = Vector3::new(0.0, 0.0, sum_fz_n / 3.0);
+        }
+        for mu in &mut e.belief.friction {
+            mu.set(0.5, 0.0, Time::ZERO);
+        }
+        e.belief.weight_n.set(2.0, 0.0, Time::ZERO);
+        e
+    }
+
+    fn moved(r: &KaboliRegulation) -> [f64; 3] {
+        std::array::from_fn(|i| r.state.positions[i] - START)
+    }
+
+    #[test]
+    fn lost_contact_comes_first() {
+        // Finger 0 lost, finger 1 over the bound, finger 2 outside the cone: only rule 1 acts.
+        let mut r = regulating(Algorithm::One);
+        r.regulate(&estimates([(0.1, 0.0), (4.0, 0.5), (1.0, 0.9)], 2.0), 3);
+        assert_eq!(moved(&r), [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn the_normal_bound_comes_before_the_friction_cone() {
+        let mut r = regulating(Algorithm::One);
+        r.regulate(&estimates([(4.0, 0.5), (1.0, 0.9), (1.0, 0.1)], 2.0), 3);
+        assert_eq!(moved(&r), [-1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn a_finger_outside_the_cone_closes_one_count() {
+        let mut r = regulating(Algorithm::One);
+        // 0.6 / 1.0 ≥ μ = 0.5 on finger 2 only.
+        r.regulate(&estimates([(2.0, 0.5), (1.0, 0.3), (1.0, 0.6)], 2.0), 3);
+        assert_eq!(moved(&r), [0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn redundant_force_relaxes_the_strongest_finger() {
+        let mut r = regulating(Algorithm::One);
+        // |Σ f_z| = 3 N > (1 + 0.4) · 2 N; finger 0 presses hardest.
+        r.regulate(&estimates([(2.0, 0.5), (1.0, 0.3), (1.0, 0.3)], 3.0), 3);
+        assert_eq!(moved(&r), [-1.0, 0.0, 0.0]);
+        // Within the margin nothing moves.
+        let mut r = regulating(Algorithm::One);
+        r.regulate(&estimates([(2.0, 0.5), (1.0, 0.3), (1.0, 0.3)], 2.7), 3);
+        assert_eq!(moved(&r), [0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn zero_or_negative_normal_force_counts_as_lost_contact_not_as_a_ratio() {
+        let mut r = regulating(Algorithm::One);
+        r.regulate(&estimates([(0.0, 0.2), (-0.5, 0.2), (1.0, 0.1)], 2.0), 3);
+        assert_eq!(moved(&r), [1.0, 1.0, 0.0]);
+        assert!(r.state.positions.iter().all(|p| p.is_finite()));
+    }
+
+    #[test]
+    fn algorithm_2_rotates_a_slipping_grasp_at_the_bound_up_to_its_limit() {
+        let mut r = regulating(Algorithm::Two);
+        let bounded_and_slipping = estimates([(4.0, 0.5), (2.0, 1.5), (2.0, 0.5)], 2.0);
+        r.regulate(&bounded_and_slipping, 3);
+        assert_eq!(moved(&r), [0.0, 0.0, 0.0], "rotates instead of squeezing");
+        assert!((r.state.theta_rad - r.rotation_step_rad).abs() < 1e-12);
+        for _ in 0..1000 {
+            r.regulate(&bounded_and_slipping, 3);
+        }
+        assert_eq!(r.state.theta_rad, r.rotation_max_rad);
+        // At the bound without slip it opens the bounded finger, as Algorithm 1 does.
+        let mut r = regulating(Algorithm::Two);
+        r.regulate(&estimates([(4.0, 0.5), (2.0, 0.5), (2.0, 0.5)], 2.0), 3);
+        assert_eq!(moved(&r), [-1.0, 0.0, 0.0]);
+        assert_eq!(r.state.theta_rad, 0.0);
+    }
+
+    fn tick(
+        r: &mut KaboliRegulation,
+        phase: TaskPhase,
+        (normal_n, tangential_n): (f64, f64),
+        slipping: bool,
+    ) -> ForceCommand {
+        let task = TaskContext::in_phase(phase);
+        let mut gripper = GripperState::new(3);
+        gripper.positions.fill(0.0);
+        let sensor = SensorSpec::new("test", 3, 333.0);
+        let spec = GripperSpec {
+            model: "test".into(),
+            fingers: 3,
+            command_mode: CommandMode::PositionCounts,
+            command_min: 0.0,
+            command_max: 255.0,
+            max_command_rate_hz: 100.0,
+            has_wrist: true,
+            wrist_limit_rad: std::f64::consts::PI,
+        };
+        let ctx = TickContext {
+            now: Time::ZERO,
+            period: Time::from_millis(20),
+            frame_fresh: true,
+            task: &task,
+            gripper: &gripper,
+            sensor: &sensor,
+            gripper_spec: &spec,
+        };
+        let e = estimates([(normal_n, tangential_n); 3], 0.0);
+        let slip = [SlipEstimate {
+            state: if slipping {
+                SlipState::Slipping
+            } else {
+                SlipState::Stable
+            },
+            ..SlipEstimate::default()
+        }; 3];
+        let mut out = ForceCommand::new(3);
+        r.process(&ctx, &e, &slip, &mut out).unwrap();
+        out
+    }
+
+    fn counts(out: &ForceCommand) -> Vec<f64> {
+        out.fingers
+            .iter()
+            .map(|f| match f {
+                FingerSetpoint::Position(p) => *p,
+                _ => f64::NAN,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn initialisation_closes_to_contact_then_releases_until_the_first_slip() {
+        for mode in [Mode::Regulate, Mode::MinimumForce] {
+            let mut r = KaboliRegulation {
+                mode,
+                ..KaboliRegulation::default()
+            };
+            r.state.limits = (0.0, 255.0);
+            let (free, touching, outside_cone) = ((0.0, 0.0), (1.0, 0.0), (1.0, 0.9));
+            assert_eq!(
+                tick(&mut r, TaskPhase::Idle, free, false).fingers[0],
+                FingerSetpoint::Open
+            );
+            // Closing: one count per tick while |f_N| ≤ f_Nε, then stop.
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Grasp, free, false)),
+                [1.0; 3]
+            );
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Grasp, free, false)),
+                [2.0; 3]
+            );
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Grasp, touching, false)),
+                [2.0; 3]
+            );
+            // Lifted without a slip: release all fingers one count per tick.
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Lift, touching, false)),
+                [2.0; 3]
+            );
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Hold, touching, false)),
+                [1.0; 3]
+            );
+            // The first slip: re-grip one count and leave the initialisation.
+            assert_eq!(
+                counts(&tick(&mut r, TaskPhase::Hold, touching, true)),
+                [2.0; 3]
+            );
+            // Then a slip by the friction cone (0.9 / 1.0 ≥ μ = 0.5) on every finger.
+            let next = counts(&tick(&mut r, TaskPhase::Hold, outside_cone, true));
+            match mode {
+                Mode::Regulate => assert_eq!(next, [3.0; 3], "rule 3 re-grips"),
+                Mode::MinimumForce => assert_eq!(next, [2.0; 3], "the baseline holds"),
+            }
+        }
+    }
+}

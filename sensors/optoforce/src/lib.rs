@@ -22,6 +22,9 @@
 //! Each axis of each finger then passes the paper's 15 Hz low-pass stage,
 //! [`filter::Butterworth2`] (second-order Butterworth; type and order are ours, the
 //! paper names only the cut-off). A hardware driver reuses [`filter::LowPass3`].
+//! The filter steps once per sensor sample, not once per pipeline read: read at
+//! 50 Hz, each read filters the 6–7 samples of 333 Hz that passed (the simulator's
+//! newest contact state, each with its own noise and quantisation).
 //!
 //! Frames: the sensor frame is the pad's (x lateral, y along the lift, z = f_N
 //! normal; f_T = (x, y)). World-frame forces (f_x, f_y, f_z, z up) follow from each
@@ -43,6 +46,8 @@ pub mod filter;
 use filter::LowPass3;
 
 const MAX_FINGERS: usize = 5;
+/// Most sensor instants one read filters (a 1 s gap at 333 Hz is cut to this).
+const MAX_INSTANTS_PER_READ: u64 = 64;
 
 /// What the sensor reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -210,19 +215,34 @@ impl TactileSensor for SimOptoForce {
         frame.stamp = sample.stamp;
         frame.sequence = sample.sequence;
         let m = &self.model;
+        // The pipeline reads once per control tick (50 Hz in paper 001) while the
+        // sensor samples at 333 Hz: every instant in between is a sample of its own
+        // (fresh noise, quantised) that the low-pass must see, or the 15 Hz filter
+        // would run at the tick rate and cut off near 2 Hz. The world's newest state
+        // stands for the instants in between; the cap bounds the work after a gap.
+        let instants = sample.instants.clamp(1, MAX_INSTANTS_PER_READ);
         for (i, c) in sample.state.fingers.iter().take(m.fingers).enumerate() {
             let force = Vector3::new(c.shear_force_n.x, c.shear_force_n.y, c.normal_force_n);
-            let noisy =
-                force + Vector3::from_fn(|_, _| m.noise_n * rng.sample::<f64, _>(StandardNormal));
-            let counts = (noisy * m.sensitivity_counts_per_n).map(f64::round);
-            let reported = match m.report {
-                Report::Counts => counts,
-                Report::Newtons => counts / m.sensitivity_counts_per_n,
-            };
-            frame.taxels_of_mut(i)[0] = match &mut self.filters[i] {
-                Some(f) => f.step(reported),
-                None => reported,
-            };
+            let mut out = Vector3::zeros();
+            for _ in 0..instants {
+                let noisy = force
+                    + Vector3::from_fn(|_, _| m.noise_n * rng.sample::<f64, _>(StandardNormal));
+                let counts = (noisy * m.sensitivity_counts_per_n).map(f64::round);
+                let reported = match m.report {
+                    Report::Counts => counts,
+                    Report::Newtons => counts / m.sensitivity_counts_per_n,
+                };
+                out = match &mut self.filters[i] {
+                    // A non-finite sample (a DAQ glitch) must not poison the filter's
+                    // state for good: it passes through as NaN, so the supervisor
+                    // rejects and counts this frame, and the filter resumes on the
+                    // next finite sample.
+                    Some(_) if !reported.iter().all(|v| v.is_finite()) => Vector3::repeat(f64::NAN),
+                    Some(f) => f.step(reported),
+                    None => reported,
+                };
+            }
+            frame.taxels_of_mut(i)[0] = out;
         }
         Ok(ReadStatus::Fresh)
     }

@@ -80,3 +80,60 @@ fn the_low_pass_stage_cuts_the_noise_and_keeps_the_mean() {
     // 15 Hz of a 166 Hz noise band keeps about √(15·π/2 / 166) ≈ 0.38 of white noise's σ.
     assert!(sd_f < 0.5 * sd_raw, "{sd_f} vs {sd_raw}");
 }
+
+#[test]
+fn read_at_the_control_rate_the_filter_keeps_its_15_hz_response() {
+    // The pipeline reads at 50 Hz; the filter must still run at 333 Hz. A 15 Hz
+    // second-order Butterworth passes 90 % of a step within about 30 ms; run once
+    // per 20 ms read it would cut off near 2 Hz and need about 200 ms.
+    let mut s = SimOptoForce::from(OptoForceModel::default());
+    let mut tx = attach_feed(&mut s, 3, 4).unwrap();
+    let mut f = TactileFrame::for_spec(&s.spec());
+    let step_ms = 500;
+    let mut reached_ms = None;
+    for ms in 0..1000 {
+        let mut st = ContactState::new(3);
+        for c in &mut st.fingers {
+            c.normal_force_n = if ms >= step_ms { 4.0 } else { 0.0 };
+        }
+        tx.publish(Time::from_millis(ms), st);
+        if ms % 20 == 0
+            && s.read(Time::from_millis(ms), &mut f).unwrap() == ReadStatus::Fresh
+            && ms >= step_ms
+            && reached_ms.is_none()
+            && f.taxels_of(0)[0].z >= 0.9 * 4.0
+        {
+            reached_ms = Some(ms - step_ms);
+        }
+    }
+    let reached_ms = reached_ms.unwrap();
+    assert!(reached_ms <= 60, "90 % of the step after {reached_ms} ms");
+}
+
+#[test]
+fn a_nan_sample_is_reported_once_and_does_not_poison_the_filter() {
+    // The supervisor rejects (and counts) a frame with NaN; the sensor must report
+    // the glitch as NaN and recover on the next finite sample.
+    let mut s = SimOptoForce::from(OptoForceModel::default());
+    let mut tx = attach_feed(&mut s, 3, 4).unwrap();
+    let mut f = TactileFrame::for_spec(&s.spec());
+    let mut frames = Vec::new();
+    for ms in 0..200 {
+        let mut st = ContactState::new(3);
+        for c in &mut st.fingers {
+            c.normal_force_n = if ms == 100 { f64::NAN } else { 2.0 };
+        }
+        tx.publish(Time::from_millis(ms), st);
+        if s.read(Time::from_millis(ms), &mut f).unwrap() == ReadStatus::Fresh {
+            frames.push((ms, f.taxels_of(0)[0]));
+        }
+    }
+    let bad: Vec<u64> = frames
+        .iter()
+        .filter(|(_, v)| !v.z.is_finite())
+        .map(|(ms, _)| *ms)
+        .collect();
+    assert_eq!(bad, [100], "exactly the glitch frame is NaN");
+    let (_, last) = frames.last().unwrap();
+    assert!((last.z - 2.0).abs() < 0.05, "recovered to {}", last.z);
+}
