@@ -26,10 +26,10 @@
 //! slipping grasp rotates the wrist by Δθ (θ ≤ π/2) instead of squeezing, and a
 //! non-slipping one opens the bounded finger.
 //!
-//! Deviation, stated: the paper's initial closing is a loop that runs until every
-//! finger touches, with no time limit; our scenarios close for 3 s, so the first
-//! closing moves `closing_step_counts` per tick (3 counts at 50 Hz: the full stroke
-//! in 1.7 s). Every later move is the paper's one count.
+//! The initial closing moves `closing_step_counts` per tick, one count by default as
+//! in Algorithm 1 (at 50 Hz about 15 mm/s on the simulated gripper, so the
+//! `deformable-com` scenarios give the close phase 5 s). A larger step closes faster
+//! but overshoots f_Nε by the counts still in flight when contact is seen.
 //!
 //! `mode = "minimum_force"` (the paper's second baseline) runs the initialisation
 //! only and then holds the fingers where it left them.
@@ -42,7 +42,7 @@
 //! | `normal_bound_n` | N | 3.0 | f̄_N ∈ [2, 5] N (§IV-C) |
 //! | `weight_margin` | 1 | 0.4 | ε_W = 40 % (§IV-C) |
 //! | `step_counts` | counts | 1 | one position count (§III-B) |
-//! | `closing_step_counts` | counts | 3 | ours: counts per tick while first closing |
+//! | `closing_step_counts` | counts | 1 | counts per tick while first closing (Algorithm 1) |
 //! | `rotation_step_rad` | rad | 0.01 | Δθ per tick (ours; the paper gives none) |
 //! | `rotation_max_rad` | rad | π/2 | θ ≤ π/2 (Algorithm 2) |
 //! | `contact_threshold_n` | N | 0.05 | ours: no force ratio at or below it |
@@ -114,7 +114,7 @@ pub struct KaboliRegulation {
     pub weight_margin: f64,
     /// Counts per move (default 1).
     pub step_counts: f64,
-    /// Counts per tick while first closing onto the object (default 3).
+    /// Counts per tick while first closing onto the object (default 1).
     pub closing_step_counts: f64,
     /// Δθ per tick, rad (default 0.01 rad).
     pub rotation_step_rad: f64,
