@@ -174,6 +174,25 @@ enum Experiment {
     },
 }
 
+/// An experiment's options from its command line (progress bar on), with the
+/// worker pool sized.
+fn experiment_options(
+    trials: u64,
+    seed: u64,
+    objects: Vec<String>,
+    out: PathBuf,
+    threads: Option<usize>,
+) -> Result<gentlegrip_cli::experiments::Options> {
+    set_threads(threads)?;
+    Ok(gentlegrip_cli::experiments::Options {
+        trials,
+        seed,
+        objects,
+        out: Some(out),
+        progress: true,
+    })
+}
+
 /// Size rayon's global pool when `--threads` was given.
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(n) = threads {
@@ -408,16 +427,9 @@ fn dispatch(command: Command) -> Result<()> {
             out,
             threads,
         }) => {
-            use gentlegrip_cli::experiments::gentle_grasping;
-            set_threads(threads)?;
-            let report = gentle_grasping::run(&gentle_grasping::Options {
-                trials,
-                seed,
-                objects,
-                out: Some(out),
-                progress: true,
-            })?;
-            emit!("{}", gentle_grasping::text(&report));
+            use gentlegrip_cli::experiments::gentle_grasping as e;
+            let opts = experiment_options(trials, seed, objects, out, threads)?;
+            emit!("{}", e::text(&e::run(&opts)?));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());
         }
         Command::Experiment(Experiment::DeformableCom {
@@ -427,16 +439,9 @@ fn dispatch(command: Command) -> Result<()> {
             out,
             threads,
         }) => {
-            use gentlegrip_cli::experiments::deformable_com;
-            set_threads(threads)?;
-            let report = deformable_com::run(&deformable_com::Options {
-                trials,
-                seed,
-                objects,
-                out: Some(out),
-                progress: true,
-            })?;
-            emit!("{}", deformable_com::text(&report));
+            use gentlegrip_cli::experiments::deformable_com as e;
+            let opts = experiment_options(trials, seed, objects, out, threads)?;
+            emit!("{}", e::text(&e::run(&opts)?));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());
         }
     }

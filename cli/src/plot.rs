@@ -81,9 +81,8 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Stacked panels sharing the x axis (`x_label` with unit), as one SVG document.
-pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
-    let height = TOP + panels.len() as f64 * (PANEL_H + BOTTOM) + 10.0;
+/// An SVG document of `height` with a white background and `title` on top.
+fn open_document(height: f64, title: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -96,6 +95,32 @@ pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
         W / 2.0,
         escape(title)
     );
+    s
+}
+
+/// Horizontal grid lines with their labels at `ticks`, across a plot `pw` wide.
+fn y_grid(s: &mut String, ticks: Vec<f64>, py: impl Fn(f64) -> f64, pw: f64) {
+    for t in ticks {
+        let y = py(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#ddd"/>"##,
+            LEFT + pw
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            LEFT - 5.0,
+            y + 4.0,
+            label(t)
+        );
+    }
+}
+
+/// Stacked panels sharing the x axis (`x_label` with unit), as one SVG document.
+pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
+    let height = TOP + panels.len() as f64 * (PANEL_H + BOTTOM) + 10.0;
+    let mut s = open_document(height, title);
     let (x0, x1) = range(
         panels
             .iter()
@@ -123,21 +148,7 @@ pub fn svg(title: &str, x_label: &str, panels: &[Panel<'_>]) -> String {
             top - 4.0,
             escape(panel.title)
         );
-        for t in ticks(y0, y1) {
-            let y = py(t);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{LEFT}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#ddd"/>"##,
-                LEFT + pw
-            );
-            let _ = writeln!(
-                s,
-                r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
-                LEFT - 5.0,
-                y + 4.0,
-                label(t)
-            );
-        }
+        y_grid(&mut s, ticks(y0, y1), py, pw);
         for t in ticks(x0, x1) {
             let x = px(t);
             let _ = writeln!(
@@ -235,37 +246,12 @@ pub fn bars(
         .fold(0.0, f64::max);
     let hi = if hi > 0.0 { hi * 1.05 } else { 1.0 };
     let py = |y: f64| top + PANEL_H - y / hi * PANEL_H;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{height}" viewBox="0 0 {W} {height}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="18" font-size="15" text-anchor="middle">{}</text>"#,
-        W / 2.0,
-        escape(title)
-    );
+    let mut s = open_document(height, title);
     let _ = writeln!(
         s,
         r##"<rect x="{LEFT}" y="{top}" width="{pw}" height="{PANEL_H}" fill="none" stroke="#444"/>"##
     );
-    for t in ticks(0.0, hi) {
-        let y = py(t);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{}" y2="{y:.1}" stroke="#ddd"/>"##,
-            LEFT + pw
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
-            LEFT - 5.0,
-            y + 4.0,
-            label(t)
-        );
-    }
+    y_grid(&mut s, ticks(0.0, hi), py, pw);
     let _ = writeln!(
         s,
         r#"<text transform="translate({},{}) rotate(-90)" text-anchor="middle">{}</text>"#,

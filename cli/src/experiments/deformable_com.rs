@@ -69,20 +69,7 @@ pub const NORMAL_BOUND_RANGE_N: (f64, f64) = (2.0, 5.0);
 /// Relative speed above which the simulator's truth counts gross slip, m/s.
 const GROSS_SLIP_M_PER_S: f64 = 1e-3;
 
-/// What to run.
-#[derive(Debug, Clone)]
-pub struct Options {
-    /// Trials per object, strategy and disturbance (the paper gives no count).
-    pub trials: u64,
-    /// Seed of the experiment (each trial's seed derives from it).
-    pub seed: u64,
-    /// Only these objects (all 10 when empty).
-    pub objects: Vec<String>,
-    /// Folder for the CSV files, report.json and the figures (none: no files).
-    pub out: Option<PathBuf>,
-    /// Show a progress bar.
-    pub progress: bool,
-}
+pub use super::Options;
 
 /// The per-object thresholds the paper chose by stiffness.
 #[derive(Debug, Clone, Serialize)]
@@ -367,19 +354,9 @@ fn equilibrium(trace: &[TraceRow]) -> (f64, f64, f64, f64) {
 
 /// Run the experiment.
 pub fn run(opts: &Options) -> Result<Report> {
-    if opts.trials == 0 {
-        bail!("--trials must be at least 1");
-    }
     let catalog = Catalog::builtin("deformable-com")?;
     let bounds = object_bounds(&catalog.objects);
-    let objects: Vec<ObjectSpec> = if opts.objects.is_empty() {
-        catalog.objects.clone()
-    } else {
-        opts.objects
-            .iter()
-            .map(|name| catalog.get(name).cloned())
-            .collect::<Result<_, _>>()?
-    };
+    let objects = opts.objects_of(&catalog)?;
     let bounds_of = |name: &str| {
         bounds
             .iter()
@@ -561,14 +538,7 @@ fn write_files(
     fig5: Option<&[TraceRow]>,
     heavy: &[(&str, Vec<TraceRow>)],
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut files = Vec::new();
-    let mut write = |name: &str, text: String| -> Result<()> {
-        let path = dir.join(name);
-        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
-        files.push(path);
-        Ok(())
-    };
+    let mut out = super::OutDir::create(dir)?;
     let mut csv = String::from(
         "object,contact_force_n,normal_bound_n,disturbance,strategy,trials,held,dropped,broken,detected_slips,true_slips,max_deformation_mm,max_deformation_pct,permanent_mm\n",
     );
@@ -596,7 +566,7 @@ fn write_files(
             }
         }
     }
-    write("objects.csv", csv)?;
+    out.write("objects.csv", csv)?;
     let mut trials = String::from(
         "disturbance,strategy,object,held,dropped,broken,detected_slips,true_slips,slip_distance_mm,max_deformation_mm,max_deformation_pct,permanent_mm,max_force_n\n",
     );
@@ -619,13 +589,13 @@ fn write_files(
             t.max_force_n
         );
     }
-    write("trials.csv", trials)?;
-    write(
+    out.write("trials.csv", trials)?;
+    out.write(
         "report.json",
         serde_json::to_string_pretty(report).context("cannot encode the report")?,
     )?;
     if let Some(trace) = fig5 {
-        write(
+        out.write(
             &format!("fig5-{FIG5_OBJECT}.svg"),
             force_figure(
                 &format!("paper 001 Fig 5 reproduction: Algorithm 1 rotating {FIG5_OBJECT}"),
@@ -637,7 +607,7 @@ fn write_files(
     }
     for (label, trace) in heavy {
         let slug = label.to_lowercase().replace(' ', "");
-        write(
+        out.write(
             &format!("fig6-{}-{slug}.svg", FIG6.0),
             force_figure(
                 &format!(
@@ -662,9 +632,9 @@ fn write_files(
             |c: &CellStats| c.max_deformation_pct,
         ),
     ] {
-        write(name, deformation_figure(report, unit, pick))?;
+        out.write(name, deformation_figure(report, unit, pick))?;
     }
-    Ok(files)
+    Ok(out.into_files())
 }
 
 /// One finger's normal and tangential force, and the grasp rotation and mass, over a trial.

@@ -18,7 +18,7 @@
 //! on the per-object success rate and on the per-object mean t_g (objects where
 //! both methods succeeded at least once), as in the paper's Fig 10.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
 use gentlegrip_sim::stats::{Wilcoxon, wilcoxon_signed_rank};
 use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow, TrialOutcome};
@@ -44,20 +44,7 @@ pub const PAPER_G1_BROKEN_IDS: [usize; 4] = [9, 11, 17, 21];
 /// Band around f_g that ends t_g.
 const T_G_BAND: f64 = 0.05;
 
-/// What to run.
-#[derive(Debug, Clone)]
-pub struct Options {
-    /// Trials per object and method (paper: 15).
-    pub trials: u64,
-    /// Seed of the experiment (each trial's seed derives from it).
-    pub seed: u64,
-    /// Only these objects (all 28 when empty).
-    pub objects: Vec<String>,
-    /// Folder for objects.csv, report.json and the Fig 9 plots (none: no files).
-    pub out: Option<PathBuf>,
-    /// Show a progress bar.
-    pub progress: bool,
-}
+pub use super::Options;
 
 /// One trial, reduced to the paper's metrics.
 #[derive(Debug, Clone, Serialize)]
@@ -221,9 +208,6 @@ fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
 
 /// Run the experiment.
 pub fn run(opts: &Options) -> Result<Report> {
-    if opts.trials == 0 {
-        bail!("--trials must be at least 1");
-    }
     let catalog = Catalog::builtin("gentle-grasping")?;
     let scenario = Scenario::builtin("gentle-grasping")?;
     let lift_start_s = scenario
@@ -234,14 +218,7 @@ pub fn run(opts: &Options) -> Result<Report> {
         .start_of_last(PhaseKind::Hold)
         .context("scenario `gentle-grasping` has no hold phase")?
         .as_secs_f64();
-    let objects: Vec<_> = if opts.objects.is_empty() {
-        catalog.objects.clone()
-    } else {
-        opts.objects
-            .iter()
-            .map(|name| catalog.get(name).cloned())
-            .collect::<Result<_, _>>()?
-    };
+    let objects = opts.objects_of(&catalog)?;
     let presets = crate::pipelines_dir();
     let sources = METHODS
         .iter()
@@ -375,14 +352,7 @@ fn write_files(
     metrics: &[TrialMetrics],
     fig9: &[(String, usize, Vec<TraceRow>)],
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut files = Vec::new();
-    let mut write = |name: &str, text: String| -> Result<()> {
-        let path = dir.join(name);
-        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
-        files.push(path);
-        Ok(())
-    };
+    let mut out = super::OutDir::create(dir)?;
     let mut csv = String::from(
         "id,object,fragile,method,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,slip_ticks\n",
     );
@@ -407,7 +377,7 @@ fn write_files(
             );
         }
     }
-    write("objects.csv", csv)?;
+    out.write("objects.csv", csv)?;
     let mut trials =
         String::from("method,object,success,broken,dropped,f_g_n,t_g_s,slip_ticks,true_f_g_n\n");
     for t in metrics {
@@ -425,8 +395,8 @@ fn write_files(
             t.true_f_g_n
         );
     }
-    write("trials.csv", trials)?;
-    write(
+    out.write("trials.csv", trials)?;
+    out.write(
         "report.json",
         serde_json::to_string_pretty(report).context("cannot encode the report")?,
     )?;
@@ -437,10 +407,10 @@ fn write_files(
             .map(|(_, m, t)| (*m, t.as_slice()))
             .collect();
         if !traces.is_empty() {
-            write(&format!("fig9-{object}.svg"), fig9_svg(object, &traces))?;
+            out.write(&format!("fig9-{object}.svg"), fig9_svg(object, &traces))?;
         }
     }
-    Ok(files)
+    Ok(out.into_files())
 }
 
 /// The paper's Fig 9 for one object: f̂_d, f_y and f_z over time, one panel per method.

@@ -1,8 +1,75 @@
 //! Paper experiments: each reproduces one paper's evaluation in the simulator and
 //! prints the paper's numbers beside ours.
 
+use anyhow::{Context, Result, bail};
+use gentlegrip_sim::{Catalog, ObjectSpec};
+use std::path::{Path, PathBuf};
+
 pub mod deformable_com;
 pub mod gentle_grasping;
+
+/// What to run: the options every experiment takes.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Trials per object and method.
+    pub trials: u64,
+    /// Seed of the experiment (each trial's seed derives from it).
+    pub seed: u64,
+    /// Only these objects (the whole catalog when empty).
+    pub objects: Vec<String>,
+    /// Folder for the CSV files, report.json and the figures (none: no files).
+    pub out: Option<PathBuf>,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+impl Options {
+    /// The objects to run from `catalog`: the named ones in the given order, or all;
+    /// an unknown name fails naming it. At least one trial is required.
+    pub fn objects_of(&self, catalog: &Catalog) -> Result<Vec<ObjectSpec>> {
+        if self.trials == 0 {
+            bail!("--trials must be at least 1");
+        }
+        if self.objects.is_empty() {
+            return Ok(catalog.objects.clone());
+        }
+        Ok(self
+            .objects
+            .iter()
+            .map(|name| catalog.get(name).cloned())
+            .collect::<Result<_, _>>()?)
+    }
+}
+
+/// An output folder that remembers the files written into it.
+pub struct OutDir {
+    dir: PathBuf,
+    files: Vec<PathBuf>,
+}
+
+impl OutDir {
+    /// Create `dir` (and its parents).
+    pub fn create(dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(OutDir {
+            dir: dir.to_path_buf(),
+            files: Vec::new(),
+        })
+    }
+
+    /// Write `text` to the file `name` in the folder.
+    pub fn write(&mut self, name: &str, text: String) -> Result<()> {
+        let path = self.dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        self.files.push(path);
+        Ok(())
+    }
+
+    /// The files written, in order.
+    pub fn into_files(self) -> Vec<PathBuf> {
+        self.files
+    }
+}
 
 /// An experiment this build can run: (name, paper, what it does).
 pub const EXPERIMENTS: &[(&str, &str, &str)] = &[
