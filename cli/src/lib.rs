@@ -22,6 +22,7 @@ use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 
 pub mod commands;
+pub mod evals;
 pub mod experiments;
 pub mod plot;
 

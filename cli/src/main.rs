@@ -122,6 +122,32 @@ enum Command {
     /// Reproduce a paper's evaluation (the paper issues add experiments here).
     #[command(subcommand)]
     Experiment(Experiment),
+    /// Train and score a model on recorded data.
+    #[command(subcommand)]
+    Eval(Eval),
+}
+
+#[derive(Subcommand)]
+enum Eval {
+    /// BTS3 (BioTac SP, Shadow hand): grasp stability from the electrodes, random and
+    /// objects-out splits, beside the reference figures.
+    Bts3 {
+        /// The BTS3 CSV file (object, slipped, 3 × 24 electrodes per grasp).
+        #[arg(long)]
+        data: PathBuf,
+        /// Repetitions of each split (seeds 0, 1, …).
+        #[arg(long, default_value_t = 10)]
+        repeats: u64,
+        /// Trees per random forest.
+        #[arg(long, default_value_t = 300)]
+        trees: usize,
+        /// Folder for report.json.
+        #[arg(long, default_value = "results/bts3")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
 
 /// Sensors `calibrate` knows.
@@ -443,6 +469,24 @@ fn dispatch(command: Command) -> Result<()> {
             let opts = experiment_options(trials, seed, objects, out, threads)?;
             emit!("{}", e::text(&e::run(&opts)?));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());
+        }
+        Command::Eval(Eval::Bts3 {
+            data,
+            repeats,
+            trees,
+            out,
+            threads,
+        }) => {
+            use gentlegrip_cli::evals::bts3;
+            set_threads(threads)?;
+            let report = bts3::run(&bts3::Options {
+                data,
+                repeats,
+                trees,
+                out: Some(out),
+                progress: true,
+            })?;
+            emit!("{}", bts3::text(&report));
         }
     }
     Ok(())

@@ -303,6 +303,115 @@ fn deformable_com_experiment_reports_paper_001s_measures_and_figures() {
     assert!(stderr(&bad).contains("unicorn"), "{}", stderr(&bad));
 }
 
+/// A synthetic BTS3 file: half of the thumb's electrodes drop on the grasps that slip.
+fn synthetic_bts3(path: &std::path::Path) {
+    let mut s = String::from("object,slipped");
+    for p in ["ff", "mf", "th"] {
+        for e in 1..=24 {
+            s.push_str(&format!(",{p}_biotac_{e}"));
+        }
+    }
+    for g in 0..120 {
+        let slipped = g % 3 == 0;
+        s.push_str(&format!("\nobj{},{}", g % 10, u8::from(slipped)));
+        for k in 0..72 {
+            let v = 2000 + (k * 7 + g * 13) % 300
+                - if slipped && (48..60).contains(&k) {
+                    900
+                } else {
+                    0
+                };
+            s.push_str(&format!(",{v}"));
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn eval_bts3_scores_both_splits_and_names_bad_files() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-bts3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("bts3.csv");
+    synthetic_bts3(&csv);
+    let o = gentlegrip(&[
+        "eval",
+        "bts3",
+        "--data",
+        csv.to_str().unwrap(),
+        "--repeats",
+        "2",
+        "--trees",
+        "15",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("120 grasps (40 slipped) of 10 objects"),
+        "{out}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let results = report["results"].as_array().unwrap();
+    assert_eq!(results.len(), 4);
+    for r in results {
+        // Twelve electrodes separate the classes exactly: every model finds them.
+        assert!(r["mean"].as_f64().unwrap() > 0.95, "{r}");
+    }
+    // Bad files: a missing column, a non-numeric value, an unknown label.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    for (bad, needle) in [
+        (text.replacen(",th_biotac_24", "", 1), "header column 74"),
+        (text.replacen(",2", ",2x", 1), ":2: column"),
+        (
+            text.replacen("obj0,1", "obj0,yes", 1),
+            "unknown label `yes`",
+        ),
+    ] {
+        let path = dir.join("bad.csv");
+        std::fs::write(&path, bad).unwrap();
+        let o = gentlegrip(&["eval", "bts3", "--data", path.to_str().unwrap()]);
+        assert!(!o.status.success());
+        let err = stderr(&o);
+        assert!(
+            err.contains("bad.csv") && err.contains(needle),
+            "{needle}: {err}"
+        );
+    }
+}
+
+#[test]
+fn eval_bts3_on_the_real_recordings_when_present() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/data/bts3/biotac-palmdown-grasps.csv");
+    if !data.exists() {
+        eprintln!("skipped: {} not found (real BTS3 data)", data.display());
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("gentlegrip-bts3-real-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "eval",
+        "bts3",
+        "--data",
+        data.to_str().unwrap(),
+        "--repeats",
+        "1",
+        "--trees",
+        "40",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["grasps"], 1276);
+    for r in report["results"].as_array().unwrap() {
+        // Far above the 52 % of always answering "held".
+        assert!(r["mean"].as_f64().unwrap() > 0.7, "{r}");
+    }
+}
+
 #[test]
 fn run_takes_object_catalog_scenario_and_plots() {
     let svg = std::env::temp_dir().join(format!("gentlegrip-plot-{}.svg", std::process::id()));

@@ -1,0 +1,4 @@
+//! Evaluations on recorded data (`gentlegrip eval …`): each trains and scores a
+//! model on a dataset file the user points to.
+
+pub mod bts3;

@@ -1,0 +1,87 @@
+//! # gentlegrip-datasets
+//!
+//! Loaders for recorded tactile data that no one here wrote. The files stay where
+//! the user keeps them (for this project `../shared/data`) and are never copied
+//! into the repository. Every loader returns a typed error naming the file, and
+//! the row and column where it can.
+//!
+//! - [`bts3`]: BioTac SP grasps on a Shadow hand, palm down (BTS3): one row per
+//!   grasp with the object, whether it slipped, and 3 fingers × 24 electrodes.
+
+pub mod bts3;
+
+/// Why a dataset file cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DatasetError {
+    /// The file cannot be opened or read.
+    #[error("{file}: cannot read: {why}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The system's reason.
+        why: String,
+    },
+    /// The header lacks a column the format needs (or has it in the wrong place).
+    #[error("{file}: header column {column}: expected `{expected}`, found `{found}`")]
+    Header {
+        /// The file.
+        file: String,
+        /// 1-based column.
+        column: usize,
+        /// The name the format puts there.
+        expected: String,
+        /// What the file has (empty when the header is too short).
+        found: String,
+    },
+    /// A row has too few or too many fields.
+    #[error("{file}:{row}: {got} fields where the header has {expected}")]
+    Width {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        row: usize,
+        /// Fields in the row.
+        got: usize,
+        /// Fields in the header.
+        expected: usize,
+    },
+    /// A field that must be a number is not one (or is not finite).
+    #[error("{file}:{row}: column {column} (`{name}`): `{value}` is not a finite number")]
+    NotANumber {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        row: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column's name.
+        name: String,
+        /// The field's text.
+        value: String,
+    },
+    /// A label is not one the format knows.
+    #[error(
+        "{file}:{row}: column {column} (`{name}`): unknown label `{value}` (expected {expected})"
+    )]
+    Label {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        row: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column's name.
+        name: String,
+        /// The field's text.
+        value: String,
+        /// The labels allowed.
+        expected: String,
+    },
+    /// The file holds no data rows.
+    #[error("{file}: no data rows")]
+    Empty {
+        /// The file.
+        file: String,
+    },
+}
