@@ -22,6 +22,7 @@
 //! No burn, no I/O and no threads here except [`handoff`] and the
 //! [`FixedRateRunner`].
 
+pub mod electrode_grid;
 pub mod error;
 pub mod feed;
 pub mod handoff;
@@ -36,6 +37,7 @@ pub mod supervisor;
 pub mod time;
 pub mod toml_file;
 
+pub use electrode_grid::ElectrodeGrid;
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;

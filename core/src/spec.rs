@@ -79,6 +79,8 @@ pub struct SensorSpec {
     pub markers_per_finger: usize,
     /// Camera image per finger, if any.
     pub image: Option<ImageSpec>,
+    /// Where the electrodes sit on an image grid, if the sensor declares it.
+    pub electrode_grid: Option<crate::ElectrodeGrid>,
 }
 
 impl SensorSpec {
@@ -95,6 +97,7 @@ impl SensorSpec {
             temperatures_per_finger: 0,
             markers_per_finger: 0,
             image: None,
+            electrode_grid: None,
         }
     }
     /// With `n` 3-axis taxels per finger measuring `quantity`.
@@ -113,6 +116,12 @@ impl SensorSpec {
         self.electrodes_per_finger = electrodes;
         self.pressures_per_finger = pressures;
         self.temperatures_per_finger = temperatures;
+        self
+    }
+    /// With the electrodes laid out on `grid` (its pixel count per electrode must
+    /// match the electrodes per finger for [`Requirement::ElectrodeGrid`] to hold).
+    pub fn with_electrode_grid(mut self, grid: crate::ElectrodeGrid) -> Self {
+        self.electrode_grid = Some(grid);
         self
     }
     /// With `n` tracked markers per finger.
@@ -193,6 +202,8 @@ pub enum Requirement {
     Markers(usize),
     /// A camera image per finger.
     Image,
+    /// A valid electrode grid covering every electrode (paper 004's tactile image).
+    ElectrodeGrid,
     /// Exactly this many fingers (sensor and gripper alike).
     Fingers(usize),
     /// At least this many fingers.
@@ -253,6 +264,7 @@ impl fmt::Display for Requirement {
             Requirement::Electrodes(n) => write!(f, "at least {n} electrode(s) per finger"),
             Requirement::Markers(n) => write!(f, "at least {n} tracked marker(s) per finger"),
             Requirement::Image => f.write_str("a camera image per finger"),
+            Requirement::ElectrodeGrid => f.write_str("electrodes laid out on an image grid"),
             Requirement::Fingers(n) => write!(f, "exactly {n} fingers"),
             Requirement::MinFingers(n) => write!(f, "at least {n} fingers"),
             Requirement::CommandMode(m) => write!(f, "a gripper commanded by {m}"),

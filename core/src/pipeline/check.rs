@@ -20,6 +20,10 @@ pub(crate) fn unmet(
         Requirement::Electrodes(n) => sensor.electrodes_per_finger >= *n,
         Requirement::Markers(n) => sensor.markers_per_finger >= *n,
         Requirement::Image => sensor.image.is_some(),
+        Requirement::ElectrodeGrid => sensor
+            .electrode_grid
+            .as_ref()
+            .is_some_and(|g| g.is_valid() && g.pixels.len() == sensor.electrodes_per_finger),
         Requirement::Fingers(n) => sensor.fingers == *n && gripper.fingers == *n,
         Requirement::MinFingers(n) => sensor.fingers >= *n && gripper.fingers >= *n,
         Requirement::CommandMode(m) => gripper.command_mode == *m,
@@ -43,6 +47,10 @@ pub(crate) fn unmet(
             sensor.model, sensor.markers_per_finger
         ),
         Requirement::Image => format!("sensor `{}` delivers no image", sensor.model),
+        Requirement::ElectrodeGrid => format!(
+            "sensor `{}` declares no electrode grid for its {} electrode(s)",
+            sensor.model, sensor.electrodes_per_finger
+        ),
         Requirement::Fingers(_) | Requirement::MinFingers(_) => format!(
             "sensor `{}` covers {} finger(s), gripper `{}` has {}",
             sensor.model, sensor.fingers, gripper.model, gripper.fingers

@@ -18,11 +18,28 @@
 //! - Gaussian noise on every channel; values clamped to 0–4095.
 //!
 //! Electrode positions ([`ELECTRODES_M`]) approximate the BioTac's face layout.
+//!
+//! **Tactile image (paper 004 §3.2, Fig 5).** The 19 electrodes sit on an 8 × 5
+//! pixel grid ([`IMAGE_PIXELS`], rows along the finger from the tip, columns across
+//! it), derived from [`ELECTRODES_M`] at a 3 mm pitch; the sensor declares it in its
+//! spec ([`tactile_grid`]) and an estimator fills the 21 empty pixels with the mean
+//! of their non-empty neighbours ([`gentlegrip_core::ElectrodeGrid::fill_image`]):
+//!
+//! ```text
+//!  .   .  E7   .   .
+//! E1   .  E8   .  E13
+//! E2   .   .   .  E14
+//! E3  E6  E9  E12 E15
+//!  .   .  E10  .   .
+//! E4   .  E11  .  E16
+//!  .  E5   .  E17  .
+//!  .  E18  .  E19  .
+//! ```
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactFeed, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec, StageError,
-    StartContext, TactileFrame, TactileSensor, Time,
+    ContactFeed, ElectrodeGrid, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec,
+    StageError, StartContext, TactileFrame, TactileSensor, Time,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -55,6 +72,45 @@ pub const ELECTRODES_M: [(f64, f64); ELECTRODES] = [
     (-0.003, -0.011),
     (0.003, -0.011),
 ];
+
+/// Rows of the tactile image (along the finger).
+pub const IMAGE_ROWS: usize = 8;
+/// Columns of the tactile image (across the finger).
+pub const IMAGE_COLS: usize = 5;
+/// Pixel (row, column) of each electrode E1…E19 on the 8 × 5 tactile image.
+pub const IMAGE_PIXELS: [(usize, usize); ELECTRODES] = [
+    (1, 0),
+    (2, 0),
+    (3, 0),
+    (5, 0),
+    (6, 1),
+    (3, 1),
+    (0, 2),
+    (1, 2),
+    (3, 2),
+    (4, 2),
+    (5, 2),
+    (3, 3),
+    (1, 4),
+    (2, 4),
+    (3, 4),
+    (5, 4),
+    (6, 3),
+    (7, 1),
+    (7, 3),
+];
+/// Distance between neighbouring pixel centres, m.
+pub const IMAGE_PITCH_M: f64 = 0.003;
+
+/// The BioTac's tactile-image layout.
+pub fn tactile_grid() -> ElectrodeGrid {
+    ElectrodeGrid {
+        rows: IMAGE_ROWS,
+        cols: IMAGE_COLS,
+        pixels: IMAGE_PIXELS.to_vec(),
+        pitch_m: IMAGE_PITCH_M,
+    }
+}
 
 /// Parameters of the simulated BioTac.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -227,6 +283,7 @@ impl TactileSensor for SimBioTac {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new("BioTac (simulated)", self.model.fingers, self.model.rate_hz)
             .with_electrodes(ELECTRODES, 2, 2)
+            .with_electrode_grid(tactile_grid())
     }
 
     fn read(&mut self, now: Time, frame: &mut TactileFrame) -> Result<ReadStatus, StageError> {

@@ -68,3 +68,38 @@ fn slip_excites_pac() {
     let (_, _, slipping) = run(1.0, 0.01, (0.0, 0.0));
     assert!(slipping > 10.0 * still.max(1.0), "{slipping} vs {still}");
 }
+
+#[test]
+fn the_tactile_grid_follows_the_electrode_positions() {
+    use gentlegrip_biotac::{ELECTRODES_M, IMAGE_PIXELS, tactile_grid};
+    let g = tactile_grid();
+    assert!(g.is_valid());
+    assert_eq!(g.len(), 40);
+    // Rows run from the tip (larger y) down the finger, columns from −x to +x.
+    for (a, pa) in ELECTRODES_M.iter().zip(IMAGE_PIXELS) {
+        for (b, pb) in ELECTRODES_M.iter().zip(IMAGE_PIXELS) {
+            if a.1 > b.1 + 0.0025 {
+                assert!(pa.0 < pb.0, "{a:?} {pa:?} vs {b:?} {pb:?}");
+            }
+            if a.0 < b.0 - 0.0025 {
+                assert!(pa.1 < pb.1, "{a:?} {pa:?} vs {b:?} {pb:?}");
+            }
+        }
+    }
+    // Every empty pixel has an electrode among its neighbours (no fallback needed).
+    let mut image = [0.0; 40];
+    let electrodes: Vec<f64> = (0..19).map(|i| 100.0 * i as f64).collect();
+    g.fill_image(&electrodes, &mut image);
+    let mean_all = electrodes.iter().sum::<f64>() / 19.0;
+    for r in 0..8 {
+        for c in 0..5 {
+            if !IMAGE_PIXELS.contains(&(r, c)) {
+                assert_ne!(
+                    image[r * 5 + c],
+                    mean_all,
+                    "pixel ({r}, {c}) has no neighbour"
+                );
+            }
+        }
+    }
+}
