@@ -15,6 +15,7 @@ use gentlegrip_force_search as _;
 use gentlegrip_friction_weight as _;
 use gentlegrip_gmm_contact as _;
 use gentlegrip_kaboli_regulation as _;
+use gentlegrip_lstm_slip_material as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_material_slip_update as _;
 use gentlegrip_optoforce as _;
@@ -28,6 +29,7 @@ pub mod commands;
 pub mod evals;
 pub mod experiments;
 pub mod plot;
+pub mod training;
 
 /// The folder of preset pipelines shipped with the workspace.
 pub fn pipelines_dir() -> PathBuf {

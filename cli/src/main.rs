@@ -125,10 +125,67 @@ enum Command {
     /// Train and score a model on recorded data.
     #[command(subcommand)]
     Eval(Eval),
+    /// Train a model on data generated in the simulator.
+    #[command(subcommand)]
+    Train(Train),
+}
+
+#[derive(Subcommand)]
+enum Train {
+    /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
+    /// BioTac episodes of the 12 `biotac-materials` objects.
+    BiotacDetector {
+        /// The weights file to write (`.json` architecture and `.metrics.json` beside it).
+        #[arg(long, default_value = "models/biotac-detector.bpk")]
+        out: PathBuf,
+        /// Simulated episodes per object.
+        #[arg(long, default_value_t = 4)]
+        episodes: u64,
+        /// Seed of the episodes, the split and the initial weights.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Window length l, samples.
+        #[arg(long, default_value_t = 32)]
+        window: usize,
+        /// Sensor samples per window step: 2, 3, 4 give f = 50, 33.3, 25 Hz.
+        #[arg(long, default_value_t = 3)]
+        stride: usize,
+        /// Cut a window every this many sensor samples.
+        #[arg(long, default_value_t = 10)]
+        every: usize,
+        /// Encoder–decoder epochs (the paper: 20).
+        #[arg(long, default_value_t = 20)]
+        autoencoder_epochs: usize,
+        /// Head epochs (the paper: 20).
+        #[arg(long, default_value_t = 20)]
+        head_epochs: usize,
+        /// Windows per batch (the paper: 5).
+        #[arg(long, default_value_t = 5)]
+        batch: usize,
+        /// Adam learning rate (the paper: 1e-5).
+        #[arg(long, default_value_t = 1e-5)]
+        learning_rate: f64,
+    },
 }
 
 #[derive(Subcommand)]
 enum Eval {
+    /// Score a trained BioTac detector on fresh simulated episodes: accuracy and
+    /// both confusion matrices.
+    BiotacDetector {
+        /// The weights file (`gentlegrip train biotac-detector` wrote it).
+        #[arg(long, default_value = "models/biotac-detector.bpk")]
+        weights: PathBuf,
+        /// Simulated episodes per object.
+        #[arg(long, default_value_t = 2)]
+        episodes: u64,
+        /// Seed of the episodes (different from the training seed).
+        #[arg(long, default_value_t = 1000)]
+        seed: u64,
+        /// Cut a window every this many sensor samples.
+        #[arg(long, default_value_t = 10)]
+        every: usize,
+    },
     /// BTS3 (BioTac SP, Shadow hand): grasp stability from the electrodes, random and
     /// objects-out splits, beside the reference figures.
     Bts3 {
@@ -178,6 +235,33 @@ enum Experiment {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+    },
+    /// Paper 004 Table 1: the LSTM detector for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz.
+    BiotacDetectorGrid {
+        /// Folder for every cell's weights and grid.json.
+        #[arg(long, default_value = "results/biotac-detector-grid")]
+        out: PathBuf,
+        /// Simulated episodes per object.
+        #[arg(long, default_value_t = 3)]
+        episodes: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Cut a window every this many sensor samples.
+        #[arg(long, default_value_t = 10)]
+        every: usize,
+        /// Encoder–decoder epochs (ours: 10; the paper: 20).
+        #[arg(long, default_value_t = 10)]
+        autoencoder_epochs: usize,
+        /// Head epochs (ours: 20, as the paper).
+        #[arg(long, default_value_t = 20)]
+        head_epochs: usize,
+        /// Windows per batch (ours: 32; the paper: 5).
+        #[arg(long, default_value_t = 32)]
+        batch: usize,
+        /// Adam learning rate (ours: 1e-3; the paper: 1e-5).
+        #[arg(long, default_value_t = 1e-3)]
+        learning_rate: f64,
     },
     /// Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate,
     /// drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6).
@@ -469,6 +553,87 @@ fn dispatch(command: Command) -> Result<()> {
             let opts = experiment_options(trials, seed, objects, out, threads)?;
             emit!("{}", e::text(&e::run(&opts)?));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());
+        }
+        Command::Experiment(Experiment::BiotacDetectorGrid {
+            out,
+            episodes,
+            seed,
+            every,
+            autoencoder_epochs,
+            head_epochs,
+            batch,
+            learning_rate,
+        }) => {
+            use gentlegrip_cli::experiments::biotac_detector_grid as g;
+            let report = g::run(&g::GridOptions {
+                out,
+                episodes,
+                seed,
+                every,
+                settings: gentlegrip_lstm_slip_material::train::TrainSettings {
+                    autoencoder_epochs,
+                    head_epochs,
+                    batch,
+                    learning_rate,
+                    seed,
+                },
+                progress: true,
+            })?;
+            emit!("{}", g::text(&report));
+        }
+        Command::Train(Train::BiotacDetector {
+            out,
+            episodes,
+            seed,
+            window,
+            stride,
+            every,
+            autoencoder_epochs,
+            head_epochs,
+            batch,
+            learning_rate,
+        }) => {
+            use gentlegrip_cli::training::biotac_detector as t;
+            let summary = t::train_detector(&t::TrainOptions {
+                out,
+                episodes,
+                seed,
+                window,
+                stride,
+                every,
+                settings: gentlegrip_lstm_slip_material::train::TrainSettings {
+                    autoencoder_epochs,
+                    head_epochs,
+                    batch,
+                    learning_rate,
+                    seed,
+                },
+                progress: true,
+            })?;
+            emit!("{}", t::train_text(&summary));
+        }
+        Command::Eval(Eval::BiotacDetector {
+            weights,
+            episodes,
+            seed,
+            every,
+        }) => {
+            use gentlegrip_cli::training::biotac_detector as t;
+            let (arch, composition, scores) =
+                t::eval_detector(&weights, episodes, seed, every, true)?;
+            emit!(
+                "{}",
+                t::evaluation_text(
+                    &format!(
+                        "{} (l = {}, f = {:.1} Hz) on fresh simulated episodes",
+                        weights.display(),
+                        arch.window,
+                        100.0 / arch.stride as f64
+                    ),
+                    &composition,
+                    &scores
+                )
+            );
         }
         Command::Eval(Eval::Bts3 {
             data,

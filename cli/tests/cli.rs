@@ -413,6 +413,103 @@ fn eval_bts3_on_the_real_recordings_when_present() {
 }
 
 #[test]
+fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-lstm-{}", std::process::id()));
+    let weights = dir.join("det.bpk");
+    let w = weights.to_str().unwrap();
+    let o = gentlegrip(&[
+        "train",
+        "biotac-detector",
+        "--out",
+        w,
+        "--episodes",
+        "1",
+        "--every",
+        "40",
+        "--autoencoder-epochs",
+        "1",
+        "--head-epochs",
+        "2",
+        "--batch",
+        "32",
+        "--learning-rate",
+        "1e-3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("held-out 10 %") && out.contains("material accuracy"),
+        "{out}"
+    );
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("det.metrics.json")).unwrap())
+            .unwrap();
+    let losses = metrics["losses"]["classification"].as_array().unwrap();
+    assert_eq!(losses.len(), 2);
+    // Three balanced-ish contact events: a trained head beats always guessing one.
+    let acc = metrics["train_scores"]["event_accuracy"].as_f64().unwrap();
+    assert!(acc > 0.6, "event accuracy {acc}");
+
+    let o = gentlegrip(&[
+        "eval",
+        "biotac-detector",
+        "--weights",
+        w,
+        "--episodes",
+        "1",
+        "--every",
+        "40",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("truth \\ pred"), "{}", stdout(&o));
+
+    // Missing, truncated, other architecture: each names the file.
+    let missing = dir.join("none.bpk");
+    let o = gentlegrip(&[
+        "eval",
+        "biotac-detector",
+        "--weights",
+        missing.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("none"), "{}", stderr(&o));
+    let bytes = std::fs::read(&weights).unwrap();
+    let cut = dir.join("cut.bpk");
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    std::fs::copy(dir.join("det.json"), dir.join("cut.json")).unwrap();
+    let o = gentlegrip(&[
+        "eval",
+        "biotac-detector",
+        "--weights",
+        cut.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("cut.bpk") && stderr(&o).contains("not a readable weight file"),
+        "{}",
+        stderr(&o)
+    );
+    let other = dir.join("other.bpk");
+    std::fs::copy(&weights, &other).unwrap();
+    let arch = std::fs::read_to_string(dir.join("det.json"))
+        .unwrap()
+        .replace("\"hidden\": 32", "\"hidden\": 16");
+    std::fs::write(dir.join("other.json"), arch).unwrap();
+    let o = gentlegrip(&[
+        "eval",
+        "biotac-detector",
+        "--weights",
+        other.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("other.bpk") && stderr(&o).contains("another architecture"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
 fn run_takes_object_catalog_scenario_and_plots() {
     let svg = std::env::temp_dir().join(format!("gentlegrip-plot-{}.svg", std::process::id()));
     let o = gentlegrip(&[

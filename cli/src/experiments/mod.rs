@@ -5,6 +5,7 @@ use anyhow::{Context, Result, bail};
 use gentlegrip_sim::{Catalog, ObjectSpec};
 use std::path::{Path, PathBuf};
 
+pub mod biotac_detector_grid;
 pub mod deformable_com;
 pub mod gentle_grasping;
 
@@ -82,5 +83,10 @@ pub const EXPERIMENTS: &[(&str, &str, &str)] = &[
         "deformable-com",
         "kaboli-deformable-dynamic-com (paper 001, §IV, Figs 5-7)",
         "10 objects × built-in / minimum force / Algorithm 1 × pour / rotate on the 3-finger gripper; drops, slips, deformation; Algorithm 2 on the heavy jar (Fig 6)",
+    ),
+    (
+        "biotac-detector-grid",
+        "multi-finger-biotac-force-control (paper 004, §4.1.2, Table 1)",
+        "the LSTM slip/material detector trained for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz on simulated BioTac episodes",
     ),
 ];

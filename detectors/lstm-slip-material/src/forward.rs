@@ -1,0 +1,216 @@
+//! The trained network's inference without burn: plain loops over the weights
+//! copied out of the burn model, into buffers sized once, so a window can be
+//! classified inside the control tick without allocating. Equal to burn's forward
+//! to float rounding (tests/forward_parity.rs).
+
+use crate::model::{Architecture, DetectorNet, EVENTS, Head, MATERIALS};
+use gentlegrip_burn::burn::nn::{Linear, Lstm};
+
+/// y = x W + b for a burn `Linear` (W stored [in][out], row-major).
+#[derive(Debug, Clone, PartialEq)]
+struct Dense {
+    input: usize,
+    output: usize,
+    w: Vec<f32>,
+    b: Vec<f32>,
+}
+
+fn values(t: gentlegrip_burn::burn::tensor::Tensor<2>) -> Vec<f32> {
+    t.to_data().try_to_vec::<f32>().unwrap_or_default()
+}
+
+impl Dense {
+    fn of(l: &Linear) -> Self {
+        let [input, output] = l.weight.val().dims();
+        let b = l
+            .bias
+            .as_ref()
+            .map(|b| b.val().to_data().try_to_vec::<f32>().unwrap_or_default())
+            .unwrap_or_else(|| vec![0.0; output]);
+        Dense {
+            input,
+            output,
+            w: values(l.weight.val()),
+            b,
+        }
+    }
+
+    /// y ← x W + b (`y` has `output` values).
+    fn apply(&self, x: &[f32], y: &mut [f32]) {
+        y.copy_from_slice(&self.b);
+        self.accumulate(x, y);
+    }
+
+    /// y ← y + x W.
+    fn accumulate(&self, x: &[f32], y: &mut [f32]) {
+        for (xi, row) in x.iter().zip(self.w.chunks_exact(self.output)) {
+            for (yo, w) in y.iter_mut().zip(row) {
+                *yo += xi * w;
+            }
+        }
+    }
+}
+
+/// An LSTM's four gates fused into one [in][4H] and one [H][4H] matrix (order i, f, g, o).
+#[derive(Debug, Clone, PartialEq)]
+struct FusedLstm {
+    hidden: usize,
+    wx: Dense,
+    wh: Dense,
+}
+
+impl FusedLstm {
+    fn of(l: &Lstm) -> Option<Self> {
+        let forget = l.forget_gate.as_ref()?;
+        let gates = [&l.input_gate, forget, &l.cell_gate, &l.output_gate];
+        let hidden = l.d_hidden;
+        let fuse = |pick: &dyn Fn(&gentlegrip_burn::burn::nn::GateController) -> &Linear| {
+            let parts: Vec<Dense> = gates.iter().map(|g| Dense::of(pick(g))).collect();
+            let input = parts[0].input;
+            let mut w = vec![0.0; input * 4 * hidden];
+            let mut b = vec![0.0; 4 * hidden];
+            for (k, p) in parts.iter().enumerate() {
+                for i in 0..input {
+                    w[i * 4 * hidden + k * hidden..i * 4 * hidden + (k + 1) * hidden]
+                        .copy_from_slice(&p.w[i * hidden..(i + 1) * hidden]);
+                }
+                b[k * hidden..(k + 1) * hidden].copy_from_slice(&p.b);
+            }
+            Dense {
+                input,
+                output: 4 * hidden,
+                w,
+                b,
+            }
+        };
+        let wx = fuse(&|g| &g.input_transform);
+        let mut wh = fuse(&|g| &g.hidden_transform);
+        // One bias: both transforms' biases add up in every gate.
+        for (bh, bx) in wh.b.iter_mut().zip(&wx.b) {
+            *bh += bx;
+        }
+        let wx = Dense {
+            b: vec![0.0; 4 * hidden],
+            ..wx
+        };
+        Some(FusedLstm { hidden, wx, wh })
+    }
+}
+
+fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+/// The classifier heads' three layers.
+#[derive(Debug, Clone, PartialEq)]
+struct Mlp([Dense; 3]);
+
+impl Mlp {
+    fn of(h: &Head) -> Self {
+        Mlp([Dense::of(&h.l1), Dense::of(&h.l2), Dense::of(&h.l3)])
+    }
+}
+
+/// Allocation-free inference of the encoder and both heads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inference {
+    arch: Architecture,
+    encoder: FusedLstm,
+    slip: Mlp,
+    material: Mlp,
+    h: Vec<f32>,
+    c: Vec<f32>,
+    gates: Vec<f32>,
+    x: Vec<f32>,
+    a1: Vec<f32>,
+    a2: Vec<f32>,
+}
+
+/// Softmax outputs of one window.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Classes {
+    /// P(non-contact), P(contact), P(slip).
+    pub events: [f32; EVENTS.len()],
+    /// P(paper), P(foam), P(plastic), P(metal).
+    pub materials: [f32; MATERIALS.len()],
+}
+
+impl Inference {
+    /// Copy the weights out of `net` (built for `arch`). Allocates; not for the tick.
+    /// `None` if the network has no forget gate (coupled gates are not supported).
+    pub fn new(arch: &Architecture, net: &DetectorNet) -> Option<Self> {
+        let encoder = FusedLstm::of(&net.encoder)?;
+        let hidden = encoder.hidden;
+        let widest = arch.head_hidden[0].max(arch.head_hidden[1]);
+        Some(Inference {
+            arch: arch.clone(),
+            encoder,
+            slip: Mlp::of(&net.slip),
+            material: Mlp::of(&net.material),
+            h: vec![0.0; hidden],
+            c: vec![0.0; hidden],
+            gates: vec![0.0; 4 * hidden],
+            x: vec![0.0; arch.features],
+            a1: vec![0.0; widest],
+            a2: vec![0.0; widest],
+        })
+    }
+
+    /// The architecture.
+    pub fn architecture(&self) -> &Architecture {
+        &self.arch
+    }
+
+    /// Classify one window: `sample(t, out)` writes the raw features of step t
+    /// (0 = oldest) into `out`. Normalises, runs the encoder over the window and
+    /// both heads on its last hidden state. Real-time safe.
+    pub fn classify(&mut self, mut sample: impl FnMut(usize, &mut [f32])) -> Classes {
+        let hsz = self.encoder.hidden;
+        self.h.fill(0.0);
+        self.c.fill(0.0);
+        for t in 0..self.arch.window {
+            sample(t, &mut self.x);
+            for ((x, m), s) in self
+                .x
+                .iter_mut()
+                .zip(&self.arch.feature_mean)
+                .zip(&self.arch.feature_std)
+            {
+                *x = (*x - m) / s;
+            }
+            self.encoder.wh.apply(&self.h, &mut self.gates);
+            self.encoder.wx.accumulate(&self.x, &mut self.gates);
+            for j in 0..hsz {
+                let i = sigmoid(self.gates[j]);
+                let f = sigmoid(self.gates[hsz + j]);
+                let g = self.gates[2 * hsz + j].tanh();
+                let o = sigmoid(self.gates[3 * hsz + j]);
+                self.c[j] = f * self.c[j] + i * g;
+                self.h[j] = o * self.c[j].tanh();
+            }
+        }
+        let mut out = Classes::default();
+        let (h, a1, a2) = (&self.h, &mut self.a1, &mut self.a2);
+        head(&self.slip, h, a1, a2, &mut out.events);
+        head(&self.material, h, a1, a2, &mut out.materials);
+        out
+    }
+}
+
+fn head(m: &Mlp, h: &[f32], a1: &mut [f32], a2: &mut [f32], out: &mut [f32]) {
+    let [l1, l2, l3] = &m.0;
+    let a1 = &mut a1[..l1.output];
+    let a2 = &mut a2[..l2.output];
+    l1.apply(h, a1);
+    a1.iter_mut().for_each(|v| *v = v.max(0.0));
+    l2.apply(a1, a2);
+    a2.iter_mut().for_each(|v| *v = v.max(0.0));
+    l3.apply(a2, out);
+    let max = out.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let mut sum = 0.0;
+    for v in out.iter_mut() {
+        *v = (*v - max).exp();
+        sum += *v;
+    }
+    out.iter_mut().for_each(|v| *v /= sum);
+}

@@ -1,0 +1,108 @@
+//! What both plugins share: the loaded network, and per finger a ring of the last
+//! `window × stride` samples of its 23 features, filled from the sensor's frames.
+
+use crate::files;
+use crate::forward::{Classes, Inference};
+use gentlegrip_core::{ErrorKind, StageError, TactileFrame};
+use std::path::Path;
+
+const MAX_FINGERS: usize = 5;
+
+/// A loaded detector with its sample history.
+#[derive(Debug, Clone)]
+pub struct Runtime {
+    inference: Inference,
+    /// Ring per finger: `len` samples of `features` values, oldest at `next`.
+    rings: Vec<Vec<f32>>,
+    len: usize,
+    next: usize,
+    filled: usize,
+}
+
+impl Runtime {
+    /// Load the weights file (and its architecture beside it). Allocates.
+    pub fn load(weights: &Path) -> Result<Self, files::DetectorFileError> {
+        let (arch, net) = files::load(weights)?;
+        let inference =
+            Inference::new(&arch, &net).ok_or_else(|| files::DetectorFileError::Architecture {
+                file: weights.display().to_string(),
+                why: "the encoder has no forget gate".into(),
+            })?;
+        Ok(Runtime {
+            inference,
+            rings: Vec::new(),
+            len: arch.window * arch.stride,
+            next: 0,
+            filled: 0,
+        })
+    }
+
+    /// Size the rings for `fingers` fingers of a sensor with `channels` features
+    /// per finger; the network must expect exactly that many.
+    pub fn start(&mut self, fingers: usize, channels: usize) -> Result<(), StageError> {
+        if channels != self.inference.architecture().features {
+            return Err(StageError::new(
+                ErrorKind::OutOfRange,
+                "the sensor's channels per finger differ from the detector's input features",
+            ));
+        }
+        if fingers > MAX_FINGERS {
+            return Err(StageError::new(ErrorKind::OutOfRange, "at most 5 fingers"));
+        }
+        self.rings = vec![vec![0.0; self.len * channels]; fingers];
+        self.reset();
+        Ok(())
+    }
+
+    /// Forget the history.
+    pub fn reset(&mut self) {
+        self.next = 0;
+        self.filled = 0;
+    }
+
+    /// Append this frame's sample of every finger: pressures, temperatures, then
+    /// electrodes (BioTac: Pdc, Pac, Tdc, Tac, E1…E19). Real-time safe.
+    pub fn push(&mut self, frame: &TactileFrame) {
+        let f = self.inference.architecture().features;
+        for (i, ring) in self.rings.iter_mut().enumerate() {
+            if i >= frame.fingers() {
+                break;
+            }
+            let slot = &mut ring[self.next * f..(self.next + 1) * f];
+            let values = frame
+                .pressures_of(i)
+                .iter()
+                .chain(frame.temperatures_of(i))
+                .chain(frame.electrodes_of(i));
+            for (s, v) in slot.iter_mut().zip(values) {
+                *s = *v as f32;
+            }
+        }
+        self.next = (self.next + 1) % self.len.max(1);
+        self.filled = (self.filled + 1).min(self.len);
+    }
+
+    /// Whether a whole window has been seen.
+    pub fn ready(&self) -> bool {
+        self.filled == self.len && !self.rings.is_empty()
+    }
+
+    /// Classify finger `i`'s latest window (every `stride`-th sample, ending with the
+    /// newest). `None` before a whole window has been seen. Real-time safe.
+    pub fn classify(&mut self, i: usize) -> Option<Classes> {
+        if !self.ready() || i >= self.rings.len() {
+            return None;
+        }
+        let arch = self.inference.architecture();
+        let (f, stride, window, len, next) =
+            (arch.features, arch.stride, arch.window, self.len, self.next);
+        let ring = &self.rings[i];
+        Some(self.inference.classify(|t, out| {
+            // Step t of the window is sample (len − window·stride + t·stride + stride − 1)
+            // after the oldest, so the last step is the newest sample.
+            let back = (window - 1 - t) * stride;
+            let k = (next + len - 1 - back) % len;
+            out.copy_from_slice(&ring[k * f..(k + 1) * f]);
+        }))
+    }
+}

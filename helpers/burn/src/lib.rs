@@ -1,0 +1,172 @@
+//! # gentlegrip-burn
+//!
+//! The shared burn helper of the neural plugins: burn 0.22 with its `flex` CPU
+//! backend (pure Rust, nothing to install), the devices for inference and
+//! training, weight files with typed errors, and the pieces of a training loop
+//! every model repeats (seeded shuffles, mini-batches).
+//!
+//! burn is re-exported ([`burn`]) so every plugin crate uses exactly this version.
+//! Other backends would come in behind features here; none is enabled.
+//!
+//! Weight files are burn records (burnpack). [`load`] tells a missing file, an
+//! unreadable or truncated one, and one written for another architecture apart,
+//! each naming the file.
+
+pub use burn;
+
+use burn::module::Module;
+use burn::store::{ModuleRecord, RecordError};
+use burn::tensor::Device;
+use std::path::Path;
+
+/// The inference device: the flex CPU backend.
+pub fn device() -> Device {
+    Device::flex()
+}
+
+/// The training device: the flex CPU backend with automatic differentiation.
+pub fn training_device() -> Device {
+    Device::flex().autodiff()
+}
+
+/// Why a weight file cannot be written or used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WeightsError {
+    /// The file does not exist.
+    #[error("{file}: no such weight file")]
+    Missing {
+        /// The file.
+        file: String,
+    },
+    /// The file exists but is not a complete burn record (truncated, corrupt, not a record).
+    #[error("{file}: not a readable weight file ({why})")]
+    Unreadable {
+        /// The file.
+        file: String,
+        /// burn's reason.
+        why: String,
+    },
+    /// The record's tensors do not fit the model (another architecture or size).
+    #[error("{file}: weights for another architecture ({why})")]
+    Architecture {
+        /// The file.
+        file: String,
+        /// burn's reason.
+        why: String,
+    },
+    /// The file cannot be written.
+    #[error("{file}: cannot write weights ({why})")]
+    Write {
+        /// The file.
+        file: String,
+        /// The reason.
+        why: String,
+    },
+}
+
+/// Save `module`'s parameters to `path` (a burn record), creating parent folders.
+pub fn save<M: Module>(module: M, path: &Path) -> Result<(), WeightsError> {
+    let file = path.display().to_string();
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| WeightsError::Write {
+            file: file.clone(),
+            why: e.to_string(),
+        })?;
+    }
+    module.save_file(path).map_err(|e| WeightsError::Write {
+        file,
+        why: record_reason(&e),
+    })
+}
+
+/// Load the parameters in `path` into `module` (built with the architecture the file
+/// must match).
+pub fn load<M: Module>(module: M, path: &Path) -> Result<M, WeightsError> {
+    let file = path.display().to_string();
+    if !path.exists() {
+        return Err(WeightsError::Missing { file });
+    }
+    let record = ModuleRecord::load(path).map_err(|e| WeightsError::Unreadable {
+        file: file.clone(),
+        why: record_reason(&e),
+    })?;
+    module
+        .try_load_record(record)
+        .map_err(|e| WeightsError::Architecture {
+            file,
+            why: record_reason(&e),
+        })
+}
+
+fn record_reason(e: &RecordError) -> String {
+    match e {
+        RecordError::Io(m) | RecordError::Validation(m) => m.clone(),
+    }
+}
+
+/// A seeded permutation of `0..n` (SplitMix64-driven Fisher–Yates), so training is
+/// reproducible without a random-number crate here.
+pub fn shuffled(n: usize, seed: u64) -> Vec<usize> {
+    let mut state = seed ^ 0x9E37_79B9_7F4A_7C15;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut v: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        let j = (next() % (i as u64 + 1)) as usize;
+        v.swap(i, j);
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::nn::{Linear, LinearConfig};
+
+    fn dir() -> std::path::PathBuf {
+        std::env::temp_dir().join(format!("gentlegrip-burn-{}", std::process::id()))
+    }
+
+    #[test]
+    fn weights_round_trip_and_bad_files_are_named() {
+        let d = device();
+        let path = dir().join("linear.bpk");
+        let a = LinearConfig::new(4, 3).init(&d);
+        let weight = a.weight.val().to_data();
+        save(a, &path).unwrap();
+        let b = load(LinearConfig::new(4, 3).init(&d), &path).unwrap();
+        assert_eq!(b.weight.val().to_data(), weight);
+
+        let missing = dir().join("none.bpk");
+        let e = load(LinearConfig::new(4, 3).init(&d), &missing).unwrap_err();
+        assert!(matches!(e, WeightsError::Missing { .. }), "{e}");
+        assert!(e.to_string().contains("none.bpk"));
+
+        let bytes = std::fs::read(&path).unwrap();
+        let truncated = dir().join("truncated.bpk");
+        std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+        let e = load(LinearConfig::new(4, 3).init(&d), &truncated).unwrap_err();
+        assert!(matches!(e, WeightsError::Unreadable { .. }), "{e}");
+        assert!(e.to_string().contains("truncated.bpk"));
+
+        let e = load::<Linear>(LinearConfig::new(5, 3).init(&d), &path).unwrap_err();
+        assert!(matches!(e, WeightsError::Architecture { .. }), "{e}");
+        assert!(e.to_string().contains("linear.bpk"));
+    }
+
+    #[test]
+    fn shuffles_are_seeded_permutations() {
+        let a = shuffled(50, 1);
+        let mut sorted = a.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..50).collect::<Vec<_>>());
+        assert_eq!(a, shuffled(50, 1));
+        assert_ne!(a, shuffled(50, 2));
+    }
+}
