@@ -48,12 +48,14 @@ struct Params {
     weights: String,
 }
 
-fn load_runtime<E: serde::de::Error>(weights: &str) -> Result<Runtime, E> {
+/// The runtime of a `weights` parameter: none when empty (the stage then refuses to
+/// start), else the loaded file, or a deserialisation error naming it.
+fn load_runtime<E: serde::de::Error>(weights: &str) -> Result<Option<Runtime>, E> {
     if weights.is_empty() {
-        return Err(E::custom("`weights` names the trained detector (.bpk)"));
+        return Ok(None);
     }
     let path = gentlegrip_core::toml_file::resolve_path(weights);
-    Runtime::load(&path).map_err(E::custom)
+    Runtime::load(&path).map(Some).map_err(E::custom)
 }
 
 fn channels(ctx: &StartContext<'_>) -> usize {
@@ -86,7 +88,7 @@ impl<'de> Deserialize<'de> for LstmSlip {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let p = Params::deserialize(d)?;
         Ok(LstmSlip {
-            runtime: Some(load_runtime(&p.weights)?),
+            runtime: load_runtime(&p.weights)?,
             weights: p.weights,
         })
     }
@@ -170,7 +172,7 @@ impl<'de> Deserialize<'de> for LstmMaterial {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let p = Params::deserialize(d)?;
         Ok(LstmMaterial {
-            runtime: Some(load_runtime(&p.weights)?),
+            runtime: load_runtime(&p.weights)?,
             weights: p.weights,
         })
     }
