@@ -236,6 +236,24 @@ enum Experiment {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand.
+    MultiFinger {
+        /// Trials per object (the paper: 10).
+        #[arg(long, default_value_t = 10)]
+        trials: u64,
+        /// Seed of the experiment.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Only these objects (comma-separated names of the `biotac-materials` catalog).
+        #[arg(long, value_delimiter = ',')]
+        objects: Vec<String>,
+        /// Folder for report.json and the force plots.
+        #[arg(long, default_value = "results/multi-finger")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Paper 004 Table 1: the LSTM detector for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz.
     BiotacDetectorGrid {
         /// Folder for every cell's weights and grid.json.
@@ -550,6 +568,18 @@ fn dispatch(command: Command) -> Result<()> {
             threads,
         }) => {
             use gentlegrip_cli::experiments::deformable_com as e;
+            let opts = experiment_options(trials, seed, objects, out, threads)?;
+            emit!("{}", e::text(&e::run(&opts)?));
+            emitln!("on {} worker thread(s)", rayon::current_num_threads());
+        }
+        Command::Experiment(Experiment::MultiFinger {
+            trials,
+            seed,
+            objects,
+            out,
+            threads,
+        }) => {
+            use gentlegrip_cli::experiments::multi_finger as e;
             let opts = experiment_options(trials, seed, objects, out, threads)?;
             emit!("{}", e::text(&e::run(&opts)?));
             emitln!("on {} worker thread(s)", rayon::current_num_threads());

@@ -510,6 +510,62 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
 }
 
 #[test]
+fn multi_finger_experiment_runs_both_pipelines() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-mf-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "experiment",
+        "multi-finger",
+        "--trials",
+        "1",
+        "--objects",
+        "paper-cup,soda-can",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("paper 004: 76/80") && out.contains("soda-can"),
+        "{out}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["trials"], 2);
+    assert!(
+        std::fs::read_to_string(dir.join("forces-soda-can.svg"))
+            .unwrap()
+            .contains("f_d")
+    );
+}
+
+#[test]
+fn biotac_detector_grid_trains_every_cell() {
+    let dir = std::env::temp_dir().join(format!("gentlegrip-grid-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "experiment",
+        "biotac-detector-grid",
+        "--out",
+        dir.to_str().unwrap(),
+        "--episodes",
+        "1",
+        "--every",
+        "60",
+        "--autoencoder-epochs",
+        "1",
+        "--head-epochs",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let grid: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("grid.json")).unwrap()).unwrap();
+    let cells = grid["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 9);
+    assert_eq!(cells[8]["window"], 48);
+    assert_eq!(cells[8]["paper_material"], 0.932);
+    assert!(stdout(&o).contains("(a) slip detection"));
+}
+
+#[test]
 fn run_takes_object_catalog_scenario_and_plots() {
     let svg = std::env::temp_dir().join(format!("gentlegrip-plot-{}.svg", std::process::id()));
     let o = gentlegrip(&[

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 pub mod biotac_detector_grid;
 pub mod deformable_com;
 pub mod gentle_grasping;
+pub mod multi_finger;
 
 /// What to run: the options every experiment takes.
 #[derive(Debug, Clone)]
@@ -88,5 +89,10 @@ pub const EXPERIMENTS: &[(&str, &str, &str)] = &[
         "biotac-detector-grid",
         "multi-finger-biotac-force-control (paper 004, §4.1.2, Table 1)",
         "the LSTM slip/material detector trained for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz on simulated BioTac episodes",
+    ),
+    (
+        "multi-finger",
+        "multi-finger-biotac-force-control (paper 004, §4.3)",
+        "8 objects × 10 trials pushed and shaken in the torque hand: the LSTM + GMM + PID framework vs GMM + PID at a fixed f_0",
     ),
 ];
