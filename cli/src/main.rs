@@ -321,6 +321,23 @@ fn experiment_options(
     })
 }
 
+/// The detector's optimiser settings from the command line.
+fn train_settings(
+    autoencoder_epochs: usize,
+    head_epochs: usize,
+    batch: usize,
+    learning_rate: f64,
+    seed: u64,
+) -> gentlegrip_lstm_slip_material::train::TrainSettings {
+    gentlegrip_lstm_slip_material::train::TrainSettings {
+        autoencoder_epochs,
+        head_epochs,
+        batch,
+        learning_rate,
+        seed,
+    }
+}
+
 /// Size rayon's global pool when `--threads` was given.
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(n) = threads {
@@ -600,13 +617,13 @@ fn dispatch(command: Command) -> Result<()> {
                 episodes,
                 seed,
                 every,
-                settings: gentlegrip_lstm_slip_material::train::TrainSettings {
+                settings: train_settings(
                     autoencoder_epochs,
                     head_epochs,
                     batch,
                     learning_rate,
                     seed,
-                },
+                ),
                 progress: true,
             })?;
             emit!("{}", g::text(&report));
@@ -631,13 +648,13 @@ fn dispatch(command: Command) -> Result<()> {
                 window,
                 stride,
                 every,
-                settings: gentlegrip_lstm_slip_material::train::TrainSettings {
+                settings: train_settings(
                     autoencoder_epochs,
                     head_epochs,
                     batch,
                     learning_rate,
                     seed,
-                },
+                ),
                 progress: true,
             })?;
             emit!("{}", t::train_text(&summary));
