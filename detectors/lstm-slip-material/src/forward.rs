@@ -2,7 +2,12 @@
 //! copied out of the burn model, into buffers sized once, so a window can be
 //! classified inside the control tick without allocating. Equal to burn's forward
 //! to float rounding (tests/forward_parity.rs).
+//!
+//! The encoder's step runs on the widest instruction set the CPU offers, chosen
+//! at run time ([`Kernel`]): a library cannot assume the `target-cpu` its users
+//! build with, and the portable build only has 4-wide SSE2 on x86-64.
 
+use crate::kernels;
 use crate::model::{Architecture, DetectorNet, EVENTS, Head, MATERIALS};
 use gentlegrip_burn::burn::nn::{Linear, Lstm};
 
@@ -43,11 +48,7 @@ impl Dense {
 
     /// y ← y + x W.
     fn accumulate(&self, x: &[f32], y: &mut [f32]) {
-        for (xi, row) in x.iter().zip(self.w.chunks_exact(self.output)) {
-            for (yo, w) in y.iter_mut().zip(row) {
-                *yo += xi * w;
-            }
-        }
+        kernels::accumulate::<false>(x, &self.w, y);
     }
 }
 
@@ -97,8 +98,56 @@ impl FusedLstm {
     }
 }
 
-fn sigmoid(x: f32) -> f32 {
-    1.0 / (1.0 + (-x).exp())
+/// One encoder step: gate pre-activations from h and x, then the cell update.
+#[inline(always)]
+fn step<const FMA: bool>(lstm: &FusedLstm, x: &[f32], state: &mut State) {
+    state.gates.copy_from_slice(&lstm.wh.b);
+    kernels::accumulate::<FMA>(&state.h, &lstm.wh.w, &mut state.gates);
+    kernels::accumulate::<FMA>(x, &lstm.wx.w, &mut state.gates);
+    kernels::cell::<FMA>(&state.gates, &mut state.c, &mut state.h);
+}
+
+/// [`step`] compiled for AVX2 with fused multiply–add.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn step_avx2_fma(lstm: &FusedLstm, x: &[f32], state: &mut State) {
+    step::<true>(lstm, x, state);
+}
+
+/// The instruction set the encoder's step runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Kernel {
+    /// Whatever the crate was compiled for (SSE2 on a default x86-64 build).
+    Portable,
+    /// x86-64 AVX2 with fused multiply–add, 8 lanes.
+    Avx2Fma,
+}
+
+impl Kernel {
+    /// The fastest kernel this CPU supports (checked at run time).
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            return Kernel::Avx2Fma;
+        }
+        Kernel::Portable
+    }
+
+    fn supported(self) -> bool {
+        match self {
+            Kernel::Portable => true,
+            Kernel::Avx2Fma => Kernel::detect() == Kernel::Avx2Fma,
+        }
+    }
+}
+
+/// The encoder's recurrent state and gate buffer.
+#[derive(Debug, Clone, PartialEq)]
+struct State {
+    h: Vec<f32>,
+    c: Vec<f32>,
+    gates: Vec<f32>,
 }
 
 /// The classifier heads' three layers.
@@ -118,9 +167,8 @@ pub struct Inference {
     encoder: FusedLstm,
     slip: Mlp,
     material: Mlp,
-    h: Vec<f32>,
-    c: Vec<f32>,
-    gates: Vec<f32>,
+    kernel: Kernel,
+    state: State,
     x: Vec<f32>,
     a1: Vec<f32>,
     a2: Vec<f32>,
@@ -147,9 +195,12 @@ impl Inference {
             encoder,
             slip: Mlp::of(&net.slip),
             material: Mlp::of(&net.material),
-            h: vec![0.0; hidden],
-            c: vec![0.0; hidden],
-            gates: vec![0.0; 4 * hidden],
+            kernel: Kernel::detect(),
+            state: State {
+                h: vec![0.0; hidden],
+                c: vec![0.0; hidden],
+                gates: vec![0.0; 4 * hidden],
+            },
             x: vec![0.0; arch.features],
             a1: vec![0.0; widest],
             a2: vec![0.0; widest],
@@ -161,13 +212,33 @@ impl Inference {
         &self.arch
     }
 
+    /// The kernel the encoder runs on ([`Kernel::detect`] unless set).
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Run the encoder on `kernel` if this CPU supports it, else stay on the
+    /// current one; returns the kernel now in use. The portable kernel is always
+    /// available; results differ between kernels only by float rounding.
+    pub fn use_kernel(&mut self, kernel: Kernel) -> Kernel {
+        if kernel.supported() {
+            self.kernel = kernel;
+        }
+        self.kernel
+    }
+
+    /// The encoder's last hidden state (the latent h the heads read) of the
+    /// window classified last; zeros before the first.
+    pub fn latent(&self) -> &[f32] {
+        &self.state.h
+    }
+
     /// Classify one window: `sample(t, out)` writes the raw features of step t
     /// (0 = oldest) into `out`. Normalises, runs the encoder over the window and
     /// both heads on its last hidden state. Real-time safe.
     pub fn classify(&mut self, mut sample: impl FnMut(usize, &mut [f32])) -> Classes {
-        let hsz = self.encoder.hidden;
-        self.h.fill(0.0);
-        self.c.fill(0.0);
+        self.state.h.fill(0.0);
+        self.state.c.fill(0.0);
         for t in 0..self.arch.window {
             sample(t, &mut self.x);
             for ((x, m), s) in self
@@ -178,19 +249,22 @@ impl Inference {
             {
                 *x = (*x - m) / s;
             }
-            self.encoder.wh.apply(&self.h, &mut self.gates);
-            self.encoder.wx.accumulate(&self.x, &mut self.gates);
-            for j in 0..hsz {
-                let i = sigmoid(self.gates[j]);
-                let f = sigmoid(self.gates[hsz + j]);
-                let g = self.gates[2 * hsz + j].tanh();
-                let o = sigmoid(self.gates[3 * hsz + j]);
-                self.c[j] = f * self.c[j] + i * g;
-                self.h[j] = o * self.c[j].tanh();
+            match self.kernel {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `kernel` is only ever `Avx2Fma` after `Kernel::detect`
+                // found AVX2 and FMA on this CPU (`new`, `use_kernel`).
+                Kernel::Avx2Fma => unsafe {
+                    step_avx2_fma(&self.encoder, &self.x, &mut self.state)
+                },
+                _ => step::<{ cfg!(target_feature = "fma") }>(
+                    &self.encoder,
+                    &self.x,
+                    &mut self.state,
+                ),
             }
         }
         let mut out = Classes::default();
-        let (h, a1, a2) = (&self.h, &mut self.a1, &mut self.a2);
+        let (h, a1, a2) = (&self.state.h, &mut self.a1, &mut self.a2);
         head(&self.slip, h, a1, a2, &mut out.events);
         head(&self.material, h, a1, a2, &mut out.materials);
         out

@@ -29,6 +29,7 @@
 
 pub mod files;
 pub mod forward;
+mod kernels;
 pub mod model;
 pub mod runtime;
 pub mod train;
