@@ -354,7 +354,7 @@ fn eval_bts3_scores_both_splits_and_names_bad_files() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     let results = report["results"].as_array().unwrap();
-    assert_eq!(results.len(), 4);
+    assert_eq!(results.len(), 6, "2 splits × 3 models");
     for r in results {
         // Twelve electrodes separate the classes exactly: every model finds them.
         assert!(r["mean"].as_f64().unwrap() > 0.95, "{r}");

@@ -6,20 +6,29 @@
 //! - **objects out**: a seeded 20 % of the objects (rounded) is held out whole, so
 //!   the test objects were never touched in training.
 //!
-//! Two models, on the same splits:
-//! - **reference**: a random forest on the 72 raw electrode values (the model
-//!   behind the reference figures: scikit-learn's RF on this file gave 92.6 %
-//!   random and 89.2 % objects out, its SVM 94.1 % random);
-//! - **ours**: the same forest on each finger's electrode *pattern* — the 24 values
-//!   z-scored within the finger — plus the finger's mean and spread (78 features).
-//!   Raw electrode values carry each object's size and stiffness (how far the skin
-//!   is pressed overall); the pattern carries where on the fingertip the load sits
-//!   and how it is distributed, which is what distinguishes a grasp about to slip
-//!   and transfers to unseen objects.
+//! Three models, on the same splits and the 72 raw electrode values (counts):
+//! - **reference**: a random forest (the model behind the reference figures:
+//!   scikit-learn's RF on this file gave 92.6 % random and 89.2 % objects out,
+//!   its SVM 94.1 % random);
+//! - **logistic**: L2 logistic regression (C = 1) on standardised electrodes;
+//! - **ours**: the mean of the two models' P(slipped), thresholded at ½.
+//!
+//! Why this model: over unseen objects the forest's axis-aligned splits latch on
+//! to electrode levels particular to the training objects, while the linear model
+//! only learns one direction of the 72-d pattern and transfers better; on grasps
+//! of known objects the forest is the better of the two. Averaging their
+//! probabilities keeps most of each: scikit-learn on our ten objects-out splits
+//! (scripts/bts3_same_splits.py) gave RF 82.9 %, logistic 84.4 %, the average
+//! 84.9 %, HistGradientBoosting 84.5 %, RBF SVM 84.6 %; we tried the forest on
+//! per-finger z-scored patterns first (83.5 % objects out, 91.1 % random).
+//! The 89.2 % reference is a single split: scikit-learn's RF ranged over
+//! 81.9–94.5 % across five `GroupShuffleSplit` seeds, so we report mean ± sd
+//! over ten seeds beside it.
 
 use anyhow::{Context, Result, bail};
-use gentlegrip_datasets::bts3::{Bts3, ELECTRODES, FINGERS, Grasp};
+use gentlegrip_datasets::bts3::{Bts3, Grasp};
 use gentlegrip_forest::{ForestParams, RandomForest};
+use gentlegrip_logistic::{LogisticModel, LogisticParams};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -54,41 +63,33 @@ pub struct Options {
     pub progress: bool,
 }
 
-/// The features of one grasp.
-pub trait Features {
-    /// Feature vector of `g`.
-    fn of(g: &Grasp) -> Vec<f64>;
+/// The 72 raw electrode values of a grasp (finger by finger), counts.
+pub fn raw_electrodes(g: &Grasp) -> Vec<f64> {
+    g.electrodes.iter().flatten().copied().collect()
 }
 
-/// The 72 raw electrode values.
-pub struct RawElectrodes;
-
-impl Features for RawElectrodes {
-    fn of(g: &Grasp) -> Vec<f64> {
-        g.electrodes.iter().flatten().copied().collect()
-    }
+/// The models compared, in report order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// Random forest (the reference figures' model).
+    Reference,
+    /// L2 logistic regression on standardised electrodes.
+    Logistic,
+    /// The mean of both models' P(slipped).
+    Ours,
 }
 
-/// Per finger: the 24 electrodes z-scored within the finger, then their mean and
-/// standard deviation (counts).
-pub struct ElectrodePattern;
+impl Model {
+    /// Every model.
+    pub const ALL: [Model; 3] = [Model::Reference, Model::Logistic, Model::Ours];
 
-impl Features for ElectrodePattern {
-    fn of(g: &Grasp) -> Vec<f64> {
-        let mut v = Vec::with_capacity(FINGERS * (ELECTRODES + 2));
-        for e in &g.electrodes {
-            let n = ELECTRODES as f64;
-            let mean = e.iter().sum::<f64>() / n;
-            let sd = (e.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
-            // A finger whose electrodes all read the same has no pattern.
-            v.extend(
-                e.iter()
-                    .map(|x| if sd > 0.0 { (x - mean) / sd } else { 0.0 }),
-            );
-            v.push(mean);
-            v.push(sd);
+    fn describe(self) -> &'static str {
+        match self {
+            Model::Reference => "random forest (reference)",
+            Model::Logistic => "logistic regression",
+            Model::Ours => "forest + logistic, mean P (ours)",
         }
-        v
     }
 }
 
@@ -127,22 +128,34 @@ pub fn objects_out_split(
     (train, test, held)
 }
 
-/// Accuracy of a forest fitted on `train` and scored on `test`.
+/// Accuracy of each model (in [`Model::ALL`] order), fitted on `train` and
+/// scored on `test`.
 fn score(
     rows: &[Vec<f64>],
-    labels: &[usize],
+    labels: &[bool],
     train: &[usize],
     test: &[usize],
     params: &ForestParams,
-) -> Result<f64> {
+) -> Result<[f64; 3]> {
     let x: Vec<Vec<f64>> = train.iter().map(|&i| rows[i].clone()).collect();
-    let y: Vec<usize> = train.iter().map(|&i| labels[i]).collect();
-    let forest = RandomForest::fit(&x, &y, 2, params)?;
-    let hits = test
-        .iter()
-        .filter(|&&i| forest.predict(&rows[i]) == labels[i])
-        .count();
-    Ok(hits as f64 / test.len().max(1) as f64)
+    let y: Vec<bool> = train.iter().map(|&i| labels[i]).collect();
+    let classes: Vec<usize> = y.iter().map(|&s| usize::from(s)).collect();
+    let forest = RandomForest::fit(&x, &classes, 2, params)?;
+    let logistic = LogisticModel::fit(&x, &y, &LogisticParams::default())?;
+    let mut hits = [0usize; 3];
+    let mut proba = [0.0; 2];
+    for &i in test {
+        forest.predict_proba(&rows[i], &mut proba);
+        let p_forest = proba[1];
+        let p_logistic = logistic.probability(&rows[i]);
+        for (h, p) in hits
+            .iter_mut()
+            .zip([p_forest, p_logistic, 0.5 * (p_forest + p_logistic)])
+        {
+            *h += usize::from((p > 0.5) == labels[i]);
+        }
+    }
+    Ok(hits.map(|h| h as f64 / test.len().max(1) as f64))
 }
 
 /// One model on one split kind over the repeats.
@@ -150,8 +163,8 @@ fn score(
 pub struct SplitResult {
     /// "random" or "objects out".
     pub split: &'static str,
-    /// "reference" (raw electrodes) or "ours" (electrode pattern).
-    pub model: &'static str,
+    /// The model.
+    pub model: Model,
     /// Accuracy per repeat (seed 0, 1, …).
     pub accuracies: Vec<f64>,
     /// Mean accuracy.
@@ -189,19 +202,16 @@ pub fn run(opts: &Options) -> Result<Report> {
         bail!("--repeats and --trees must be at least 1");
     }
     let data = Bts3::load(&opts.data)?;
-    let labels: Vec<usize> = data.grasps.iter().map(|g| usize::from(g.slipped)).collect();
     let slipped: Vec<bool> = data.grasps.iter().map(|g| g.slipped).collect();
     let objects: Vec<&str> = data.grasps.iter().map(|g| g.object.as_str()).collect();
-    let raw: Vec<Vec<f64>> = data.grasps.iter().map(RawElectrodes::of).collect();
-    let pattern: Vec<Vec<f64>> = data.grasps.iter().map(ElectrodePattern::of).collect();
-    let models: [(&'static str, &Vec<Vec<f64>>); 2] = [("reference", &raw), ("ours", &pattern)];
+    let rows: Vec<Vec<f64>> = data.grasps.iter().map(raw_electrodes).collect();
 
-    let bar = crate::commands::batch::trial_bar((4 * opts.repeats) as usize, opts.progress);
+    let bar = crate::commands::batch::trial_bar((2 * opts.repeats) as usize, opts.progress);
     let started = Instant::now();
     let mut results = Vec::new();
     let mut held_out = Vec::new();
     for split in ["random", "objects out"] {
-        let mut per_model = [Vec::new(), Vec::new()];
+        let mut per_model = [Vec::new(), Vec::new(), Vec::new()];
         for seed in 0..opts.repeats {
             let (train, test) = if split == "random" {
                 stratified_split(&slipped, TEST_SHARE, seed)
@@ -215,17 +225,19 @@ pub fn run(opts: &Options) -> Result<Report> {
                 seed,
                 ..ForestParams::default()
             };
-            for (k, (_, rows)) in models.iter().enumerate() {
-                per_model[k].push(score(rows, &labels, &train, &test, &params)?);
-                bar.inc(1);
+            let accuracies = score(&rows, &slipped, &train, &test, &params)
+                .with_context(|| format!("{split} split, seed {seed}"))?;
+            for (k, a) in accuracies.into_iter().enumerate() {
+                per_model[k].push(a);
             }
+            bar.inc(1);
         }
-        for (k, (model, _)) in models.iter().enumerate() {
-            let (mean, sd) = gentlegrip_sim::batch::mean_sd(&per_model[k]);
+        for (model, accuracies) in Model::ALL.into_iter().zip(per_model) {
+            let (mean, sd) = gentlegrip_sim::batch::mean_sd(&accuracies);
             results.push(SplitResult {
                 split,
                 model,
-                accuracies: per_model[k].clone(),
+                accuracies,
                 mean,
                 sd,
             });
@@ -263,7 +275,7 @@ pub fn text(report: &Report) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: {} grasps ({} slipped) of {} objects; random forest of {} trees; {} repeat(s) per split",
+        "{}: {} grasps ({} slipped) of {} objects; raw electrodes; random forest of {} trees; {} repeat(s) per split",
         report.data,
         report.grasps,
         report.slipped,
@@ -277,13 +289,11 @@ pub fn text(report: &Report) -> String {
         "split", "model", "accuracy", "reference"
     );
     for r in &report.results {
-        let name = match r.model {
-            "reference" => "random forest, raw electrodes (reference)",
-            _ => "random forest, electrode pattern (ours)",
-        };
+        let name = r.model.describe();
         let reference = REFERENCE
             .iter()
             .find(|(split, model, _)| *split == r.split && *model == "random forest")
+            .filter(|_| r.model == Model::Reference)
             .map_or("–".to_string(), |(_, _, a)| format!("{:.1} %", 100.0 * a));
         let lo = r.accuracies.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = r
@@ -344,31 +354,6 @@ mod tests {
         }
         for &i in &test {
             assert!(held.iter().any(|h| h == objects[i]));
-        }
-    }
-
-    #[test]
-    fn the_pattern_ignores_a_uniform_offset() {
-        let mut g = Grasp {
-            object: "x".into(),
-            slipped: false,
-            electrodes: [[0.0; ELECTRODES]; FINGERS],
-        };
-        for (f, e) in g.electrodes.iter_mut().enumerate() {
-            for (k, v) in e.iter_mut().enumerate() {
-                *v = 2000.0 + (k * (f + 1)) as f64;
-            }
-        }
-        let a = ElectrodePattern::of(&g);
-        g.electrodes.iter_mut().flatten().for_each(|v| *v += 300.0);
-        let b = ElectrodePattern::of(&g);
-        assert_eq!(a.len(), 78);
-        for f in 0..FINGERS {
-            let base = f * (ELECTRODES + 2);
-            for k in 0..ELECTRODES {
-                assert!((a[base + k] - b[base + k]).abs() < 1e-9);
-            }
-            assert!((b[base + ELECTRODES] - a[base + ELECTRODES] - 300.0).abs() < 1e-9);
         }
     }
 }
