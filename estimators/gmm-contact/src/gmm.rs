@@ -109,12 +109,29 @@ impl<const K: usize> Mixture<K> {
         for iteration in 1..=settings.max_iter {
             let previous = lower_bound;
             // E-step.
+            // The per-component constants once per iteration, not per sample
+            // (the logs were most of a tick), and each exp used twice: as the
+            // log-sum-exp's term and, normalised, as the responsibility.
+            let offset: [f64; K] =
+                std::array::from_fn(|k| m.weights[k].ln() - 0.5 * (LN_2PI + m.variances[k].ln()));
+            let half_precision: [f64; K] = std::array::from_fn(|k| 0.5 / m.variances[k]);
             let mut total = 0.0;
             for (r, &xi) in resp.iter_mut().zip(x) {
-                let w = m.weighted_log_prob(xi);
-                let norm = log_sum_exp(&w);
-                total += norm;
-                *r = w.map(|v| (v - norm).exp());
+                let w: [f64; K] = std::array::from_fn(|k| {
+                    offset[k] - half_precision[k] * (xi - m.means[k]).powi(2)
+                });
+                let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if !max.is_finite() {
+                    // Every component infinitely unlikely (a zero weight or
+                    // variance): scikit-learn's log-sum-exp gives −∞ and NaN too.
+                    total += max;
+                    *r = [f64::NAN; K];
+                    continue;
+                }
+                let e = w.map(|v| (v - max).exp());
+                let sum: f64 = e.iter().sum();
+                total += max + sum.ln();
+                *r = e.map(|v| v / sum);
             }
             // M-step (scikit-learn's diagonal-covariance formulas).
             let resp = &resp[..x.len()];
