@@ -17,7 +17,9 @@
 //!   fingers in contact, into the object belief (`material_paper` …).
 //!
 //! Both run the network in the tick without allocating ([`forward::Inference`],
-//! equal to burn's forward on fixtures); see the benchmark `lstm_window`.
+//! equal to burn's forward on fixtures), on AVX2 + FMA where the CPU has them
+//! ([`forward::Kernel`], chosen at run time); see the benchmark `lstm_window`
+//! (one 23 → 32 window: 10 µs).
 //!
 //! | parameter | unit | default | source |
 //! |---|---|---|---|
