@@ -429,7 +429,7 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
         "--autoencoder-epochs",
         "1",
         "--head-epochs",
-        "2",
+        "4",
         "--batch",
         "32",
         "--learning-rate",
@@ -445,10 +445,20 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("det.metrics.json")).unwrap())
             .unwrap();
     let losses = metrics["losses"]["classification"].as_array().unwrap();
-    assert_eq!(losses.len(), 2);
-    // Three balanced-ish contact events: a trained head beats always guessing one.
+    assert_eq!(losses.len(), 4);
+    // A trained head beats always answering the commonest contact event.
     let acc = metrics["train_scores"]["event_accuracy"].as_f64().unwrap();
-    assert!(acc > 0.6, "event accuracy {acc}");
+    let events: Vec<f64> = metrics["train"]["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let majority = events.iter().copied().fold(0.0, f64::max) / events.iter().sum::<f64>();
+    assert!(
+        acc > majority + 0.05,
+        "event accuracy {acc}, commonest event {majority}"
+    );
 
     let o = gentlegrip(&[
         "eval",

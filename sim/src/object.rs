@@ -7,6 +7,14 @@ fn default_poisson() -> f64 {
     0.45
 }
 
+/// A typical plastic's √(k ρ c), W s^½ m⁻² K⁻¹ (k 0.2 W/(m K), ρ 1000 kg/m³,
+/// c 1800 J/(kg K)): objects that do not say theirs feel like plastic.
+pub const DEFAULT_THERMAL_EFFUSIVITY: f64 = 600.0;
+
+fn default_effusivity() -> f64 {
+    DEFAULT_THERMAL_EFFUSIVITY
+}
+
 /// A graspable object, as written in a catalog. Every value is SI.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -42,6 +50,11 @@ pub struct ObjectSpec {
     /// the weight then twists the object about the closing axis.
     #[serde(default)]
     pub com_offset_m: f64,
+    /// Thermal effusivity √(k ρ c) of the surface, W s^½ m⁻² K⁻¹ (default
+    /// [`DEFAULT_THERMAL_EFFUSIVITY`], a plastic): what a warm thermal sensor
+    /// such as the BioTac's thermistor feels of the material.
+    #[serde(default = "default_effusivity")]
+    pub thermal_effusivity: f64,
     /// Class label used by classifiers and experiments (material such as "metal",
     /// hardness, produce class); empty if none.
     #[serde(default)]
@@ -70,6 +83,8 @@ impl ObjectSpec {
             break_force_n: None,
             yield_force_n: None,
             com_offset_m: 0.0,
+            // Fruit is mostly water: k 0.5 W/(m K), ρ 1000 kg/m³, c 3600 J/(kg K).
+            thermal_effusivity: 1350.0,
             class: String::new(),
             source: "assumption: typical apple size, mass and flesh modulus".into(),
         }
@@ -94,6 +109,11 @@ impl ObjectSpec {
             ("mass_kg", self.mass_kg, "kg"),
             ("width_m", self.width_m, "m"),
             ("elastic_modulus_pa", self.elastic_modulus_pa, "Pa"),
+            (
+                "thermal_effusivity",
+                self.thermal_effusivity,
+                "W s^1/2 m^-2 K^-1",
+            ),
         ];
         for (key, v, unit) in positive {
             if !(v.is_finite() && v > 0.0) {

@@ -648,6 +648,7 @@ impl World {
         };
 
         let hertz = self.hertz;
+        let effusivity = self.object().thermal_effusivity;
         self.ports.contacts.publish_with(now, |state| {
             state.stamp = now;
             for (i, c) in state.fingers.iter_mut().enumerate() {
@@ -683,6 +684,7 @@ impl World {
                 c.indentation_m = d[i];
                 c.shear_displacement_m = Vector2::new(0.0, -shear);
                 c.load_ratio = load_ratio;
+                c.thermal_effusivity = effusivity;
             }
         });
         let hand = &self.hand;

@@ -21,6 +21,7 @@ fn rigid(mu: f64, tau: f64) -> ObjectSpec {
         break_force_n: None,
         yield_force_n: None,
         com_offset_m: 0.0,
+        thermal_effusivity: 600.0,
         class: String::new(),
         source: "test".into(),
     }

@@ -30,6 +30,10 @@ pub struct FingerContact {
     pub shear_displacement_m: Vector2<f64>,
     /// Tangential load over tangential capacity, Q/T in [0, 1] (1 in gross slip).
     pub load_ratio: f64,
+    /// Thermal effusivity √(k ρ c) of the touched object, W s^½ m⁻² K⁻¹ (0 when
+    /// unknown): how fast it draws heat from a warm fingertip, which thermal
+    /// sensors read as the material (metal ≈ 10⁴, plastic ≈ 600, foam ≈ 40).
+    pub thermal_effusivity: f64,
 }
 
 /// All fingers' physical contact at one instant.

@@ -13,8 +13,12 @@
 //! - Pdc rises by `pdc_gain_counts_per_n` · F;
 //! - Pac is centred at 2048 and vibrates with amplitude `pac_gain_counts_per_m_per_s`
 //!   · |slip velocity| (slip excites skin vibration);
-//! - Tdc falls towards `contact_cooling_counts` while in contact (heat flows into the
-//!   object) with time constant 5 s; Tac is its change per sample;
+//! - Tdc falls while in contact, with time constant 5 s, by `contact_cooling_counts`
+//!   · e / (e + e_skin): the warm core loses heat into the object at a rate set by
+//!   the two surfaces' thermal effusivities (two semi-infinite bodies in contact;
+//!   e the object's, from the contact state, `skin_effusivity` the silicone's), so
+//!   metal (e ≈ 10⁴) cools it almost fully, plastic (≈ 600) half, foam (≈ 40)
+//!   hardly; Tac is the change per sample, ×100, about 2048;
 //! - Gaussian noise on every channel; values clamped to 0–4095.
 //!
 //! Electrode positions ([`ELECTRODES_M`]) approximate the BioTac's face layout.
@@ -132,8 +136,11 @@ pub struct BioTacModel {
     pub pac_gain_counts_per_m_per_s: f64,
     /// Tdc at rest, counts (default 2500).
     pub tdc_rest_counts: f64,
-    /// Tdc drop after long contact, counts (default 40).
+    /// Tdc drop after long contact with a perfect heat conductor, counts (default 40).
     pub contact_cooling_counts: f64,
+    /// Thermal effusivity of the silicone skin, W s^½ m⁻² K⁻¹ (default 600:
+    /// k 0.2 W/(m K), ρ 1100 kg/m³, c 1500 J/(kg K)).
+    pub skin_effusivity: f64,
     /// Noise on every channel, counts (default 3).
     pub noise_counts: f64,
 }
@@ -150,6 +157,7 @@ impl Default for BioTacModel {
             pac_gain_counts_per_m_per_s: 20_000.0,
             tdc_rest_counts: 2500.0,
             contact_cooling_counts: 40.0,
+            skin_effusivity: 600.0,
             noise_counts: 3.0,
         }
     }
@@ -221,7 +229,15 @@ impl BioTacModel {
             40.0,
             0.0,
             4095.0,
-            "Tdc drop after long contact",
+            "Tdc drop after long contact with a perfect heat conductor",
+        ),
+        ParamSpec::float(
+            "skin_effusivity",
+            "W s^1/2 m^-2 K^-1",
+            600.0,
+            1.0,
+            1e6,
+            "thermal effusivity of the skin",
         ),
         ParamSpec::float(
             "noise_counts",
@@ -324,7 +340,8 @@ impl TactileSensor for SimBioTac {
                 clamp(2048.0 + vibration + m.noise_counts * gauss()),
             ];
             let target = if c.in_contact {
-                m.tdc_rest_counts - m.contact_cooling_counts
+                let e = c.thermal_effusivity.max(0.0);
+                m.tdc_rest_counts - m.contact_cooling_counts * e / (e + m.skin_effusivity).max(1e-9)
             } else {
                 m.tdc_rest_counts
             };

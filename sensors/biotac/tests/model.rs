@@ -103,3 +103,41 @@ fn the_tactile_grid_follows_the_electrode_positions() {
         }
     }
 }
+
+/// Tdc of finger 0 after `seconds` of contact with an object of effusivity `e`.
+fn tdc_after(e: f64, seconds: u64) -> f64 {
+    let mut s = SimBioTac::from(BioTacModel {
+        noise_counts: 0.0,
+        ..BioTacModel::default()
+    });
+    let mut tx = attach_feed(&mut s, 3, 5).unwrap();
+    let mut f = TactileFrame::for_spec(&s.spec());
+    let mut tdc = f64::NAN;
+    for ms in 0..seconds * 1000 {
+        let mut st = ContactState::new(3);
+        let c = &mut st.fingers[0];
+        c.normal_force_n = 1.0;
+        c.in_contact = true;
+        c.contact_radius_m = 0.003;
+        c.thermal_effusivity = e;
+        tx.publish(Time::from_millis(ms), st);
+        if s.read(Time::from_millis(ms), &mut f).unwrap() == ReadStatus::Fresh {
+            tdc = f.temperatures_of(0)[0];
+        }
+    }
+    tdc
+}
+
+#[test]
+fn contact_cools_tdc_by_the_object_s_effusivity() {
+    // After 30 s (six time constants) the drop is 40 · e / (e + 600) counts.
+    for (e, want) in [(24_000.0, 39.0), (600.0, 20.0), (40.0, 2.5)] {
+        let drop = 2500.0 - tdc_after(e, 30);
+        assert!(
+            (drop - want).abs() < 0.3,
+            "e = {e}: drop {drop}, want {want}"
+        );
+    }
+    // Unknown effusivity (0): no heat flow, no cooling.
+    assert_eq!(tdc_after(0.0, 5), 2500.0);
+}
