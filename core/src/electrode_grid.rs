@@ -43,43 +43,111 @@ impl ElectrodeGrid {
         inside && distinct && !self.pixels.is_empty()
     }
 
-    /// Fill `image` (row-major, [`Self::len`] pixels) from one finger's electrode
-    /// values: an electrode's pixel takes its value; every other pixel the mean of
-    /// its non-empty 8-neighbours (paper 004 §3.2), or, with none, the mean of all
-    /// electrodes. Real-time safe: no allocation. Does nothing if the lengths do
-    /// not match the grid.
-    pub fn fill_image(&self, electrodes: &[f64], image: &mut [f64]) {
-        if electrodes.len() != self.pixels.len() || image.len() != self.len() {
-            return;
+    /// How every pixel of this grid's image is computed from the electrodes,
+    /// worked out once. Allocates; build it when a stage starts. `None` if the
+    /// grid is not [valid](Self::is_valid).
+    pub fn image_fill(&self) -> Option<ImageFill> {
+        if !self.is_valid() {
+            return None;
         }
-        image.fill(f64::NAN);
-        for (&(r, c), &v) in self.pixels.iter().zip(electrodes) {
-            image[r * self.cols + c] = v;
+        let mut electrode_at = vec![None; self.len()];
+        for (k, &(r, c)) in self.pixels.iter().enumerate() {
+            electrode_at[r * self.cols + c] = Some(k);
         }
-        let mean_all = electrodes.iter().sum::<f64>() / electrodes.len() as f64;
+        let mut sources = Vec::with_capacity(self.len());
+        let mut neighbours = Vec::new();
         for r in 0..self.rows {
             for c in 0..self.cols {
-                if self.pixels.contains(&(r, c)) {
+                if let Some(k) = electrode_at[r * self.cols + c] {
+                    sources.push(PixelSource::Electrode(k));
                     continue;
                 }
-                let (mut sum, mut n) = (0.0, 0.0);
+                let start = neighbours.len();
                 for (dr, dc) in NEIGHBOURS {
-                    let (rr, cc) = (r as isize + dr, c as isize + dc);
-                    if rr < 0 || cc < 0 || rr >= self.rows as isize || cc >= self.cols as isize {
+                    let (Some(rr), Some(cc)) = (r.checked_add_signed(dr), c.checked_add_signed(dc))
+                    else {
                         continue;
-                    }
-                    let (rr, cc) = (rr as usize, cc as usize);
-                    if let Some(k) = self.pixels.iter().position(|&p| p == (rr, cc)) {
-                        sum += electrodes[k];
-                        n += 1.0;
+                    };
+                    if rr < self.rows
+                        && cc < self.cols
+                        && let Some(k) = electrode_at[rr * self.cols + cc]
+                    {
+                        neighbours.push(k);
                     }
                 }
-                image[r * self.cols + c] = if n > 0.0 { sum / n } else { mean_all };
+                sources.push(if neighbours.len() > start {
+                    PixelSource::Mean(start..neighbours.len())
+                } else {
+                    PixelSource::AllElectrodes
+                });
             }
+        }
+        Some(ImageFill {
+            electrodes: self.pixels.len(),
+            sources,
+            neighbours,
+        })
+    }
+
+    /// Fill `image` (row-major, [`Self::len`] pixels) from one finger's electrode
+    /// values, as [`ImageFill::fill`] does. Allocates (it works the plan out on
+    /// every call): a stage that fills every tick keeps an [`ImageFill`] instead.
+    pub fn fill_image(&self, electrodes: &[f64], image: &mut [f64]) {
+        if let Some(plan) = self.image_fill() {
+            plan.fill(electrodes, image);
         }
     }
 }
 
+/// Where one pixel's value comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum PixelSource {
+    /// The pixel is electrode k.
+    Electrode(usize),
+    /// The mean of the electrodes listed in this range of `ImageFill::neighbours`.
+    Mean(std::ops::Range<usize>),
+    /// No electrode among its neighbours: the mean of all electrodes.
+    AllElectrodes,
+}
+
+/// A grid's image recipe ([`ElectrodeGrid::image_fill`]): an electrode's pixel
+/// takes its value; every other pixel the mean of its non-empty 8-neighbours
+/// (paper 004 §3.2), or, with none, the mean of all electrodes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ImageFill {
+    electrodes: usize,
+    sources: Vec<PixelSource>,
+    neighbours: Vec<usize>,
+}
+
+impl ImageFill {
+    /// Pixels the image has.
+    pub fn pixels(&self) -> usize {
+        self.sources.len()
+    }
+
+    /// Fill `image` ([`Self::pixels`] values, row-major) from one finger's
+    /// electrode values. Real-time safe: no allocation. Does nothing if the
+    /// lengths do not match the grid.
+    pub fn fill(&self, electrodes: &[f64], image: &mut [f64]) {
+        if electrodes.len() != self.electrodes || image.len() != self.sources.len() {
+            return;
+        }
+        let mean_all = electrodes.iter().sum::<f64>() / electrodes.len() as f64;
+        for (px, source) in image.iter_mut().zip(&self.sources) {
+            *px = match source {
+                PixelSource::Electrode(k) => electrodes[*k],
+                PixelSource::Mean(range) => {
+                    let ks = &self.neighbours[range.clone()];
+                    ks.iter().map(|&k| electrodes[k]).sum::<f64>() / ks.len() as f64
+                }
+                PixelSource::AllElectrodes => mean_all,
+            };
+        }
+    }
+}
+
+/// The 8-neighbourhood, (row, column) offsets.
 const NEIGHBOURS: [(isize, isize); 8] = [
     (-1, -1),
     (-1, 0),
@@ -129,8 +197,19 @@ mod tests {
             ..dup.clone()
         };
         assert!(!outside.is_valid());
+        assert!(dup.image_fill().is_none());
         let mut img = [7.0; 4];
         dup.fill_image(&[1.0], &mut img);
+        assert_eq!(img, [7.0; 4], "an invalid grid leaves the image alone");
+        let ok = ElectrodeGrid {
+            pixels: vec![(0, 0)],
+            ..dup.clone()
+        };
+        ok.image_fill()
+            .unwrap_or_else(|| panic!("valid"))
+            .fill(&[1.0, 2.0], &mut img);
         assert_eq!(img, [7.0; 4], "wrong length leaves the image alone");
+        ok.fill_image(&[5.0], &mut img);
+        assert_eq!(img, [5.0; 4], "every pixel neighbours the one electrode");
     }
 }

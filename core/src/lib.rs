@@ -37,7 +37,7 @@ pub mod supervisor;
 pub mod time;
 pub mod toml_file;
 
-pub use electrode_grid::ElectrodeGrid;
+pub use electrode_grid::{ElectrodeGrid, ImageFill};
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;

@@ -42,8 +42,8 @@ pub mod gmm;
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactEstimator, ElectrodeGrid, ErrorKind, Estimates, Lifecycle, Provision, Requirement,
-    StageError, StartContext, TactileFrame, TaskPhase, TickContext,
+    ContactEstimator, ElectrodeGrid, ErrorKind, Estimates, ImageFill, Lifecycle, Provision,
+    Requirement, StageError, StartContext, TactileFrame, TaskPhase, TickContext,
 };
 use gmm::{EmSettings, MAX_SAMPLES, Mixture};
 use nalgebra::{Vector2, Vector3};
@@ -139,6 +139,7 @@ pub struct GmmContact {
 #[derive(Debug, Clone, PartialEq)]
 struct Live {
     grid: ElectrodeGrid,
+    fill: ImageFill,
     electrodes: usize,
     baseline_ticks: u32,
     sums: [[f64; MAX_ELECTRODES]; MAX_FINGERS],
@@ -228,6 +229,10 @@ impl Lifecycle for GmmContact {
             ErrorKind::MissingResource,
             "the sensor declares no electrode grid",
         ))?;
+        let fill = grid.image_fill().ok_or(StageError::new(
+            ErrorKind::InvalidData,
+            "the sensor's electrode grid puts two electrodes on one pixel or one outside",
+        ))?;
         let electrodes = ctx.sensor.electrodes_per_finger;
         if electrodes > MAX_ELECTRODES
             || grid.len() > MAX_SAMPLES
@@ -241,6 +246,7 @@ impl Lifecycle for GmmContact {
         let period = ctx.control_period.as_secs_f64().max(1e-9);
         self.live = Some(Live {
             grid,
+            fill,
             electrodes,
             baseline_ticks: (self.baseline_window_s / period).round().max(1.0) as u32,
             sums: [[0.0; MAX_ELECTRODES]; MAX_FINGERS],
@@ -306,8 +312,7 @@ impl ContactEstimator for GmmContact {
                 };
             }
             let m = live.grid.len();
-            live.grid
-                .fill_image(&live.values[..n], &mut live.image[..m]);
+            live.fill.fill(&live.values[..n], &mut live.image[..m]);
             let Some(contact) = image_contact(&live.grid, &live.image[..m], alpha, &settings)
             else {
                 estimates.contacts[finger].valid = false;

@@ -27,7 +27,7 @@
 //! pixel grid ([`IMAGE_PIXELS`], rows along the finger from the tip, columns across
 //! it), derived from [`ELECTRODES_M`] at a 3 mm pitch; the sensor declares it in its
 //! spec ([`tactile_grid`]) and an estimator fills the 21 empty pixels with the mean
-//! of their non-empty neighbours ([`gentlegrip_core::ElectrodeGrid::fill_image`]):
+//! of their non-empty neighbours ([`gentlegrip_core::ImageFill`]):
 //!
 //! ```text
 //!  .   .  E7   .   .
