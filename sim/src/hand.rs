@@ -325,7 +325,8 @@ impl JawModel {
         }
     }
 
-    fn spec(&self) -> GripperSpec {
+    /// The gripper spec the hand's plugin declares.
+    pub fn spec(&self) -> GripperSpec {
         GripperSpec {
             model: "simulated parallel jaw".into(),
             fingers: 2,
@@ -493,7 +494,8 @@ impl RobotiqModel {
         }
     }
 
-    fn spec(&self) -> GripperSpec {
+    /// The gripper spec the hand's plugin declares.
+    pub fn spec(&self) -> GripperSpec {
         GripperSpec {
             model: "simulated Robotiq-like 3-finger gripper".into(),
             fingers: 3,
@@ -653,7 +655,8 @@ impl TorqueHandModel {
         }
     }
 
-    fn spec(&self) -> GripperSpec {
+    /// The gripper spec the hand's plugin declares.
+    pub fn spec(&self) -> GripperSpec {
         GripperSpec {
             model: "simulated torque-controlled 3-finger hand".into(),
             fingers: 3,

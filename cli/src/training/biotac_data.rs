@@ -17,10 +17,11 @@
 use anyhow::{Context, Result};
 use gentlegrip_biotac::{BioTacModel, SimBioTac};
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ContactFeed, GripperSpec, Lifecycle, ReadStatus, Resources,
-    StartContext, TactileFrame, TactileSensor, Time,
+    ActuatorCommand, CommandMode, ContactFeed, Lifecycle, ReadStatus, Resources, StartContext,
+    TactileFrame, TactileSensor, Time,
 };
 use gentlegrip_lstm_slip_material::model::MATERIALS;
+use gentlegrip_lstm_slip_material::runtime::features_of;
 use gentlegrip_lstm_slip_material::train::Dataset;
 use gentlegrip_sim::{Catalog, Drive, ObjectSpec, PHYSICS_STEP, TorqueHandModel, World};
 use rand::{RngExt, SeedableRng};
@@ -63,16 +64,7 @@ pub fn episode(object: &ObjectSpec, seed: u64, cut: Windowing, out: &mut Dataset
     let (mut world, mut handles) = World::standalone(object.clone(), hand.model(), PHYSICS_STEP)?;
     let mut sensor = SimBioTac::from(BioTacModel::default());
     let spec = sensor.spec();
-    let gripper = GripperSpec {
-        model: "torque hand".into(),
-        fingers: 3,
-        command_mode: CommandMode::TorqueNm,
-        command_min: -0.5,
-        command_max: 0.5,
-        max_command_rate_hz: 500.0,
-        has_wrist: false,
-        wrist_limit_rad: 0.0,
-    };
+    let gripper = hand.spec();
     let mut resources = Resources::new().with(ContactFeed {
         contacts: handles.contacts,
         noise_seed: seed,
@@ -139,14 +131,7 @@ pub fn episode(object: &ObjectSpec, seed: u64, cut: Windowing, out: &mut Dataset
         let truth = *world.truth();
         for (i, h) in histories.iter_mut().enumerate() {
             let mut s = [0.0f32; FEATURES];
-            let values = frame
-                .pressures_of(i)
-                .iter()
-                .chain(frame.temperatures_of(i))
-                .chain(frame.electrodes_of(i));
-            for (x, v) in s.iter_mut().zip(values) {
-                *x = *v as f32;
-            }
+            features_of(&frame, i, &mut s);
             h.push(s);
             if h.len() < span || !samples.is_multiple_of(cut.every) {
                 continue;

@@ -8,6 +8,21 @@ use std::path::Path;
 
 const MAX_FINGERS: usize = 5;
 
+/// Write finger `i`'s input features of `frame` into `out`, in the order the
+/// detector is trained on: pressures, temperatures, then electrodes (BioTac:
+/// Pdc, Pac, Tdc, Tac, E1…E19). Values beyond `out`'s length are dropped.
+/// Real-time safe.
+pub fn features_of(frame: &TactileFrame, i: usize, out: &mut [f32]) {
+    let values = frame
+        .pressures_of(i)
+        .iter()
+        .chain(frame.temperatures_of(i))
+        .chain(frame.electrodes_of(i));
+    for (s, v) in out.iter_mut().zip(values) {
+        *s = *v as f32;
+    }
+}
+
 /// A loaded detector with its sample history.
 #[derive(Debug, Clone)]
 pub struct Runtime {
@@ -17,6 +32,10 @@ pub struct Runtime {
     len: usize,
     next: usize,
     filled: usize,
+    /// Per finger, the classes of the current window once computed: a control
+    /// tick faster than the sensor would otherwise rerun the encoder on the same
+    /// samples. Cleared by every push.
+    latest: [Option<Classes>; MAX_FINGERS],
 }
 
 impl Runtime {
@@ -34,6 +53,7 @@ impl Runtime {
             len: arch.window * arch.stride,
             next: 0,
             filled: 0,
+            latest: [None; MAX_FINGERS],
         })
     }
 
@@ -58,6 +78,7 @@ impl Runtime {
     pub fn reset(&mut self) {
         self.next = 0;
         self.filled = 0;
+        self.latest = [None; MAX_FINGERS];
     }
 
     /// Append this frame's sample of every finger: pressures, temperatures, then
@@ -68,18 +89,11 @@ impl Runtime {
             if i >= frame.fingers() {
                 break;
             }
-            let slot = &mut ring[self.next * f..(self.next + 1) * f];
-            let values = frame
-                .pressures_of(i)
-                .iter()
-                .chain(frame.temperatures_of(i))
-                .chain(frame.electrodes_of(i));
-            for (s, v) in slot.iter_mut().zip(values) {
-                *s = *v as f32;
-            }
+            features_of(frame, i, &mut ring[self.next * f..(self.next + 1) * f]);
         }
         self.next = (self.next + 1) % self.len.max(1);
         self.filled = (self.filled + 1).min(self.len);
+        self.latest = [None; MAX_FINGERS];
     }
 
     /// Whether a whole window has been seen.
@@ -88,21 +102,27 @@ impl Runtime {
     }
 
     /// Classify finger `i`'s latest window (every `stride`-th sample, ending with the
-    /// newest). `None` before a whole window has been seen. Real-time safe.
+    /// newest). `None` before a whole window has been seen. Runs the network once
+    /// per finger and pushed sample. Real-time safe.
     pub fn classify(&mut self, i: usize) -> Option<Classes> {
         if !self.ready() || i >= self.rings.len() {
             return None;
+        }
+        if let Some(c) = self.latest[i] {
+            return Some(c);
         }
         let arch = self.inference.architecture();
         let (f, stride, window, len, next) =
             (arch.features, arch.stride, arch.window, self.len, self.next);
         let ring = &self.rings[i];
-        Some(self.inference.classify(|t, out| {
+        let classes = self.inference.classify(|t, out| {
             // Step t of the window is sample (len − window·stride + t·stride + stride − 1)
             // after the oldest, so the last step is the newest sample.
             let back = (window - 1 - t) * stride;
             let k = (next + len - 1 - back) % len;
             out.copy_from_slice(&ring[k * f..(k + 1) * f]);
-        }))
+        });
+        self.latest[i] = Some(classes);
+        Some(classes)
     }
 }
