@@ -51,27 +51,62 @@ struct Params {
     weights: String,
 }
 
-/// The runtime of a `weights` parameter: none when empty (the stage then refuses to
-/// start), else the loaded file, or a deserialisation error naming it.
-fn load_runtime<E: serde::de::Error>(weights: &str) -> Result<Option<Runtime>, E> {
-    if weights.is_empty() {
-        return Ok(None);
+/// What both plugins hold: the `weights` parameter and, when it is set, the
+/// loaded network with its history. Serialises as the parameter alone.
+#[derive(Debug, Clone, Default)]
+struct Loaded {
+    weights: String,
+    runtime: Option<Runtime>,
+}
+
+impl<'de> Deserialize<'de> for Loaded {
+    /// Loads the file when `weights` is set (an error names it); an empty path
+    /// deserialises, and the stage then refuses to start.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let p = Params::deserialize(d)?;
+        let runtime = if p.weights.is_empty() {
+            None
+        } else {
+            let path = gentlegrip_core::toml_file::resolve_path(&p.weights);
+            Some(Runtime::load(&path).map_err(serde::de::Error::custom)?)
+        };
+        Ok(Loaded {
+            weights: p.weights,
+            runtime,
+        })
     }
-    let path = gentlegrip_core::toml_file::resolve_path(weights);
-    Runtime::load(&path).map(Some).map_err(E::custom)
 }
 
-fn channels(ctx: &StartContext<'_>) -> usize {
-    ctx.sensor.pressures_per_finger
-        + ctx.sensor.temperatures_per_finger
-        + ctx.sensor.electrodes_per_finger
+impl Serialize for Loaded {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Params {
+            weights: self.weights.clone(),
+        }
+        .serialize(s)
+    }
 }
 
-fn loaded(runtime: &mut Option<Runtime>) -> Result<&mut Runtime, StageError> {
-    runtime.as_mut().ok_or(StageError::new(
-        gentlegrip_core::ErrorKind::MissingResource,
-        "no trained detector loaded (set `weights`)",
-    ))
+impl Loaded {
+    fn runtime(&mut self) -> Result<&mut Runtime, StageError> {
+        self.runtime.as_mut().ok_or(StageError::new(
+            gentlegrip_core::ErrorKind::MissingResource,
+            "no trained detector loaded (set `weights`)",
+        ))
+    }
+}
+
+impl Lifecycle for Loaded {
+    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        let channels = ctx.sensor.pressures_per_finger
+            + ctx.sensor.temperatures_per_finger
+            + ctx.sensor.electrodes_per_finger;
+        self.runtime()?.start(ctx.sensor.fingers, channels)
+    }
+    fn reset(&mut self) {
+        if let Some(r) = &mut self.runtime {
+            r.reset();
+        }
+    }
 }
 
 const WEIGHTS_PARAM: &[ParamSpec] = &[ParamSpec::text(
@@ -81,30 +116,9 @@ const WEIGHTS_PARAM: &[ParamSpec] = &[ParamSpec::text(
 )];
 
 /// The contact-event detector (`lstm_slip`).
-#[derive(Debug, Clone, Default)]
-pub struct LstmSlip {
-    weights: String,
-    runtime: Option<Runtime>,
-}
-
-impl<'de> Deserialize<'de> for LstmSlip {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let p = Params::deserialize(d)?;
-        Ok(LstmSlip {
-            runtime: load_runtime(&p.weights)?,
-            weights: p.weights,
-        })
-    }
-}
-
-impl Serialize for LstmSlip {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        Params {
-            weights: self.weights.clone(),
-        }
-        .serialize(s)
-    }
-}
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct LstmSlip(Loaded);
 
 impl LstmSlip {
     /// Parameters.
@@ -113,12 +127,10 @@ impl LstmSlip {
 
 impl Lifecycle for LstmSlip {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        loaded(&mut self.runtime)?.start(ctx.sensor.fingers, channels(ctx))
+        self.0.start(ctx)
     }
     fn reset(&mut self) {
-        if let Some(r) = &mut self.runtime {
-            r.reset();
-        }
+        self.0.reset();
     }
 }
 
@@ -135,7 +147,7 @@ impl SlipDetector for LstmSlip {
         _estimates: &Estimates,
         slip: &mut [SlipEstimate],
     ) -> Result<(), StageError> {
-        let runtime = loaded(&mut self.runtime)?;
+        let runtime = self.0.runtime()?;
         if ctx.frame_fresh {
             runtime.push(frame);
         }
@@ -165,30 +177,9 @@ impl SlipDetector for LstmSlip {
 }
 
 /// The material estimator (`lstm_material`).
-#[derive(Debug, Clone, Default)]
-pub struct LstmMaterial {
-    weights: String,
-    runtime: Option<Runtime>,
-}
-
-impl<'de> Deserialize<'de> for LstmMaterial {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let p = Params::deserialize(d)?;
-        Ok(LstmMaterial {
-            runtime: load_runtime(&p.weights)?,
-            weights: p.weights,
-        })
-    }
-}
-
-impl Serialize for LstmMaterial {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        Params {
-            weights: self.weights.clone(),
-        }
-        .serialize(s)
-    }
-}
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct LstmMaterial(Loaded);
 
 impl LstmMaterial {
     /// Parameters.
@@ -197,12 +188,10 @@ impl LstmMaterial {
 
 impl Lifecycle for LstmMaterial {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        loaded(&mut self.runtime)?.start(ctx.sensor.fingers, channels(ctx))
+        self.0.start(ctx)
     }
     fn reset(&mut self) {
-        if let Some(r) = &mut self.runtime {
-            r.reset();
-        }
+        self.0.reset();
     }
 }
 
@@ -225,7 +214,7 @@ impl ContactEstimator for LstmMaterial {
         frame: &TactileFrame,
         estimates: &mut Estimates,
     ) -> Result<(), StageError> {
-        let runtime = loaded(&mut self.runtime)?;
+        let runtime = self.0.runtime()?;
         if ctx.frame_fresh {
             runtime.push(frame);
         }
