@@ -368,6 +368,17 @@ macro_rules! emitln {
     ($($t:tt)*) => { write_out(&format!("{}\n", format!($($t)*))) };
 }
 
+/// Run a simulated experiment, print its report and the worker threads it used.
+fn print_experiment<R>(
+    opts: &gentlegrip_cli::experiments::Options,
+    run: fn(&gentlegrip_cli::experiments::Options) -> Result<R>,
+    text: fn(&R) -> String,
+) -> Result<()> {
+    emit!("{}", text(&run(opts)?));
+    emitln!("on {} worker thread(s)", rayon::current_num_threads());
+    Ok(())
+}
+
 fn init_logging(verbose: u8) {
     let level = match verbose {
         0 => "warn",
@@ -574,8 +585,7 @@ fn dispatch(command: Command) -> Result<()> {
         }) => {
             use gentlegrip_cli::experiments::gentle_grasping as e;
             let opts = experiment_options(trials, seed, objects, out, threads)?;
-            emit!("{}", e::text(&e::run(&opts)?));
-            emitln!("on {} worker thread(s)", rayon::current_num_threads());
+            print_experiment(&opts, e::run, e::text)?;
         }
         Command::Experiment(Experiment::DeformableCom {
             trials,
@@ -586,8 +596,7 @@ fn dispatch(command: Command) -> Result<()> {
         }) => {
             use gentlegrip_cli::experiments::deformable_com as e;
             let opts = experiment_options(trials, seed, objects, out, threads)?;
-            emit!("{}", e::text(&e::run(&opts)?));
-            emitln!("on {} worker thread(s)", rayon::current_num_threads());
+            print_experiment(&opts, e::run, e::text)?;
         }
         Command::Experiment(Experiment::MultiFinger {
             trials,
@@ -598,8 +607,7 @@ fn dispatch(command: Command) -> Result<()> {
         }) => {
             use gentlegrip_cli::experiments::multi_finger as e;
             let opts = experiment_options(trials, seed, objects, out, threads)?;
-            emit!("{}", e::text(&e::run(&opts)?));
-            emitln!("on {} worker thread(s)", rayon::current_num_threads());
+            print_experiment(&opts, e::run, e::text)?;
         }
         Command::Experiment(Experiment::BiotacDetectorGrid {
             out,

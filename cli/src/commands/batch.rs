@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, SummaryRow};
-use gentlegrip_sim::{ObjectSpec, Scenario, TrialOutcome};
+use gentlegrip_sim::{ObjectSpec, Scenario, TraceRow, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -34,6 +34,21 @@ pub fn trial_bar(trials: usize, show: bool) -> ProgressBar {
     bar
 }
 
+/// Run `specs` in parallel behind a progress bar (shown when `progress`), each
+/// trial reduced by `reduce` on its worker; returns the results in `specs` order
+/// and the wall time, s.
+pub fn run_trials_timed<T: Send>(
+    specs: &[batch::TrialSpec],
+    progress: bool,
+    reduce: impl Fn(TrialOutcome, Vec<TraceRow>) -> T + Sync,
+) -> Result<(Vec<T>, f64)> {
+    let bar = trial_bar(specs.len(), progress);
+    let started = Instant::now();
+    let results = batch::run_trials_map(specs, &|done, _| bar.set_position(done as u64), reduce);
+    bar.finish_and_clear();
+    Ok((results?, started.elapsed().as_secs_f64()))
+}
+
 /// Run every pipeline on every object `trials` times through `scenario`.
 pub fn run(
     pipelines: &[&Path],
@@ -48,12 +63,7 @@ pub fn run(
         .map(|p| PipelineSource::load(p).map(Arc::new))
         .collect::<Result<Vec<_>, _>>()?;
     let specs = batch::grid(&sources, objects, Arc::new(scenario), trials, seed);
-    let bar = trial_bar(specs.len(), progress);
-    let started = Instant::now();
-    let results = batch::run_trials(&specs, &|done, _| bar.set_position(done as u64))?;
-    bar.finish_and_clear();
-    let wall_s = started.elapsed().as_secs_f64();
-    let outcomes: Vec<TrialOutcome> = results.into_iter().map(|(o, _)| o).collect();
+    let (outcomes, wall_s) = run_trials_timed(&specs, progress, |outcome, _| outcome)?;
     let summary = batch::summarize(&outcomes);
     Ok(BatchReport {
         outcomes,

@@ -27,13 +27,12 @@
 //! stiffest 0.5 N / 5 N. No other parameter differs from the presets.
 
 use anyhow::{Context, Result, bail};
-use gentlegrip_sim::batch::{self, PipelineSource, TrialSpec, mean_sd, trial_seed};
+use gentlegrip_sim::batch::{PipelineSource, TrialSpec, mean_sd, trial_seed};
 use gentlegrip_sim::{Catalog, ObjectSpec, PhaseKind, Scenario, TraceRow, TrialOutcome};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Instant;
 
 /// The three strategies of §IV-A–C: (label, preset).
 pub const STRATEGIES: [(&str, &str); 3] = [
@@ -415,17 +414,11 @@ pub fn run(opts: &Options) -> Result<Report> {
     }
     let fig5_seed = trial_seed(opts.seed, 0);
 
-    let bar = crate::commands::batch::trial_bar(specs.len(), opts.progress);
-    let started = Instant::now();
     // Trials reduce to their measures on the worker; Fig 5's and Fig 6's traces are kept.
-    let results = batch::run_trials_map(
-        &specs,
-        &|done, _| bar.set_position(done as u64),
-        |outcome, trace| (outcome, trace),
-    );
-    bar.finish_and_clear();
-    let results = results?;
-    let wall_s = started.elapsed().as_secs_f64();
+    let (results, wall_s) =
+        crate::commands::batch::run_trials_timed(&specs, opts.progress, |outcome, trace| {
+            (outcome, trace)
+        })?;
 
     let mut metrics = Vec::with_capacity(main_count);
     let mut fig5: Option<Vec<TraceRow>> = None;

@@ -26,7 +26,6 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Instant;
 
 /// The three methods, in the order of the paper's tables.
 pub const METHODS: [&str; 3] = ["G1", "G2", "G3"];
@@ -238,13 +237,9 @@ pub fn run(opts: &Options) -> Result<Report> {
     );
     let fig9_seed = trial_seed(opts.seed, 0);
 
-    let bar = crate::commands::batch::trial_bar(specs.len(), opts.progress);
-    let started = Instant::now();
     // Each trial is reduced to its metrics on its worker; only Fig 9's traces are kept.
-    let results = batch::run_trials_map(
-        &specs,
-        &|done, _| bar.set_position(done as u64),
-        |outcome, trace| {
+    let (results, wall_s) =
+        crate::commands::batch::run_trials_timed(&specs, opts.progress, |outcome, trace| {
             let method = METHODS
                 .iter()
                 .position(|m| outcome.pipeline == format!("gentle-{}", m.to_lowercase()))
@@ -254,10 +249,7 @@ pub fn run(opts: &Options) -> Result<Report> {
                 && outcome.seed == fig9_seed
                 && FIG9_OBJECTS.contains(&outcome.object.as_str());
             (metrics, keep.then_some(trace))
-        },
-    )?;
-    bar.finish_and_clear();
-    let wall_s = started.elapsed().as_secs_f64();
+        })?;
 
     let mut metrics = Vec::with_capacity(results.len());
     let mut fig9: Vec<(String, usize, Vec<TraceRow>)> = Vec::new();

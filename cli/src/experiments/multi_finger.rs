@@ -13,7 +13,7 @@
 
 use super::Options;
 use anyhow::{Context, Result};
-use gentlegrip_sim::batch::{self, PipelineSource, TrialSpec, trial_seed};
+use gentlegrip_sim::batch::{PipelineSource, TrialSpec, trial_seed};
 use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,7 +21,6 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::sync::Arc;
-use std::time::Instant;
 
 /// The eight objects: two per material of catalog `biotac-materials`.
 pub const OBJECTS: [&str; 8] = [
@@ -128,19 +127,11 @@ pub fn run(opts: &Options) -> Result<Report> {
         }
     }
     let plot_seed = trial_seed(opts.seed, 0);
-    let bar = crate::commands::batch::trial_bar(specs.len(), opts.progress);
-    let started = Instant::now();
-    let results = batch::run_trials_map(
-        &specs,
-        &|done, _| bar.set_position(done as u64),
-        |outcome, trace| {
+    let (results, wall_s) =
+        crate::commands::batch::run_trials_timed(&specs, opts.progress, |outcome, trace| {
             let keep = outcome.seed == plot_seed && outcome.pipeline == PIPELINES[0].1;
             (outcome, keep.then_some(trace))
-        },
-    );
-    bar.finish_and_clear();
-    let results = results?;
-    let wall_s = started.elapsed().as_secs_f64();
+        })?;
     let mut rows: Vec<Row> = objects
         .iter()
         .map(|o| Row {
