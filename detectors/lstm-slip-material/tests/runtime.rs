@@ -47,9 +47,8 @@ fn classifies_the_latest_window_after_every_push() {
             continue;
         }
         let newest = history.len() - 1;
-        let want = reference.classify(|t, out| {
-            out.copy_from_slice(&history[newest - (window - 1 - t) * stride])
-        });
+        let want = reference
+            .classify(|t, out| out.copy_from_slice(&history[newest - (window - 1 - t) * stride]));
         // Twice: the second answer is the kept one and must equal the first.
         assert_eq!(runtime.classify(0), Some(want), "after push {n}");
         assert_eq!(runtime.classify(0), Some(want), "again after push {n}");

@@ -80,19 +80,41 @@ impl<const K: usize> Mixture<K> {
         })
     }
 
-    /// log π_k N(x | μ_k, σ_k²) for every component.
-    fn weighted_log_prob(&self, x: f64) -> [f64; K] {
-        std::array::from_fn(|k| {
-            let var = self.variances[k];
-            self.weights[k].ln() - 0.5 * (LN_2PI + var.ln() + (x - self.means[k]).powi(2) / var)
-        })
+    /// The constants of log π_k N(x | μ_k, σ_k²) = a_k − b_k (x − μ_k)²:
+    /// a_k = ln π_k − ½ ln(2π σ_k²) and b_k = 1 / (2 σ_k²).
+    fn log_density_terms(&self) -> ([f64; K], [f64; K]) {
+        (
+            std::array::from_fn(|k| self.weights[k].ln() - 0.5 * (LN_2PI + self.variances[k].ln())),
+            std::array::from_fn(|k| 0.5 / self.variances[k]),
+        )
+    }
+
+    /// ln Σ_k π_k N(x | μ_k, σ_k²) and the posteriors P(k | x), from
+    /// [`Self::log_density_terms`]; each exp serves the log-sum-exp and, normalised,
+    /// the posterior. When every component is infinitely unlikely (a zero weight
+    /// or variance) the log-likelihood is −∞ and the posteriors NaN, as
+    /// scikit-learn's log-sum-exp gives.
+    fn log_likelihood_and_posterior(
+        &self,
+        terms: &([f64; K], [f64; K]),
+        x: f64,
+    ) -> (f64, [f64; K]) {
+        let (offset, half_precision) = terms;
+        let w: [f64; K] =
+            std::array::from_fn(|k| offset[k] - half_precision[k] * (x - self.means[k]).powi(2));
+        let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !max.is_finite() {
+            return (max, [f64::NAN; K]);
+        }
+        let e = w.map(|v| (v - max).exp());
+        let sum: f64 = e.iter().sum();
+        (max + sum.ln(), e.map(|v| v / sum))
     }
 
     /// Posterior P(k | x) of every component. Real-time safe.
     pub fn posterior(&self, x: f64) -> [f64; K] {
-        let w = self.weighted_log_prob(x);
-        let norm = log_sum_exp(&w);
-        w.map(|v| (v - norm).exp())
+        self.log_likelihood_and_posterior(&self.log_density_terms(), x)
+            .1
     }
 
     /// Fit by EM from `start` on `x`. Real-time safe (no allocation); `None` for no
@@ -108,30 +130,14 @@ impl<const K: usize> Mixture<K> {
         m.converged = false;
         for iteration in 1..=settings.max_iter {
             let previous = lower_bound;
-            // E-step.
-            // The per-component constants once per iteration, not per sample
-            // (the logs were most of a tick), and each exp used twice: as the
-            // log-sum-exp's term and, normalised, as the responsibility.
-            let offset: [f64; K] =
-                std::array::from_fn(|k| m.weights[k].ln() - 0.5 * (LN_2PI + m.variances[k].ln()));
-            let half_precision: [f64; K] = std::array::from_fn(|k| 0.5 / m.variances[k]);
+            // E-step, with the per-component constants once per iteration, not
+            // per sample (the logs were most of a tick).
+            let terms = m.log_density_terms();
             let mut total = 0.0;
             for (r, &xi) in resp.iter_mut().zip(x) {
-                let w: [f64; K] = std::array::from_fn(|k| {
-                    offset[k] - half_precision[k] * (xi - m.means[k]).powi(2)
-                });
-                let max = w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                if !max.is_finite() {
-                    // Every component infinitely unlikely (a zero weight or
-                    // variance): scikit-learn's log-sum-exp gives −∞ and NaN too.
-                    total += max;
-                    *r = [f64::NAN; K];
-                    continue;
-                }
-                let e = w.map(|v| (v - max).exp());
-                let sum: f64 = e.iter().sum();
-                total += max + sum.ln();
-                *r = e.map(|v| v / sum);
+                let (log_likelihood, posterior) = m.log_likelihood_and_posterior(&terms, xi);
+                total += log_likelihood;
+                *r = posterior;
             }
             // M-step (scikit-learn's diagonal-covariance formulas).
             let resp = &resp[..x.len()];
@@ -171,14 +177,6 @@ impl<const K: usize> Mixture<K> {
         }
         best
     }
-}
-
-fn log_sum_exp<const K: usize>(v: &[f64; K]) -> f64 {
-    let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !max.is_finite() {
-        return max;
-    }
-    max + v.iter().map(|x| (x - max).exp()).sum::<f64>().ln()
 }
 
 #[cfg(test)]
