@@ -361,6 +361,6 @@ impl TactileSensor for SimBioTac {
 
 gentlegrip_core::register_plugin!(SimBioTac, kind: Sensor, name: "sim_biotac",
     paper: "multi-finger-biotac-force-control (BioTac: 19 electrodes, Pdc, Pac, Tdc, Tac at 100 Hz)",
-    equation: "E_i = E0 − k_e F exp(−|x_i − c|²/2σ²); Pdc = P0 + k_p F; Pac ∝ |v_slip|",
+    equation: "E_i = E0 − k_e F exp(−|x_i − c|²/2σ²); Pdc = P0 + k_p F; Pac ∝ |v_slip|; in contact Tdc → T0 − c_T e/(e + e_skin), τ = 5 s",
     summary: "simulated BioTac fingertips (raw counts)",
     params: BioTacModel::PARAMS);
