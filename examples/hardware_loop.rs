@@ -8,7 +8,8 @@
 
 use gentlegrip_core::handoff::{Publisher, Subscriber, handoff};
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, FixedRateRunner, GripperActuator, GripperSpec,
+    ActuatorCommand, CommandMode, ErrorKind, FixedRateRunner, ForceLimit, GripperActuator,
+    GripperSpec,
     GripperState, Lifecycle, PipelineBuilder, ReadStatus, Resources, SensorSpec, StageError,
     StartContext, TactileFrame, TactileSensor, TaskContext, TaskPhase, TaxelQuantity, Time,
 };
@@ -91,6 +92,11 @@ impl GripperActuator for LoopbackGripper {
             max_command_rate_hz: 1000.0,
             has_wrist: false,
             wrist_limit_rad: 0.0,
+            // The loopback pad has no force stop of its own: the supervisor caps it at
+            // ticks only. At 0.05 m/s against 2000 N/m one 20 ms tick adds at most 2 N.
+            force_limit: ForceLimit::TickOnly {
+                min_control_rate_hz: 50.0,
+            },
         }
     }
     fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError> {

@@ -129,6 +129,7 @@ pub fn attach_feed(
         max_command_rate_hz: 1.0,
         has_wrist: false,
         wrist_limit_rad: 0.0,
+        force_limit: crate::spec::ForceLimit::Device { rate_hz: 1.0 },
     };
     let mut ctx = crate::StartContext {
         sensor: &spec,

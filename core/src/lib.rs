@@ -49,7 +49,8 @@ pub use pipeline::{
 pub use registry::{ParamSpec, ParamValue, PluginDescriptor, PluginKind};
 pub use resources::Resources;
 pub use spec::{
-    CommandMode, GripperSpec, ImageSpec, Provision, Requirement, SensorSpec, TaxelQuantity,
+    CommandMode, ForceLimit, GripperSpec, ImageSpec, Provision, Requirement, SensorSpec,
+    TaxelQuantity,
 };
 pub use stage::{
     ContactEstimator, ForceTarget, GripController, GripperActuator, Lifecycle, SlipDetector,

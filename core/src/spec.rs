@@ -180,6 +180,51 @@ pub struct GripperSpec {
     pub has_wrist: bool,
     /// Largest wrist rotation magnitude in radians (paper 001 Algorithm 2 rotates up to π/2).
     pub wrist_limit_rad: f64,
+    /// Who enforces the supervisor's force cap between control ticks.
+    pub force_limit: ForceLimit,
+}
+
+/// How a gripper keeps its contact force under [`crate::ActuatorCommand::force_limit_n`]
+/// between two control ticks.
+///
+/// The supervisor caps every command, but it runs only once per tick: a position
+/// gripper that keeps closing until the next tick can squeeze far past the cap at
+/// low control rates. A gripper that enforces the limit in its own servo loop (the
+/// Robotiq 3-finger's force setting, a Schunk EGK's current limit, the simulated
+/// hands' 1 kHz step) keeps the cap at every rate; one that cannot must be ticked
+/// fast enough for the supervisor's per-tick check to act in time, and the builder
+/// refuses slower control rates.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceLimit {
+    /// The device enforces the commanded force limit itself, in a loop at `rate_hz`.
+    Device {
+        /// Rate of the device's own force-limiting loop, Hz.
+        rate_hz: f64,
+    },
+    /// Only the supervisor's per-tick check caps the force. The driver states the
+    /// lowest control rate at which that check keeps the force within its tolerance
+    /// (from the gripper's closing speed and the stiffest contact it expects).
+    TickOnly {
+        /// Lowest safe control rate, Hz; the builder rejects slower pipelines.
+        min_control_rate_hz: f64,
+    },
+}
+
+impl fmt::Display for ForceLimit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ForceLimit::Device { rate_hz } => {
+                write!(f, "enforced by the device at {rate_hz} Hz")
+            }
+            ForceLimit::TickOnly {
+                min_control_rate_hz,
+            } => write!(
+                f,
+                "enforced only by the supervisor each tick (safe at {min_control_rate_hz} Hz or faster)"
+            ),
+        }
+    }
 }
 
 /// One thing a stage needs from the sensor, the gripper or an earlier stage.

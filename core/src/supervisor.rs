@@ -14,15 +14,20 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SupervisorConfig {
-    /// Hard per-finger normal-force cap in newtons (default 20 N). Force commands are
-    /// clamped to it; for position and torque grippers a finger measured above it may
-    /// not close further and backs off by one slew step per tick.
+    /// Hard per-finger normal-force cap in newtons (default 20 N, > 0). Every command
+    /// carries it as [`ActuatorCommand::force_limit_n`], which the gripper enforces in
+    /// its own loop between ticks (see [`crate::ForceLimit`]); force commands are also
+    /// clamped to it, and a position or torque finger measured above it may not close
+    /// further and backs off by one slew step per tick.
     pub max_force_n: f64,
     /// Largest change of a force command, N/s (default 50 N/s).
     pub max_force_rate_n_per_s: f64,
-    /// Largest finger speed for position grippers in metres, m/s (default 0.05 m/s).
+    /// Largest finger speed for position grippers in metres, m/s (default 0.05 m/s): it
+    /// bounds both each tick's command step (speed × period) and, sent as
+    /// [`ActuatorCommand::speed_limit_per_s`], the finger's travel between ticks.
     pub max_speed_m_per_s: f64,
-    /// Largest finger speed for position grippers in counts, counts/s (default 500 counts/s).
+    /// Largest finger speed for position grippers in counts, counts/s (default 500
+    /// counts/s); as `max_speed_m_per_s`, for grippers commanded in counts.
     pub max_speed_counts_per_s: f64,
     /// Largest joint torque magnitude, N·m (default 1 N·m).
     pub max_torque_nm: f64,
@@ -56,7 +61,7 @@ impl SupervisorConfig {
             "max_force_n",
             "N",
             20.0,
-            0.0,
+            1e-3,
             500.0,
             "per-finger normal-force cap",
         ),
@@ -64,7 +69,7 @@ impl SupervisorConfig {
             "max_force_rate_n_per_s",
             "N/s",
             50.0,
-            0.0,
+            1e-3,
             1.0e4,
             "force-command slew limit",
         ),
@@ -72,7 +77,7 @@ impl SupervisorConfig {
             "max_speed_m_per_s",
             "m/s",
             0.05,
-            0.0,
+            1e-6,
             2.0,
             "finger speed limit (metres)",
         ),
@@ -80,16 +85,16 @@ impl SupervisorConfig {
             "max_speed_counts_per_s",
             "counts/s",
             500.0,
-            0.0,
+            1e-3,
             1.0e5,
             "finger speed limit (counts)",
         ),
-        ParamSpec::float("max_torque_nm", "N·m", 1.0, 0.0, 100.0, "joint torque cap"),
+        ParamSpec::float("max_torque_nm", "N·m", 1.0, 1e-4, 100.0, "joint torque cap"),
         ParamSpec::float(
             "max_torque_rate_nm_per_s",
             "N·m/s",
             5.0,
-            0.0,
+            1e-4,
             1.0e4,
             "torque-command slew limit",
         ),
@@ -97,7 +102,7 @@ impl SupervisorConfig {
             "max_wrist_rate_rad_per_s",
             "rad/s",
             1.0,
-            0.0,
+            1e-4,
             20.0,
             "wrist speed limit",
         ),
@@ -105,7 +110,7 @@ impl SupervisorConfig {
             "stale_after_s",
             "s",
             0.1,
-            0.0,
+            1e-3,
             10.0,
             "stale-sensor watchdog timeout",
         ),
@@ -174,11 +179,14 @@ pub struct Supervisor {
 
 impl Supervisor {
     /// A supervisor whose first hold is `initial` (normally the gripper's current pose).
+    /// The hold carries the configured force and speed limits.
     pub fn new(config: SupervisorConfig, initial: ActuatorCommand) -> Self {
-        Supervisor {
+        let mut sup = Supervisor {
             config,
             last_safe: initial,
-        }
+        };
+        sup.set_last_safe_limits();
+        sup
     }
 
     /// The limits in force.
@@ -191,14 +199,34 @@ impl Supervisor {
         &self.last_safe
     }
 
-    /// Replace the command to hold on (for example after reading the gripper pose at start).
+    /// Replace the command to hold on (for example after reading the gripper pose at
+    /// start); its force and speed limits are replaced by the supervisor's.
     pub fn set_last_safe(&mut self, command: &ActuatorCommand) {
         self.last_safe.copy_from(command);
+        self.set_last_safe_limits();
+    }
+
+    fn set_last_safe_limits(&mut self) {
+        let (force, speed) = self.limits(self.last_safe.mode);
+        self.last_safe.force_limit_n = force;
+        self.last_safe.speed_limit_per_s = speed;
+    }
+
+    /// The force limit and the speed limit (in `mode`'s unit per second) every command carries.
+    fn limits(&self, mode: CommandMode) -> (f64, f64) {
+        let c = &self.config;
+        let speed = match mode {
+            CommandMode::PositionM => c.max_speed_m_per_s,
+            CommandMode::PositionCounts => c.max_speed_counts_per_s,
+            CommandMode::ForceN | CommandMode::TorqueNm => f64::INFINITY,
+        };
+        (c.max_force_n, speed)
     }
 
     /// Turn the controller's `requested` command into the command sent, `out`.
     /// `hold` forces the last safe command. `contacts` and `gripper` give measured
-    /// forces for the cap of position and torque grippers. Counts into `counts`.
+    /// forces for the cap of position and torque grippers. Counts into `counts`,
+    /// one count per event and finger. `out` always carries the force and speed limits.
     /// **Real-time safe.**
     #[allow(clippy::too_many_arguments)]
     pub fn apply(
@@ -212,20 +240,18 @@ impl Supervisor {
         out: &mut ActuatorCommand,
         counts: &mut Interventions,
     ) {
-        let hold = match hold {
-            Some(r) => Some(r),
-            None if !requested.is_finite() => {
-                counts.non_finite_command += 1;
-                Some(HoldReason::StageFault)
-            }
-            None => None,
-        };
         if let Some(reason) = hold {
             match reason {
                 HoldReason::StaleSensor => counts.stale_hold += 1,
                 HoldReason::NonFiniteFrame => counts.non_finite_frame += 1,
                 HoldReason::StageFault => counts.stage_fault += 1,
             }
+            out.copy_from(&self.last_safe);
+            return;
+        }
+        if !requested.is_finite() {
+            // Counted once, as a non-finite command (not also as a stage fault).
+            counts.non_finite_command += 1;
             out.copy_from(&self.last_safe);
             return;
         }
@@ -240,6 +266,7 @@ impl Supervisor {
         };
         let step = rate * dt;
         out.mode = spec.command_mode;
+        (out.force_limit_n, out.speed_limit_per_s) = self.limits(spec.command_mode);
         for (i, value) in out.fingers.iter_mut().enumerate() {
             let last = self.last_safe.fingers[i];
             let mut v = requested.fingers[i];
@@ -255,6 +282,7 @@ impl Supervisor {
             }
             // Position and torque grippers cannot be capped by value: use the
             // measured force and forbid closing (closing is positive in every mode).
+            // The gripper's own limit acts between ticks; this acts on the next.
             if spec.command_mode != CommandMode::ForceN
                 && measured_force_n(contacts, gripper, i).is_some_and(|f| f > c.max_force_n)
             {
@@ -314,6 +342,7 @@ mod tests {
             max_command_rate_hz: 100.0,
             has_wrist: true,
             wrist_limit_rad: 1.5,
+            force_limit: crate::ForceLimit::Device { rate_hz: 1000.0 },
         }
     }
 
@@ -410,7 +439,29 @@ mod tests {
         assert_eq!(c.counts.non_finite_frame, 1);
         assert_eq!(c.run(None, [f64::NAN, 2.0]), [1.0, 1.0]);
         assert_eq!(c.counts.non_finite_command, 1);
+        // One event, one count: a NaN command is not also a stage fault.
+        assert_eq!(c.counts.total(), 2, "{:?}", c.counts);
         assert_eq!(c.run(None, [1.2, 1.2]), [1.2, 1.2]);
+    }
+
+    #[test]
+    fn every_command_carries_the_force_and_speed_limits() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.01, 0.01]);
+        assert_eq!(c.sup.last_safe().force_limit_n, 20.0);
+        c.run(None, [0.011, 0.011]);
+        assert_eq!(c.out.force_limit_n, 20.0);
+        assert_eq!(c.out.speed_limit_per_s, 0.05);
+        // A hold sends the limits too, whatever the initial command carried.
+        c.run(Some(HoldReason::StaleSensor), [0.03, 0.03]);
+        assert_eq!(c.out.force_limit_n, 20.0);
+        assert_eq!(c.out.speed_limit_per_s, 0.05);
+        let mut counts = Case::new(CommandMode::PositionCounts, 255.0, [0.0, 0.0]);
+        counts.run(None, [1.0, 1.0]);
+        assert_eq!(counts.out.speed_limit_per_s, 500.0);
+        let mut torque = Case::new(CommandMode::TorqueNm, 1.0, [0.0, 0.0]);
+        torque.run(None, [0.1, 0.1]);
+        assert_eq!(torque.out.force_limit_n, 20.0);
+        assert!(torque.out.speed_limit_per_s.is_infinite());
     }
 
     #[test]

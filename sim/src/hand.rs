@@ -7,7 +7,7 @@
 use gentlegrip_core::handoff::{Publisher, Subscriber};
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, GripperActuator, GripperSpec, GripperState, Lifecycle,
+    ActuatorCommand, CommandMode, ErrorKind, ForceLimit, GripperActuator, GripperSpec, GripperState, Lifecycle,
     StageError, StartContext, Time,
 };
 use serde::{Deserialize, Serialize};
@@ -15,6 +15,12 @@ use std::sync::{Arc, OnceLock};
 
 /// Most fingers a simulated hand has.
 pub const MAX_FINGERS: usize = 5;
+
+/// Every simulated hand enforces the commanded force limit inside each physics step
+/// (see [`crate::World::step`]).
+const SIMULATED_FORCE_LIMIT: ForceLimit = ForceLimit::Device {
+    rate_hz: 1.0 / (crate::run::PHYSICS_STEP.as_nanos() as f64 * 1e-9),
+};
 
 /// Which side of the closing axis a finger presses from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -336,6 +342,7 @@ impl JawModel {
             max_command_rate_hz: self.max_command_rate_hz,
             has_wrist: false,
             wrist_limit_rad: 0.0,
+            force_limit: SIMULATED_FORCE_LIMIT,
         }
     }
 }
@@ -505,6 +512,7 @@ impl RobotiqModel {
             max_command_rate_hz: self.max_command_rate_hz,
             has_wrist: true,
             wrist_limit_rad: std::f64::consts::PI,
+            force_limit: SIMULATED_FORCE_LIMIT,
         }
     }
 }
@@ -666,6 +674,7 @@ impl TorqueHandModel {
             max_command_rate_hz: self.max_command_rate_hz,
             has_wrist: false,
             wrist_limit_rad: 0.0,
+            force_limit: SIMULATED_FORCE_LIMIT,
         }
     }
 }

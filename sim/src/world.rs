@@ -22,8 +22,18 @@
 //!   beyond the torsional capacity Σ (3π/16) μ F a + (2π/3) τ a³ it twists in the
 //!   grasp (torsional slip), and past 45° it has turned out of the grasp (dropped).
 //!
+//! - Each command carries a force limit and, for position hands, a speed limit,
+//!   enforced inside every step (the hand's own force stop, acting between control
+//!   ticks): a position finger closes only if no finger's force, with the object
+//!   re-balanced, would exceed the limit, and a finger pressed past it (by the other
+//!   side or by the load) yields at up to its speed; a torque finger's drive force
+//!   τ/L is capped at the limit, like a motor current limit.
+//! - Free flight is in the world frame: a released object falls at g whatever the
+//!   grasp's rotation, and is dropped once it has fallen past the pads' reach.
+//!
 //! Simplification: the slide coordinate is along the pads and the table is only
-//! met near θ = 0 (rotations happen after lift-off).
+//! met near θ = 0 (rotations happen after lift-off); the object's height is
+//! world-vertical.
 
 use crate::error::SimError;
 use crate::hand::{FingerDrive, HandModel, MAX_FINGERS, Side};
@@ -73,7 +83,7 @@ pub struct Truth {
     pub tilt_rad: f64,
     /// Whether the object twists (torsional slip) this step.
     pub twisting: bool,
-    /// Object height above its resting place along the pads, metres.
+    /// Object height above its resting place on the table, metres (world-vertical).
     pub object_height_m: f64,
     /// Arm (gripper) height above its start, metres.
     pub arm_height_m: f64,
@@ -175,6 +185,8 @@ pub struct World {
     ports: WorldPorts,
     n: usize,
     command: [f64; MAX_FINGERS],
+    force_limit_n: f64,
+    speed_limit_m_per_s: f64,
     wrist_command_rad: f64,
     finger_speed_m_per_s: [f64; MAX_FINGERS],
     arm_rotation_rad: f64,
@@ -185,6 +197,7 @@ pub struct World {
     arm_speed_m_per_s: f64,
     object_speed_m_per_s: f64,
     airborne_slip_m: f64,
+    contact_length_m: f64,
     slip_distance_m: f64,
     squeeze_work_j: f64,
     truth: Truth,
@@ -242,6 +255,8 @@ impl World {
             ports,
             n,
             command: [0.0; MAX_FINGERS],
+            force_limit_n: f64::INFINITY,
+            speed_limit_m_per_s: f64::INFINITY,
             wrist_command_rad: 0.0,
             finger_speed_m_per_s: [0.0; MAX_FINGERS],
             arm_rotation_rad: 0.0,
@@ -252,6 +267,7 @@ impl World {
             arm_speed_m_per_s: 0.0,
             object_speed_m_per_s: 0.0,
             airborne_slip_m: 0.0,
+            contact_length_m: 0.0,
             slip_distance_m: 0.0,
             squeeze_work_j: 0.0,
             truth: Truth {
@@ -371,6 +387,97 @@ impl World {
         u
     }
 
+    /// The largest finger force with the fingers at `p` and the object re-balanced.
+    fn max_force_n(&self, p: &[f64; MAX_FINGERS], perm: &[f64; MAX_FINGERS]) -> f64 {
+        let u = self.solve_axial(p, perm, self.axial_load_n);
+        (0..self.n)
+            .map(|i| self.force(self.indentation(i, p, u), perm[i]))
+            .fold(0.0, f64::max)
+    }
+
+    /// Whether fingers at `p` press past `limit`: finger `i` on its own, or any finger
+    /// once the object is re-balanced (checked only near the limit, where it matters).
+    fn presses_past(
+        &self,
+        i: usize,
+        p: &[f64; MAX_FINGERS],
+        perm: &[f64; MAX_FINGERS],
+        u_before: f64,
+        limit: f64,
+    ) -> bool {
+        if self.force(self.indentation(i, p, u_before), perm[i]) > limit {
+            return true;
+        }
+        let near = (0..self.n)
+            .any(|j| self.force(self.indentation(j, p, u_before), perm[j]) > 0.5 * limit);
+        near && self.max_force_n(p, perm) > limit
+    }
+
+    /// The hand's force stop for a finger `i` closing from `from` to `p[i]`: if that
+    /// presses past `limit`, move it back to the furthest position that does not
+    /// (bisection) and return true.
+    fn stop_at_limit(
+        &self,
+        i: usize,
+        p: &mut [f64; MAX_FINGERS],
+        from: f64,
+        perm: &[f64; MAX_FINGERS],
+        u_before: f64,
+        limit: f64,
+    ) -> bool {
+        if !limit.is_finite() || !self.presses_past(i, p, perm, u_before, limit) {
+            return false;
+        }
+        let (mut lo, mut hi) = (from, p[i]);
+        for _ in 0..12 {
+            p[i] = 0.5 * (lo + hi);
+            if self.presses_past(i, p, perm, u_before, limit) {
+                hi = p[i];
+            } else {
+                lo = p[i];
+            }
+        }
+        p[i] = lo;
+        true
+    }
+
+    /// Position fingers pressed past `limit` (by the other side or by the load)
+    /// yield, each by at most `max_step_m` this step: the hand's force stop acting
+    /// between control ticks. A few Newton steps on each finger's own contact
+    /// stiffness; the object's re-balancing is why one is not enough.
+    #[allow(clippy::needless_range_loop)]
+    fn yield_to_limit(
+        &self,
+        p: &mut [f64; MAX_FINGERS],
+        perm: &[f64; MAX_FINGERS],
+        limit: f64,
+        max_step_m: f64,
+    ) {
+        let start = *p;
+        for _ in 0..4 {
+            let u = self.solve_axial(p, perm, self.axial_load_n);
+            let mut moved = false;
+            for i in 0..self.n {
+                let elastic = self.indentation(i, p, u) - perm[i];
+                let f = self.force(self.indentation(i, p, u), perm[i]);
+                if f <= limit || elastic <= 0.0 {
+                    continue;
+                }
+                let k = self.hertz.stiffness_n_per_m(elastic);
+                let back = if k > 0.0 { (f - limit) / k } else { elastic };
+                let floor = (start[i] - max_step_m).max(0.0);
+                let next = (p[i] - back).max(floor);
+                if next < p[i] {
+                    p[i] = next;
+                    moved = true;
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+
     /// Advance one step under `drive`. Real-time safe: no allocation.
     // Fingers index several parallel per-finger arrays at once.
     #[allow(clippy::needless_range_loop)]
@@ -383,11 +490,20 @@ impl World {
 
         let latest = self.ports.commands.latest(now);
         if latest.ever_received && latest.item.value.mode == self.hand.command_mode {
-            for (c, v) in self.command.iter_mut().zip(&latest.item.value.fingers) {
+            let cmd = &latest.item.value;
+            for (c, v) in self.command.iter_mut().zip(&cmd.fingers) {
                 *c = *v;
             }
-            if let Some(w) = latest.item.value.wrist_angle_rad {
+            if let Some(w) = cmd.wrist_angle_rad {
                 self.wrist_command_rad = w;
+            }
+            // A NaN limit is no instruction: the last one stays.
+            if !cmd.force_limit_n.is_nan() {
+                self.force_limit_n = cmd.force_limit_n.max(0.0);
+            }
+            if !cmd.speed_limit_per_s.is_nan() {
+                self.speed_limit_m_per_s =
+                    self.hand.position_from_command_m(cmd.speed_limit_per_s.max(0.0));
             }
         }
 
@@ -401,16 +517,29 @@ impl World {
                 max_speed_m_per_s,
                 stall_force_n,
             } => {
+                let speed = max_speed_m_per_s.min(self.speed_limit_m_per_s);
+                let limit = self.force_limit_n;
                 for i in 0..n {
                     let target = self.hand.position_from_command_m(self.command[i]);
-                    let v = ((target - p[i]) / lag_s).clamp(-max_speed_m_per_s, max_speed_m_per_s);
+                    let v = ((target - p[i]) / lag_s).clamp(-speed, speed);
                     let mut candidate = p;
                     candidate[i] = (p[i] + v * dt).clamp(0.0, self.hand.stroke_m);
-                    let closing = candidate[i] > p[i];
-                    let f = self.force(self.indentation(i, &candidate, u_before), perm_before[i]);
-                    if !(closing && f > stall_force_n) {
+                    if candidate[i] <= p[i] {
                         p = candidate;
+                        continue;
                     }
+                    // The motor's own stall, felt on this finger alone.
+                    let own = self.force(self.indentation(i, &candidate, u_before), perm_before[i]);
+                    if own > stall_force_n {
+                        continue;
+                    }
+                    // The commanded limit holds for every finger: closing this one
+                    // pushes the object into the opposite side's fingers too.
+                    self.stop_at_limit(i, &mut candidate, p[i], &perm_before, u_before, limit);
+                    p = candidate;
+                }
+                if limit.is_finite() {
+                    self.yield_to_limit(&mut p, &perm_before, limit, speed * dt);
                 }
             }
             FingerDrive::Torque {
@@ -421,17 +550,30 @@ impl World {
                 // Sub-steps keep the explicit integration stable on stiff contacts.
                 const SUB: usize = 10;
                 let h = dt / SUB as f64;
+                // The commanded force limit caps the drive force, as a motor current
+                // limit does: a back-drivable finger cannot press harder than its drive.
+                let limit = self.force_limit_n;
                 for _ in 0..SUB {
                     for i in 0..n {
                         let f = self.force(self.indentation(i, &p, u_before), perm_before[i]);
-                        let a = (self.command[i] / lever_m
+                        let drive = (self.command[i] / lever_m).min(limit);
+                        let a = (drive
                             - f
                             - damping_n_s_per_m * self.finger_speed_m_per_s[i])
                             / finger_mass_kg;
                         self.finger_speed_m_per_s[i] += a * h;
+                        let before = p[i];
                         p[i] += self.finger_speed_m_per_s[i] * h;
                         if p[i] < 0.0 || p[i] > self.hand.stroke_m {
                             p[i] = p[i].clamp(0.0, self.hand.stroke_m);
+                            self.finger_speed_m_per_s[i] = 0.0;
+                        }
+                        // The drive cap alone lets the fingertip's momentum carry it
+                        // past the limit on impact, and two fingers opposing one can
+                        // press it past: the force stop brakes the finger there.
+                        if p[i] > before
+                            && self.stop_at_limit(i, &mut p, before, &perm_before, u_before, limit)
+                        {
                             self.finger_speed_m_per_s[i] = 0.0;
                         }
                     }
@@ -545,11 +687,24 @@ impl World {
                 v_o = v_new;
             }
         } else {
+            // Free flight happens in the world frame: gravity pulls down whatever the
+            // grasp's rotation, and the height becomes the height above the table.
+            if self.truth.in_contact {
+                // At release the object keeps the arm's speed plus its slide along the pads.
+                v_o = arm_speed + (v_o - arm_speed_t) * cos_t;
+            }
             stuck = false;
             friction = 0.0;
-            v_o += (ext_t / m - g_t) * dt;
+            v_o += (f_ext / m - g) * dt;
         }
-        let mut h = self.truth.object_height_m + v_o * dt;
+        // Height is world-vertical: held, the object rises with the arm plus its
+        // slide along the pads (inclined by θ); free, `v_o` is already vertical.
+        let vertical_speed = if touching {
+            v_o * cos_t + arm_speed * sin_t * sin_t
+        } else {
+            v_o
+        };
+        let mut h = self.truth.object_height_m + vertical_speed * dt;
         if h <= 0.0 {
             h = 0.0;
             v_o = v_o.max(0.0);
@@ -564,14 +719,21 @@ impl World {
         let mut dropped = self.truth.dropped;
         if touching {
             self.slip_distance_m += slip_v.abs() * dt;
+            self.contact_length_m = 2.0 * radius[..n].iter().copied().fold(0.0, f64::max);
             if stuck || h <= 0.0 {
                 self.airborne_slip_m = 0.0;
             } else {
                 self.airborne_slip_m += slip_v.abs() * dt;
-                let contact_length = 2.0 * radius[..n].iter().copied().fold(0.0, f64::max);
-                if self.airborne_slip_m > contact_length {
+                if self.airborne_slip_m > self.contact_length_m {
                     dropped = true;
                 }
+            }
+        } else if h > 0.0 {
+            // Falling free beside the pads: once it has fallen past the pads' reach
+            // (the last contact length) it is out of the grasp.
+            self.airborne_slip_m += (v_o - arm_speed).abs() * dt;
+            if self.airborne_slip_m > self.contact_length_m {
+                dropped = true;
             }
         }
 

@@ -302,3 +302,93 @@ fn off_axis_mass_twists_iff_the_torque_beats_torsional_friction() {
         );
     }
 }
+
+/// Grip, lift 5 cm, rotate the grasp to `theta_rad`, then open: returns the object's
+/// heights (above the table) every 10 ms of the fall, starting at the release.
+fn heights_after_release(theta_rad: f64) -> Vec<f64> {
+    let (mut w, mut h) = squeezed(rigid(0.8, 0.0), 20.0);
+    for _ in 0..1000 {
+        w.step(Drive {
+            arm_speed_m_per_s: 0.05,
+            ..Drive::default()
+        });
+    }
+    let rotate_steps = 1000;
+    for _ in 0..rotate_steps {
+        w.step(Drive {
+            rotation_rate_rad_per_s: theta_rad / (rotate_steps as f64 * 1e-3),
+            ..Drive::default()
+        });
+    }
+    assert!((w.truth().rotation_rad - theta_rad).abs() < 1e-9);
+    assert!(!w.truth().dropped, "held through the rotation");
+    let mut open = ActuatorCommand::new(CommandMode::PositionM, 2);
+    open.fingers.fill(0.0);
+    h.commands.publish(w.truth().now, open);
+    let mut heights = vec![w.truth().object_height_m];
+    for k in 1..=400 {
+        w.step(Drive::default());
+        if k % 10 == 0 {
+            heights.push(w.truth().object_height_m);
+        }
+    }
+    assert!(w.truth().dropped, "θ = {theta_rad}: released in the air is dropped");
+    heights
+}
+
+#[test]
+fn a_released_object_falls_down_whatever_the_grasp_rotation() {
+    // Regression: free flight integrated −g·cos θ, so past 90° objects fell upward.
+    for deg in [0.0_f64, 90.0, 135.0, 180.0] {
+        let heights = heights_after_release(deg.to_radians());
+        let start = heights[0];
+        assert!(start > 0.02, "{deg}°: lifted to {start} m");
+        for pair in heights.windows(2) {
+            assert!(pair[1] <= pair[0] + 1e-12, "{deg}°: rose {pair:?}");
+        }
+        // Free fall from ~5 cm lands within 0.4 s (√(2h/g) ≈ 0.1 s).
+        assert_eq!(*heights.last().unwrap(), 0.0, "{deg}°: {heights:?}");
+    }
+}
+
+/// Close the jaw on a rigid block towards a position far past contact, with the command
+/// carrying `limit_n`; returns the largest true grip force over 2 s.
+fn max_force_closing_with_limit(limit_n: f64, speed_limit_m_per_s: f64) -> f64 {
+    let (mut w, mut h) = World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
+    let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
+    cmd.fingers.fill(0.05);
+    cmd.force_limit_n = limit_n;
+    cmd.speed_limit_per_s = speed_limit_m_per_s;
+    h.commands.publish(Time::ZERO, cmd);
+    let mut max_f: f64 = 0.0;
+    for _ in 0..2000 {
+        w.step(Drive::default());
+        max_f = max_f.max(w.truth().max_grip_force_n());
+    }
+    max_f
+}
+
+#[test]
+fn the_jaw_enforces_the_commanded_force_limit_inside_its_step() {
+    // Without a limit the jaw squeezes to its own stall force (150 N).
+    let free = max_force_closing_with_limit(f64::INFINITY, f64::INFINITY);
+    assert!(free > 140.0, "{free}");
+    for limit in [0.5, 5.0, 20.0] {
+        let f = max_force_closing_with_limit(limit, f64::INFINITY);
+        assert!(f <= limit * 1.01 && f > 0.9 * limit, "limit {limit} N: {f} N");
+    }
+}
+
+#[test]
+fn the_commanded_speed_limit_slows_the_fingers() {
+    let (mut w, mut h) = World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
+    let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
+    cmd.fingers.fill(0.01);
+    cmd.speed_limit_per_s = 0.002;
+    h.commands.publish(Time::ZERO, cmd);
+    for _ in 0..1000 {
+        w.step(Drive::default());
+    }
+    let p = w.truth().finger_pos_m[0];
+    assert!((p - 0.002).abs() < 1e-6, "moved {p} m in 1 s at 2 mm/s");
+}

@@ -489,6 +489,7 @@ mod tests {
             max_command_rate_hz: 100.0,
             has_wrist: true,
             wrist_limit_rad: std::f64::consts::PI,
+            force_limit: gentlegrip_core::ForceLimit::Device { rate_hz: 1000.0 },
         };
         let ctx = TickContext {
             now: Time::ZERO,

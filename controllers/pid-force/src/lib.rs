@@ -225,6 +225,7 @@ mod tests {
             max_command_rate_hz: 500.0,
             has_wrist: false,
             wrist_limit_rad: 0.0,
+            force_limit: gentlegrip_core::ForceLimit::Device { rate_hz: 1000.0 },
         };
         let ctx = TickContext {
             now: Time::ZERO,

@@ -38,7 +38,12 @@ impl ForceCommand {
     }
 }
 
-/// The command sent to the gripper: one value per finger in the gripper's [`CommandMode`].
+/// The command sent to the gripper: one value per finger in the gripper's [`CommandMode`],
+/// and the limits the gripper must keep while it carries the command out.
+///
+/// Like a Robotiq or Schunk move (position, speed, force), a command carries its own
+/// speed and force limits so that they hold between control ticks, inside the device's
+/// own loop, not only at the instants the supervisor runs. The supervisor fills both.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuatorCommand {
     /// The unit of `fingers`, fixed by the gripper at build time.
@@ -47,15 +52,25 @@ pub struct ActuatorCommand {
     pub fingers: Vec<f64>,
     /// Wrist angle in radians, if commanded.
     pub wrist_angle_rad: Option<f64>,
+    /// Largest normal contact force any finger may exert while executing this command,
+    /// newtons; a finger at the limit stops closing, and a position finger pressed past
+    /// it yields. `f64::INFINITY`: no limit beyond the gripper's own.
+    pub force_limit_n: f64,
+    /// Position modes: the fastest a finger may travel towards its commanded position,
+    /// in the mode's unit per second (m/s or counts/s); ignored by force and torque
+    /// modes. `f64::INFINITY`: the gripper's own speed.
+    pub speed_limit_per_s: f64,
 }
 
 impl ActuatorCommand {
-    /// All fingers at zero in `mode`. Allocates.
+    /// All fingers at zero in `mode`, no limits beyond the gripper's own. Allocates.
     pub fn new(mode: CommandMode, fingers: usize) -> Self {
         ActuatorCommand {
             mode,
             fingers: vec![0.0; fingers],
             wrist_angle_rad: None,
+            force_limit_n: f64::INFINITY,
+            speed_limit_per_s: f64::INFINITY,
         }
     }
     /// Copy values from another command of the same size. Real-time safe.
@@ -63,11 +78,15 @@ impl ActuatorCommand {
         self.mode = other.mode;
         self.fingers.copy_from_slice(&other.fingers);
         self.wrist_angle_rad = other.wrist_angle_rad;
+        self.force_limit_n = other.force_limit_n;
+        self.speed_limit_per_s = other.speed_limit_per_s;
     }
-    /// Whether every value is finite.
+    /// Whether every value is finite and the limits are numbers (a limit may be infinite).
     pub fn is_finite(&self) -> bool {
         self.fingers.iter().all(|v| v.is_finite())
             && self.wrist_angle_rad.is_none_or(f64::is_finite)
+            && !self.force_limit_n.is_nan()
+            && !self.speed_limit_per_s.is_nan()
     }
 }
 

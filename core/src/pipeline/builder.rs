@@ -6,7 +6,7 @@ use crate::pipeline::check::unmet;
 use crate::pipeline::tick::Pipeline;
 use crate::registry::PluginKind;
 use crate::resources::Resources;
-use crate::spec::{CommandMode, GripperSpec, Provision, Requirement, SensorSpec};
+use crate::spec::{CommandMode, ForceLimit, GripperSpec, Provision, Requirement, SensorSpec};
 use crate::stage::{
     ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, StartContext,
     TactileSensor,
@@ -216,6 +216,7 @@ impl PipelineBuilder {
         supervisor_ranges(&self.supervisor)?;
         validate_parts(
             self.control_rate_hz,
+            &self.supervisor,
             self.sensor.as_ref(),
             &self.estimators,
             self.detector.as_deref(),
@@ -323,10 +324,53 @@ impl PipelineBuilder {
     }
 }
 
+/// Refuse control rates at which the supervisor cannot keep its promises.
+///
+/// - The stale-sensor watchdog acts only when the pipeline ticks: a control period
+///   longer than `stale_after_s` would let the gripper act on a dead sensor for
+///   longer than the timeout promises.
+/// - A gripper that does not enforce the force limit itself ([`ForceLimit::TickOnly`])
+///   is capped only at ticks, and its driver states the slowest rate at which that holds.
+fn safe_rate(
+    rate: f64,
+    supervisor: &SupervisorConfig,
+    gripper: &GripperSpec,
+) -> Result<(), BuildError> {
+    let period_s = 1.0 / rate;
+    if period_s > supervisor.stale_after_s {
+        return Err(BuildError::InvalidRate {
+            rate_hz: rate,
+            why: format!(
+                "its period ({period_s} s) is longer than the supervisor's stale-sensor timeout \
+                 stale_after_s = {} s, so a dead sensor could go unnoticed for a whole period; \
+                 use at least {} Hz or raise [supervisor] stale_after_s",
+                supervisor.stale_after_s,
+                1.0 / supervisor.stale_after_s
+            ),
+        });
+    }
+    if let ForceLimit::TickOnly {
+        min_control_rate_hz,
+    } = gripper.force_limit
+        && rate < min_control_rate_hz
+    {
+        return Err(BuildError::InvalidRate {
+            rate_hz: rate,
+            why: format!(
+                "gripper `{}` does not enforce the force cap itself, so only the supervisor's \
+                 per-tick check holds it, which its driver states is safe from {min_control_rate_hz} Hz",
+                gripper.model
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// The builder's checks over borrowed stages; shared by [`PipelineBuilder::validate`]
 /// and the config loader (which validates before it owns a builder).
 pub(crate) fn validate_parts(
     rate: f64,
+    supervisor: &SupervisorConfig,
     sensor: &dyn TactileSensor,
     estimators: &[Box<dyn ContactEstimator>],
     detector: Option<&dyn SlipDetector>,
@@ -351,6 +395,7 @@ pub(crate) fn validate_parts(
             ),
         });
     }
+    safe_rate(rate, supervisor, &gripper)?;
     if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
         return Err(BuildError::FingerMismatch {
             sensor: sensor_spec.model.clone(),

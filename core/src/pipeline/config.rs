@@ -417,6 +417,7 @@ impl PipelineConfig {
         // Compatibility is checked now, so `gentlegrip check` reports it without starting anything.
         validate_parts(
             config.control_rate_hz,
+            &config.supervisor,
             config.sensor.as_ref(),
             &config.estimators,
             config.detector.as_deref(),

@@ -1,0 +1,184 @@
+//! The supervisor's force cap holds physically, at every control rate the builder allows.
+//!
+//! The cap travels with every command as a force limit that the simulated hands
+//! enforce inside their 1 kHz step, so it holds between control ticks, not only at
+//! them. Checked here on the true contact force (the simulator's ground truth, every
+//! finger, every physics step), for every preset:
+//! - the boundary sweep: the lowest control rate the builder accepts (0.1 Hz, with the
+//!   stale-sensor timeout raised to the period) up to the gripper's highest, with the
+//!   preset's own force target and with a constant target at 10 × the cap;
+//! - a property test: random rates, caps and targets (up to 10 × the cap), seeded.
+//!
+//! Tolerance: the true force may exceed the cap by at most [`TOLERANCE_N`] plus
+//! [`TOLERANCE_REL`] of the cap: the hands stop a closing finger at the limit to
+//! within a bisection, and a finger pressed past it by the load yields within a step.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use gentlegrip_core::{PipelineConfig, toml_file};
+use gentlegrip_sim::{ObjectSpec, Scenario, SimRun};
+use rand::{RngExt, SeedableRng};
+use std::path::{Path, PathBuf};
+
+/// Absolute part of the allowed excess over the cap, newtons.
+const TOLERANCE_N: f64 = 0.01;
+/// Relative part of the allowed excess over the cap.
+const TOLERANCE_REL: f64 = 0.005;
+
+/// A stiff plastic block (ABS-like, E = 2 GPa): the stiffest contact makes each
+/// millimetre of closing the largest jump in force, the worst case for a cap.
+fn stiff_block() -> ObjectSpec {
+    ObjectSpec {
+        name: "stiff-block".into(),
+        mass_kg: 0.1,
+        width_m: 0.05,
+        radius_m: 0.03,
+        elastic_modulus_pa: 2.0e9,
+        poisson_ratio: 0.35,
+        friction_static: 0.5,
+        friction_kinetic: 0.4,
+        shear_strength_pa: 0.0,
+        break_force_n: None,
+        yield_force_n: None,
+        com_offset_m: 0.0,
+        thermal_effusivity: 600.0,
+        class: String::new(),
+        source: "assumption: ABS-like block, E = 2 GPa (test object)".into(),
+    }
+}
+
+struct Preset {
+    path: PathBuf,
+    table: toml::Table,
+}
+
+fn presets() -> Vec<Preset> {
+    let paths = gentlegrip_cli::presets().unwrap();
+    assert!(paths.len() >= 10, "{} presets", paths.len());
+    paths
+        .into_iter()
+        .map(|path| {
+            let text = std::fs::read_to_string(&path).unwrap();
+            Preset {
+                table: toml::from_str(&text).unwrap(),
+                path,
+            }
+        })
+        .collect()
+}
+
+/// The highest control rate the preset's gripper accepts, Hz.
+fn max_rate_hz(p: &Preset) -> f64 {
+    let config = PipelineConfig::load(&p.path).unwrap();
+    config.actuator.spec().max_command_rate_hz
+}
+
+/// The preset at `rate_hz` with cap `cap_n` and, if given, a constant target of `target_n`.
+fn variant(p: &Preset, rate_hz: f64, cap_n: f64, target_n: Option<f64>) -> PipelineConfig {
+    let mut t = p.table.clone();
+    t.insert("control_rate_hz".into(), rate_hz.into());
+    let sup = t
+        .entry("supervisor")
+        .or_insert_with(|| toml::Table::new().into())
+        .as_table_mut()
+        .unwrap();
+    sup.insert("max_force_n".into(), cap_n.into());
+    // The builder refuses a period longer than the watchdog timeout: raise it just enough.
+    sup.insert("stale_after_s".into(), (1.0 / rate_hz).max(0.1).into());
+    if let Some(f) = target_n {
+        let mut target = toml::Table::new();
+        target.insert("type".into(), "constant_force".into());
+        target.insert("force_n".into(), f.into());
+        t.insert("target".into(), target.into());
+    }
+    let text = toml::to_string(&t).unwrap();
+    let dir = p.path.parent().map(Path::to_path_buf);
+    toml_file::with_base_dir(dir.as_deref(), || {
+        PipelineConfig::from_toml(&text, &p.path.display().to_string())
+    })
+    .unwrap_or_else(|e| panic!("{}: {e}", p.path.display()))
+}
+
+/// The largest true contact force of any finger over a close–lift–hold trial, newtons.
+fn max_true_force_n(config: PipelineConfig, object: ObjectSpec, seed: u64) -> f64 {
+    let scenario = Scenario::grasp_lift_hold().with_hold_s(1.0);
+    let run = SimRun::new(config, object, scenario, seed)
+        .unwrap()
+        .without_trace();
+    let (outcome, _) = run.run();
+    assert!(outcome.max_grip_force_n.is_finite());
+    outcome.max_grip_force_n
+}
+
+fn allowed_n(cap_n: f64) -> f64 {
+    cap_n * (1.0 + TOLERANCE_REL) + TOLERANCE_N
+}
+
+#[test]
+fn the_cap_holds_from_the_lowest_allowed_rate_to_the_highest() {
+    // 4 N is below every simulated hand's own maximum (torque hand 10 N, Robotiq
+    // force stop 15 N, jaw stall 150 N), so the cap, not the hand, must stop the fingers.
+    let cap = 4.0;
+    let mut worst: f64 = 0.0;
+    for p in presets() {
+        let top = max_rate_hz(&p);
+        for rate in [0.1, 1.0, 5.0, 50.0, top] {
+            for target in [None, Some(10.0 * cap)] {
+                let f = max_true_force_n(variant(&p, rate, cap, target), stiff_block(), 1);
+                println!(
+                    "{:<28} {rate:>6} Hz target {:<14} max {f:.3} N (cap {cap} N)",
+                    p.path.file_name().unwrap().to_string_lossy(),
+                    target.map_or("preset".into(), |t| format!("{t} N"))
+                );
+                assert!(
+                    f <= allowed_n(cap),
+                    "{} at {rate} Hz, target {target:?}: {f} N against a {cap} N cap",
+                    p.path.display()
+                );
+                worst = worst.max(f / cap);
+            }
+        }
+    }
+    println!("worst: {:.2} % of the cap", 100.0 * worst);
+}
+
+#[test]
+fn the_cap_holds_for_random_rates_caps_and_targets() {
+    let presets = presets();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    for case in 0..24 {
+        let p = &presets[rng.random_range(0..presets.len())];
+        // Log-uniform rate over what the builder allows for this gripper.
+        let top = max_rate_hz(p);
+        let rate = (rng.random_range(0.1_f64.ln()..top.ln())).exp();
+        let cap = rng.random_range(0.5..8.0);
+        let target = rng.random_range(0.0..10.0 * cap);
+        let object = if rng.random_bool(0.5) {
+            stiff_block()
+        } else {
+            ObjectSpec::default_apple()
+        };
+        let name = object.name.clone();
+        let f = max_true_force_n(variant(p, rate, cap, Some(target)), object, case);
+        assert!(
+            f <= allowed_n(cap),
+            "case {case}: {} on {name} at {rate:.3} Hz, cap {cap:.3} N, target {target:.3} N: {f} N",
+            p.path.display()
+        );
+    }
+}
+
+#[test]
+fn a_rate_slower_than_the_watchdog_is_refused_with_the_reason() {
+    let p = &presets()[0];
+    let mut t = p.table.clone();
+    t.insert("control_rate_hz".into(), 1.0.into());
+    let text = toml::to_string(&t).unwrap();
+    let err = PipelineConfig::from_toml(&text, "slow.toml")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("control_rate_hz") && err.contains("stale_after_s"),
+        "{err}"
+    );
+}
