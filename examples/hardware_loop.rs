@@ -9,9 +9,9 @@
 use gentlegrip_core::handoff::{Publisher, Subscriber, handoff};
 use gentlegrip_core::{
     ActuatorCommand, CommandMode, ErrorKind, FixedRateRunner, ForceLimit, GripperActuator,
-    GripperSpec,
-    GripperState, Lifecycle, PipelineBuilder, ReadStatus, Resources, SensorSpec, StageError,
-    StartContext, TactileFrame, TactileSensor, TaskContext, TaskPhase, TaxelQuantity, Time,
+    GripperSpec, GripperState, Lifecycle, PipelineBuilder, ReadStatus, Resources, SensorSpec,
+    StageError, StartContext, TactileFrame, TactileSensor, TaskContext, TaskPhase, TaxelQuantity,
+    Time,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;

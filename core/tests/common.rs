@@ -271,6 +271,8 @@ gentlegrip_core::register_plugin!(ForcePassThrough, kind: Controller, name: "tes
 #[serde(default, deny_unknown_fields)]
 pub struct RecordingGripper {
     pub fingers: usize,
+    /// If set, the gripper enforces no force limit itself and is safe from this rate, Hz.
+    pub min_control_rate_hz: Option<f64>,
     #[serde(skip)]
     pub sent: Option<std::sync::Arc<std::sync::Mutex<Vec<f64>>>>,
 }
@@ -278,6 +280,7 @@ impl Default for RecordingGripper {
     fn default() -> Self {
         RecordingGripper {
             fingers: 2,
+            min_control_rate_hz: None,
             sent: None,
         }
     }
@@ -302,7 +305,12 @@ impl GripperActuator for RecordingGripper {
             max_command_rate_hz: 1000.0,
             has_wrist: false,
             wrist_limit_rad: 0.0,
-            force_limit: ForceLimit::Device { rate_hz: 1000.0 },
+            force_limit: match self.min_control_rate_hz {
+                Some(min_control_rate_hz) => ForceLimit::TickOnly {
+                    min_control_rate_hz,
+                },
+                None => ForceLimit::Device { rate_hz: 1000.0 },
+            },
         }
     }
     fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError> {

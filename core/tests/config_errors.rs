@@ -124,10 +124,11 @@ fn out_of_range_parameter_gives_range_and_unit() {
 
 #[test]
 fn out_of_range_supervisor_limit() {
-    let text = format!("{BASE}\n[supervisor]\nmax_force_n = -1.0\n");
+    // A zero cap used to pass and the run then reported NaN.
+    let text = format!("{BASE}\n[supervisor]\nmax_force_n = 0.0\n");
     let e = error_of(&text);
     assert_eq!(e.key, "supervisor.max_force_n");
-    assert!(e.to_string().contains("[0, 500] N"), "{e}");
+    assert!(e.to_string().contains("[0.001, 500] N"), "{e}");
 }
 
 #[test]

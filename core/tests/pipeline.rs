@@ -220,3 +220,48 @@ fn code_built_pipelines_check_parameter_ranges_too() {
         "{e}"
     );
 }
+
+#[test]
+fn rates_the_supervisor_cannot_keep_safe_are_refused_with_the_reason() {
+    let builder = |rate_hz: f64, gripper: RecordingGripper, supervisor: SupervisorConfig| {
+        PipelineBuilder::new(
+            Box::new(ScriptedSensor::default()),
+            Box::new(StepTarget::default()),
+            Box::new(ForcePassThrough::default()),
+            Box::new(gripper),
+        )
+        .estimator(Box::new(TaxelForce::default()))
+        .control_rate_hz(rate_hz)
+        .supervisor(supervisor)
+        .build(&mut Resources::new())
+    };
+    // A 0.2 s period is longer than the default 0.1 s watchdog.
+    let e = builder(
+        5.0,
+        RecordingGripper::default(),
+        SupervisorConfig::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(matches!(e, BuildError::InvalidRate { .. }), "{e}");
+    assert!(e.to_string().contains("stale_after_s"), "{e}");
+    let patient = SupervisorConfig {
+        stale_after_s: 0.5,
+        ..SupervisorConfig::default()
+    };
+    assert!(builder(5.0, RecordingGripper::default(), patient.clone()).is_ok());
+    // A gripper without its own force limit is refused below its stated rate.
+    let tick_only = RecordingGripper {
+        min_control_rate_hz: Some(50.0),
+        ..RecordingGripper::default()
+    };
+    let e = builder(20.0, tick_only.clone(), patient.clone())
+        .err()
+        .unwrap();
+    assert!(
+        e.to_string()
+            .contains("does not enforce the force cap itself"),
+        "{e}"
+    );
+    assert!(builder(50.0, tick_only, patient).is_ok());
+}

@@ -7,8 +7,8 @@
 use gentlegrip_core::handoff::{Publisher, Subscriber};
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, ForceLimit, GripperActuator, GripperSpec, GripperState, Lifecycle,
-    StageError, StartContext, Time,
+    ActuatorCommand, CommandMode, ErrorKind, ForceLimit, GripperActuator, GripperSpec,
+    GripperState, Lifecycle, StageError, StartContext, Time,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};

@@ -502,8 +502,9 @@ impl World {
                 self.force_limit_n = cmd.force_limit_n.max(0.0);
             }
             if !cmd.speed_limit_per_s.is_nan() {
-                self.speed_limit_m_per_s =
-                    self.hand.position_from_command_m(cmd.speed_limit_per_s.max(0.0));
+                self.speed_limit_m_per_s = self
+                    .hand
+                    .position_from_command_m(cmd.speed_limit_per_s.max(0.0));
             }
         }
 
@@ -557,9 +558,7 @@ impl World {
                     for i in 0..n {
                         let f = self.force(self.indentation(i, &p, u_before), perm_before[i]);
                         let drive = (self.command[i] / lever_m).min(limit);
-                        let a = (drive
-                            - f
-                            - damping_n_s_per_m * self.finger_speed_m_per_s[i])
+                        let a = (drive - f - damping_n_s_per_m * self.finger_speed_m_per_s[i])
                             / finger_mass_kg;
                         self.finger_speed_m_per_s[i] += a * h;
                         let before = p[i];

@@ -332,7 +332,10 @@ fn heights_after_release(theta_rad: f64) -> Vec<f64> {
             heights.push(w.truth().object_height_m);
         }
     }
-    assert!(w.truth().dropped, "θ = {theta_rad}: released in the air is dropped");
+    assert!(
+        w.truth().dropped,
+        "θ = {theta_rad}: released in the air is dropped"
+    );
     heights
 }
 
@@ -354,7 +357,8 @@ fn a_released_object_falls_down_whatever_the_grasp_rotation() {
 /// Close the jaw on a rigid block towards a position far past contact, with the command
 /// carrying `limit_n`; returns the largest true grip force over 2 s.
 fn max_force_closing_with_limit(limit_n: f64, speed_limit_m_per_s: f64) -> f64 {
-    let (mut w, mut h) = World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
+    let (mut w, mut h) =
+        World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
     cmd.fingers.fill(0.05);
     cmd.force_limit_n = limit_n;
@@ -375,13 +379,17 @@ fn the_jaw_enforces_the_commanded_force_limit_inside_its_step() {
     assert!(free > 140.0, "{free}");
     for limit in [0.5, 5.0, 20.0] {
         let f = max_force_closing_with_limit(limit, f64::INFINITY);
-        assert!(f <= limit * 1.01 && f > 0.9 * limit, "limit {limit} N: {f} N");
+        assert!(
+            f <= limit * 1.01 && f > 0.9 * limit,
+            "limit {limit} N: {f} N"
+        );
     }
 }
 
 #[test]
 fn the_commanded_speed_limit_slows_the_fingers() {
-    let (mut w, mut h) = World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
+    let (mut w, mut h) =
+        World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
     cmd.fingers.fill(0.01);
     cmd.speed_limit_per_s = 0.002;

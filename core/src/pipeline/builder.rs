@@ -214,16 +214,17 @@ impl PipelineBuilder {
     /// starting anything. Returns the sensor's and gripper's specs.
     pub fn validate(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {
         supervisor_ranges(&self.supervisor)?;
-        validate_parts(
+        let specs = validate_parts(
             self.control_rate_hz,
-            &self.supervisor,
             self.sensor.as_ref(),
             &self.estimators,
             self.detector.as_deref(),
             self.target.as_ref(),
             self.controller.as_ref(),
             self.actuator.as_ref(),
-        )
+        )?;
+        safe_rate(self.control_rate_hz, &self.supervisor, &specs.1)?;
+        Ok(specs)
     }
 
     /// Validate, allocate every buffer, start every stage (sensor and actuator first)
@@ -331,7 +332,7 @@ impl PipelineBuilder {
 ///   longer than the timeout promises.
 /// - A gripper that does not enforce the force limit itself ([`ForceLimit::TickOnly`])
 ///   is capped only at ticks, and its driver states the slowest rate at which that holds.
-fn safe_rate(
+pub(crate) fn safe_rate(
     rate: f64,
     supervisor: &SupervisorConfig,
     gripper: &GripperSpec,
@@ -367,10 +368,10 @@ fn safe_rate(
 }
 
 /// The builder's checks over borrowed stages; shared by [`PipelineBuilder::validate`]
-/// and the config loader (which validates before it owns a builder).
+/// and the config loader (which validates before it owns a builder). Both then check
+/// [`safe_rate`] against their supervisor.
 pub(crate) fn validate_parts(
     rate: f64,
-    supervisor: &SupervisorConfig,
     sensor: &dyn TactileSensor,
     estimators: &[Box<dyn ContactEstimator>],
     detector: Option<&dyn SlipDetector>,
@@ -395,7 +396,6 @@ pub(crate) fn validate_parts(
             ),
         });
     }
-    safe_rate(rate, supervisor, &gripper)?;
     if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
         return Err(BuildError::FingerMismatch {
             sensor: sensor_spec.model.clone(),

@@ -1,4 +1,4 @@
-use crate::pipeline::builder::{BuildError, PipelineBuilder, StageRole, validate_parts};
+use crate::pipeline::builder::{BuildError, PipelineBuilder, StageRole, safe_rate, validate_parts};
 use crate::pipeline::tick::Pipeline;
 use crate::registry::{self, ParamSpec, ParamValue, PluginKind};
 use crate::resources::Resources;
@@ -417,7 +417,6 @@ impl PipelineConfig {
         // Compatibility is checked now, so `gentlegrip check` reports it without starting anything.
         validate_parts(
             config.control_rate_hz,
-            &config.supervisor,
             config.sensor.as_ref(),
             &config.estimators,
             config.detector.as_deref(),
@@ -425,6 +424,7 @@ impl PipelineConfig {
             config.controller.as_ref(),
             config.actuator.as_ref(),
         )
+        .and_then(|(_, gripper)| safe_rate(config.control_rate_hz, &config.supervisor, &gripper))
         .map_err(|e| locate(config.source.as_ref(), e))?;
         Ok(config)
     }

@@ -182,3 +182,197 @@ fn a_rate_slower_than_the_watchdog_is_refused_with_the_reason() {
         "{err}"
     );
 }
+
+/// Every numeric parameter of a preset's stages (and its supervisor and control
+/// rate), each as `(table path, key, value)` at its allowed minimum and maximum.
+fn boundary_values(p: &Preset) -> Vec<(Vec<String>, String, toml::Value)> {
+    use gentlegrip_core::registry::{self, ParamSpec, ParamValue, PluginKind};
+    use gentlegrip_core::supervisor::SupervisorConfig;
+    let mut stages: Vec<(Vec<String>, &'static [ParamSpec])> = Vec::new();
+    let kinds = [
+        ("sensor", PluginKind::Sensor),
+        ("detector", PluginKind::Detector),
+        ("target", PluginKind::Target),
+        ("controller", PluginKind::Controller),
+        ("actuator", PluginKind::Actuator),
+    ];
+    for (key, kind) in kinds {
+        if let Some(desc) = p
+            .table
+            .get(key)
+            .and_then(|t| t.get("type"))
+            .and_then(|t| t.as_str())
+            .and_then(|n| registry::find(kind, n))
+        {
+            stages.push((vec![key.to_string()], desc.params));
+        }
+    }
+    if let Some(list) = p.table.get("estimators").and_then(|e| e.as_array()) {
+        for (i, e) in list.iter().enumerate() {
+            if let Some(desc) = e
+                .get("type")
+                .and_then(|t| t.as_str())
+                .and_then(|n| registry::find(PluginKind::Estimator, n))
+            {
+                stages.push((vec!["estimators".into(), i.to_string()], desc.params));
+            }
+        }
+    }
+    stages.push((vec!["supervisor".into()], SupervisorConfig::PARAMS));
+    let mut out = Vec::new();
+    for (path, params) in stages {
+        for spec in params {
+            for bound in [spec.min, spec.max] {
+                let value = match spec.default {
+                    ParamValue::Float(_) => toml::Value::Float(bound),
+                    ParamValue::Int(_) if bound.is_finite() => toml::Value::Integer(bound as i64),
+                    _ => continue,
+                };
+                out.push((path.clone(), spec.name.to_string(), value));
+            }
+        }
+    }
+    for rate in [0.1, 10_000.0] {
+        out.push((
+            Vec::new(),
+            "control_rate_hz".into(),
+            toml::Value::Float(rate),
+        ));
+    }
+    out
+}
+
+/// `table` with `key` set to `value` in the stage at `path`: `[]` is the top level,
+/// `["estimators", i]` the i-th estimator, `[name]` a stage table (created if absent).
+fn with_value(table: &toml::Table, path: &[String], key: &str, value: toml::Value) -> toml::Table {
+    let mut t = table.clone();
+    let stage = match path {
+        [] => &mut t,
+        [list, index] => {
+            let i: usize = index.parse().unwrap();
+            t.get_mut(list.as_str())
+                .and_then(|v| v.as_array_mut())
+                .and_then(|a| a.get_mut(i))
+                .and_then(|v| v.as_table_mut())
+                .unwrap()
+        }
+        [name] => t
+            .entry(name.as_str())
+            .or_insert_with(|| toml::Table::new().into())
+            .as_table_mut()
+            .unwrap(),
+        _ => unreachable!("stage paths have at most two segments"),
+    };
+    stage.insert(key.to_string(), value);
+    t
+}
+
+/// What one boundary variant did.
+enum Sweep {
+    /// Refused at load, build or start, with this message.
+    Refused(String),
+    /// Ran: the largest true force and the cap, newtons.
+    Ran { max_force_n: f64, cap_n: f64 },
+    /// Ran, but the outcome or the trace held a non-finite number.
+    NonFinite(String),
+}
+
+fn sweep_one(p: &Preset, table: toml::Table) -> Sweep {
+    let text = toml::to_string(&table).unwrap();
+    let dir = p.path.parent().map(Path::to_path_buf);
+    let origin = p.path.display().to_string();
+    let config = match toml_file::with_base_dir(dir.as_deref(), || {
+        PipelineConfig::from_toml(&text, &origin)
+    }) {
+        Ok(c) => c,
+        Err(e) => return Sweep::Refused(e.to_string()),
+    };
+    let cap_n = config.supervisor.max_force_n;
+    let scenario = Scenario::grasp_lift_hold().with_hold_s(0.5);
+    let run = match SimRun::new(config, ObjectSpec::default_apple(), scenario, 5) {
+        Ok(r) => r,
+        Err(e) => return Sweep::Refused(e.to_string()),
+    };
+    let (o, trace) = run.run();
+    let numbers = [
+        o.max_grip_force_n,
+        o.mean_hold_force_n,
+        o.minimum_force_n,
+        o.overload_n,
+        o.squeeze_work_j,
+        o.excess_impulse_n_s,
+        o.max_indentation_m,
+        o.permanent_indentation_m,
+        o.max_deformation_pct,
+        o.slip_distance_m,
+        o.final_height_m,
+        o.final_mass_kg,
+        o.sim_time_s,
+    ];
+    // t_g is left undefined (NaN, printed "–") when the force never settles after
+    // contact; every other number of the report must be finite.
+    if !numbers.iter().all(|v| v.is_finite())
+        || !trace
+            .iter()
+            .all(|r| r.true_force_n.is_finite() && r.object_height_m.is_finite())
+    {
+        return Sweep::NonFinite(format!("{o:?}"));
+    }
+    Sweep::Ran {
+        max_force_n: o.max_grip_force_n,
+        cap_n,
+    }
+}
+
+#[test]
+fn every_preset_parameter_at_its_bounds_is_refused_clearly_or_runs_within_the_cap() {
+    use rayon::prelude::*;
+    let presets = presets();
+    let cases: Vec<(usize, Vec<String>, String, toml::Value)> = presets
+        .iter()
+        .enumerate()
+        .flat_map(|(i, p)| {
+            boundary_values(p)
+                .into_iter()
+                .map(move |(path, key, v)| (i, path, key, v))
+        })
+        .collect();
+    assert!(cases.len() > 200, "{} cases", cases.len());
+    let results: Vec<Sweep> = cases
+        .par_iter()
+        .map(|(i, path, key, v)| {
+            let p = &presets[*i];
+            sweep_one(p, with_value(&p.table, path, key, v.clone()))
+        })
+        .collect();
+    let (mut ran, mut refused, mut worst) = (0, 0, 0.0_f64);
+    for ((i, path, key, v), r) in cases.iter().zip(&results) {
+        let where_ = format!(
+            "{} {}.{key} = {v}",
+            presets[*i].path.file_name().unwrap().to_string_lossy(),
+            path.join(".")
+        );
+        match r {
+            Sweep::Refused(why) => {
+                refused += 1;
+                // A refusal must say what is wrong, not panic or print nothing.
+                assert!(!why.trim().is_empty(), "{where_}: empty error");
+                println!("refused  {where_}: {}", why.lines().next().unwrap_or(""));
+            }
+            Sweep::NonFinite(outcome) => panic!("{where_}: non-finite output {outcome}"),
+            Sweep::Ran { max_force_n, cap_n } => {
+                ran += 1;
+                worst = worst.max(max_force_n / cap_n);
+                assert!(
+                    *max_force_n <= allowed_n(*cap_n),
+                    "{where_}: {max_force_n} N against a {cap_n} N cap"
+                );
+            }
+        }
+    }
+    println!(
+        "{} variants: {ran} ran within the cap (worst {:.2} % of it), {refused} refused with a message",
+        cases.len(),
+        100.0 * worst
+    );
+}
