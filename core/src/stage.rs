@@ -154,12 +154,21 @@ pub trait GripController: Lifecycle + Send {
 }
 
 /// A gripper: hardware driver or simulated model.
+///
+/// Every command carries the supervisor's force cap ([`ActuatorCommand::force_limit_n`])
+/// and, for position modes, its speed limit ([`ActuatorCommand::speed_limit_per_s`]).
+/// A driver whose device can limit force itself (a Robotiq force setting, a motor
+/// current limit) maps both onto the device with every command and declares
+/// [`crate::ForceLimit::Device`] in its spec; one that cannot declares
+/// [`crate::ForceLimit::TickOnly`] with the slowest control rate at which the
+/// supervisor's once-per-tick check is enough, and the builder refuses slower pipelines.
 #[typetag::serde(tag = "type")]
 pub trait GripperActuator: Lifecycle + Send {
-    /// What the gripper accepts. Called at build time.
+    /// What the gripper accepts, including who enforces the force cap. Called at build time.
     fn spec(&self) -> GripperSpec;
     /// Write the gripper's current state into `state`. **Real-time safe.**
     fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError>;
-    /// Send a command that the supervisor has already checked. **Real-time safe.**
+    /// Send a command that the supervisor has already checked, with its force and
+    /// speed limits. **Real-time safe.**
     fn command(&mut self, now: Time, command: &ActuatorCommand) -> Result<(), StageError>;
 }

@@ -227,7 +227,7 @@ impl PipelineConfig {
         crate::toml_file::with_base_dir(path.parent(), || Self::from_toml(&text, &origin))
     }
 
-    /// Parse and check pipeline text; `origin` names it in messages (a path, "<inline>").
+    /// Parse and check pipeline text; `origin` names it in messages (a path, `"<inline>"`).
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ConfigError> {
         let err = |offset: Option<usize>, path: &[Seg], kind: ConfigErrorKind| {
             let (line, column) = offset.map_or((0, 0), |o| line_col(text, o));
