@@ -122,6 +122,9 @@ impl SupervisorConfig {
 pub struct Interventions {
     /// A finger's command was limited by the force cap.
     pub force_cap: u64,
+    /// The gripper reported its own force limit holding a finger back (the cap
+    /// acting inside the device, between ticks).
+    pub device_force_limit: u64,
     /// A finger's (or the wrist's) command was slew-limited.
     pub slew_limit: u64,
     /// A finger's command was outside the gripper's range and clamped.
@@ -140,6 +143,7 @@ impl Interventions {
     /// Sum of all counts.
     pub fn total(&self) -> u64 {
         self.force_cap
+            + self.device_force_limit
             + self.slew_limit
             + self.range_clamp
             + self.stale_hold
@@ -150,6 +154,7 @@ impl Interventions {
     /// Add another set of counts into this one.
     pub fn accumulate(&mut self, other: &Interventions) {
         self.force_cap += other.force_cap;
+        self.device_force_limit += other.device_force_limit;
         self.slew_limit += other.slew_limit;
         self.range_clamp += other.range_clamp;
         self.stale_hold += other.stale_hold;
@@ -240,6 +245,9 @@ impl Supervisor {
         out: &mut ActuatorCommand,
         counts: &mut Interventions,
     ) {
+        if gripper.force_limited {
+            counts.device_force_limit += 1;
+        }
         if let Some(reason) = hold {
             match reason {
                 HoldReason::StaleSensor => counts.stale_hold += 1,
@@ -442,6 +450,16 @@ mod tests {
         // One event, one count: a NaN command is not also a stage fault.
         assert_eq!(c.counts.total(), 2, "{:?}", c.counts);
         assert_eq!(c.run(None, [1.2, 1.2]), [1.2, 1.2]);
+    }
+
+    #[test]
+    fn the_gripper_own_limit_acting_is_counted() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.01, 0.01]);
+        c.run(None, [0.011, 0.011]);
+        assert_eq!(c.counts.device_force_limit, 0);
+        c.gripper.force_limited = true;
+        c.run(None, [0.012, 0.012]);
+        assert_eq!(c.counts.device_force_limit, 1);
     }
 
     #[test]

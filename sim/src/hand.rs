@@ -145,6 +145,7 @@ impl HandPort {
         state.forces_n.copy_from_slice(&s.forces_n);
         state.wrist_angle_rad = s.wrist_angle_rad;
         state.grasp_rotation_rad = s.grasp_rotation_rad;
+        state.force_limited = s.force_limited;
         Ok(())
     }
 

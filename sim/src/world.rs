@@ -452,8 +452,9 @@ impl World {
         perm: &[f64; MAX_FINGERS],
         limit: f64,
         max_step_m: f64,
-    ) {
+    ) -> bool {
         let start = *p;
+        let mut yielded = false;
         for _ in 0..4 {
             let u = self.solve_axial(p, perm, self.axial_load_n);
             let mut moved = false;
@@ -475,7 +476,9 @@ impl World {
             if !moved {
                 break;
             }
+            yielded = true;
         }
+        yielded
     }
 
     /// Advance one step under `drive`. Real-time safe: no allocation.
@@ -512,6 +515,8 @@ impl World {
         let perm_before = self.truth.permanent_indentation_m;
         let u_before = self.truth.axial_offset_m;
         let mut p = self.truth.finger_pos_m;
+        // Whether the hand's force limit held a finger back this step (reported to the pipeline).
+        let mut limited = false;
         match self.hand.drive {
             FingerDrive::Position {
                 lag_s,
@@ -536,11 +541,12 @@ impl World {
                     }
                     // The commanded limit holds for every finger: closing this one
                     // pushes the object into the opposite side's fingers too.
-                    self.stop_at_limit(i, &mut candidate, p[i], &perm_before, u_before, limit);
+                    limited |=
+                        self.stop_at_limit(i, &mut candidate, p[i], &perm_before, u_before, limit);
                     p = candidate;
                 }
                 if limit.is_finite() {
-                    self.yield_to_limit(&mut p, &perm_before, limit, speed * dt);
+                    limited |= self.yield_to_limit(&mut p, &perm_before, limit, speed * dt);
                 }
             }
             FingerDrive::Torque {
@@ -574,6 +580,7 @@ impl World {
                             && self.stop_at_limit(i, &mut p, before, &perm_before, u_before, limit)
                         {
                             self.finger_speed_m_per_s[i] = 0.0;
+                            limited = true;
                         }
                     }
                 }
@@ -860,6 +867,7 @@ impl World {
             s.forces_n.fill(f64::NAN);
             s.wrist_angle_rad = wrist;
             s.grasp_rotation_rad = theta;
+            s.force_limited = limited;
         });
     }
 }

@@ -355,8 +355,9 @@ fn a_released_object_falls_down_whatever_the_grasp_rotation() {
 }
 
 /// Close the jaw on a rigid block towards a position far past contact, with the command
-/// carrying `limit_n`; returns the largest true grip force over 2 s.
-fn max_force_closing_with_limit(limit_n: f64, speed_limit_m_per_s: f64) -> f64 {
+/// carrying `limit_n`; returns the largest true grip force over 2 s and whether the
+/// hand reports its limit holding a finger back at the end.
+fn max_force_closing_with_limit(limit_n: f64, speed_limit_m_per_s: f64) -> (f64, bool) {
     let (mut w, mut h) =
         World::standalone(rigid(0.5, 0.0), JawModel::default().model(), DT).unwrap();
     let mut cmd = ActuatorCommand::new(CommandMode::PositionM, 2);
@@ -369,20 +370,21 @@ fn max_force_closing_with_limit(limit_n: f64, speed_limit_m_per_s: f64) -> f64 {
         w.step(Drive::default());
         max_f = max_f.max(w.truth().max_grip_force_n());
     }
-    max_f
+    (max_f, h.gripper.latest(Time::MAX).item.value.force_limited)
 }
 
 #[test]
 fn the_jaw_enforces_the_commanded_force_limit_inside_its_step() {
     // Without a limit the jaw squeezes to its own stall force (150 N).
-    let free = max_force_closing_with_limit(f64::INFINITY, f64::INFINITY);
-    assert!(free > 140.0, "{free}");
+    let (free, limited) = max_force_closing_with_limit(f64::INFINITY, f64::INFINITY);
+    assert!(free > 140.0 && !limited, "{free}");
     for limit in [0.5, 5.0, 20.0] {
-        let f = max_force_closing_with_limit(limit, f64::INFINITY);
+        let (f, limited) = max_force_closing_with_limit(limit, f64::INFINITY);
         assert!(
-            f <= limit * 1.01 && f > 0.9 * limit,
+            f <= limit * 1.001 && f > 0.99 * limit,
             "limit {limit} N: {f} N"
         );
+        assert!(limited, "the hand reports its limit acting");
     }
 }
 

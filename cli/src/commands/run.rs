@@ -109,9 +109,10 @@ pub fn run(
     let iv = &outcome.interventions;
     let _ = writeln!(
         s,
-        "  supervisor       {} intervention(s): force cap {}, slew {}, range {}, stale {}, NaN frame {}, NaN command {}, fault {}",
+        "  supervisor       {} intervention(s): force cap {}, gripper's own cap {}, slew {}, range {}, stale {}, NaN frame {}, NaN command {}, fault {}",
         iv.total(),
         iv.force_cap,
+        iv.device_force_limit,
         iv.slew_limit,
         iv.range_clamp,
         iv.stale_hold,

@@ -105,6 +105,9 @@ pub struct GripperState {
     /// plane (arm orientation plus wrist), radians; what world-frame force conversions
     /// use. A hardware driver fills it from the arm's kinematics; 0 when unknown.
     pub grasp_rotation_rad: f64,
+    /// Whether the gripper's own force limit is holding a finger back as of `stamp`
+    /// (it stopped a closing finger or made one yield): the cap acting between ticks.
+    pub force_limited: bool,
 }
 
 impl GripperState {
@@ -116,6 +119,7 @@ impl GripperState {
             forces_n: vec![f64::NAN; fingers],
             wrist_angle_rad: 0.0,
             grasp_rotation_rad: 0.0,
+            force_limited: false,
         }
     }
 }
