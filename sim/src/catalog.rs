@@ -213,6 +213,60 @@ mod tests {
     }
 
     #[test]
+    fn finite_but_absurd_values_are_refused_with_line_and_key() {
+        // (replace, with, key, line): each value is a finite (or NaN/inf) number no
+        // graspable object has; the message names the file, line:column and key.
+        let cases = [
+            ("mass_kg = 0.1", "mass_kg = 1e308", "mass_kg", 5),
+            ("width_m = 0.05", "width_m = 1e-9", "width_m", 6),
+            ("radius_m = 0.02", "radius_m = 1e-300", "radius_m", 7),
+            (
+                "elastic_modulus_pa = 1e6",
+                "elastic_modulus_pa = 1e-300",
+                "elastic_modulus_pa",
+                8,
+            ),
+        ];
+        for (from, to, key, line) in cases {
+            let e = error(&ONE.replace(from, to));
+            assert!(e.starts_with(&format!("t.toml:{line}:")), "{to}: {e}");
+            assert!(e.contains(&format!("key `objects[0].{key}`")), "{to}: {e}");
+            assert!(e.contains("is outside ["), "{to}: {e}");
+        }
+        for offset in ["nan", "inf", "-inf", "5.0"] {
+            let e = error(&format!("{ONE}com_offset_m = {offset}\n"));
+            assert!(
+                e.starts_with("t.toml:11:") && e.contains("key `objects[0].com_offset_m`"),
+                "{offset}: {e}"
+            );
+        }
+        for (key, value) in [
+            ("break_force_n", "1e300"),
+            ("yield_force_n", "0.0"),
+            ("thermal_effusivity", "1e-300"),
+            ("shear_strength_pa", "1e300"),
+        ] {
+            let e = error(&format!("{ONE}{key} = {value}\n"));
+            assert!(
+                e.starts_with("t.toml:11:") && e.contains(&format!("objects[0].{key}")),
+                "{key} = {value}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn flat_faces_and_every_built_in_object_lie_in_range() {
+        let c = Catalog::from_toml(&ONE.replace("radius_m = 0.02", "radius_m = inf"), "t.toml");
+        assert!(c.is_ok(), "{c:?}");
+        for name in Catalog::builtin_names() {
+            for o in Catalog::builtin(name).unwrap().objects {
+                o.check()
+                    .unwrap_or_else(|(k, w)| panic!("{name}: {}: {k}: {w}", o.name));
+            }
+        }
+    }
+
+    #[test]
     fn duplicate_names_are_refused() {
         let twice = format!("{ONE}{}", &ONE[ONE.find("[[objects]]").unwrap()..]);
         assert!(error(&twice).contains("appears twice"));

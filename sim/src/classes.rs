@@ -3,7 +3,7 @@
 
 use crate::error::SimError;
 use crate::files::InputFile;
-use crate::object::ObjectSpec;
+use crate::object::{ObjectSpec, PhysicalRange};
 use gentlegrip_core::toml_file::{FileError, KeySegment};
 use rand::RngExt;
 use rand_distr::StandardNormal;
@@ -45,7 +45,9 @@ impl Spread {
         self.mean.clamp(lo, hi)
     }
 
-    fn check(&self) -> Result<(), String> {
+    /// Finite, sd ≥ 0, the mean inside [min, max], and every value it can draw
+    /// inside the field's physical `range`.
+    fn check(&self, range: &PhysicalRange) -> Result<(), String> {
         let (lo, hi) = self.bounds();
         if !(self.mean.is_finite() && self.sd.is_finite() && self.sd >= 0.0) {
             return Err(format!(
@@ -56,35 +58,44 @@ impl Spread {
         if !(lo <= self.mean && self.mean <= hi) {
             return Err(format!("mean {} lies outside [{lo}, {hi}]", self.mean));
         }
+        if !(range.allows(lo) && range.allows(hi)) {
+            return Err(format!(
+                "draws in [{lo}, {hi}] reach outside the physical range {} (set `min` and `max` inside it)",
+                range.text()
+            ));
+        }
         Ok(())
     }
 }
 
-/// A class of objects: every property a [`Spread`] (SI units as in [`ObjectSpec`]).
+/// A class of objects: every property a [`Spread`] (SI units as in [`ObjectSpec`]),
+/// whose draws must all lie in the property's physical range there
+/// ([`ObjectSpec::MASS_KG`], …), so every sampled instance is a valid object.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectClass {
     /// Class name.
     pub name: String,
-    /// Mass, kg.
+    /// Mass, kg; draws within [`ObjectSpec::MASS_KG`].
     pub mass_kg: Spread,
-    /// Grasp width, m.
+    /// Grasp width, m; draws within [`ObjectSpec::WIDTH_M`].
     pub width_m: Spread,
-    /// Local radius of curvature, m.
+    /// Local radius of curvature, m; draws within [`ObjectSpec::RADIUS_M`].
     pub radius_m: Spread,
-    /// Elastic modulus, Pa.
+    /// Elastic modulus, Pa; draws within [`ObjectSpec::ELASTIC_MODULUS_PA`].
     pub elastic_modulus_pa: Spread,
-    /// Poisson ratio (fixed per class; default 0.45).
+    /// Poisson ratio (fixed per class; default 0.45), in [`ObjectSpec::POISSON_RATIO`].
     #[serde(default = "default_poisson")]
     pub poisson_ratio: f64,
-    /// Static friction coefficient against the pad.
+    /// Static friction coefficient against the pad; draws within [`ObjectSpec::FRICTION_STATIC`].
     pub friction_static: Spread,
-    /// Kinetic friction as a fraction of static (fixed per class; default 0.85).
+    /// Kinetic friction as a fraction of static (fixed per class; default 0.85), in (0, 1].
     #[serde(default = "default_kinetic_ratio")]
     pub kinetic_ratio: f64,
-    /// Interfacial shear strength τ, Pa.
+    /// Interfacial shear strength τ, Pa; draws within [`ObjectSpec::SHEAR_STRENGTH_PA`].
     pub shear_strength_pa: Spread,
-    /// Normal force per finger at which an instance bruises permanently, N (none: elastic).
+    /// Normal force per finger at which an instance bruises permanently, N (none:
+    /// elastic); draws within [`ObjectSpec::FORCE_LIMIT_N`].
     #[serde(default)]
     pub yield_force_n: Option<Spread>,
     /// Where the numbers come from.
@@ -168,17 +179,29 @@ impl ClassCatalog {
                 ]
             };
             let spreads = [
-                ("mass_kg", Some(c.mass_kg)),
-                ("width_m", Some(c.width_m)),
-                ("radius_m", Some(c.radius_m)),
-                ("elastic_modulus_pa", Some(c.elastic_modulus_pa)),
-                ("friction_static", Some(c.friction_static)),
-                ("shear_strength_pa", Some(c.shear_strength_pa)),
-                ("yield_force_n", c.yield_force_n),
+                ("mass_kg", Some(c.mass_kg), ObjectSpec::MASS_KG),
+                ("width_m", Some(c.width_m), ObjectSpec::WIDTH_M),
+                ("radius_m", Some(c.radius_m), ObjectSpec::RADIUS_M),
+                (
+                    "elastic_modulus_pa",
+                    Some(c.elastic_modulus_pa),
+                    ObjectSpec::ELASTIC_MODULUS_PA,
+                ),
+                (
+                    "friction_static",
+                    Some(c.friction_static),
+                    ObjectSpec::FRICTION_STATIC,
+                ),
+                (
+                    "shear_strength_pa",
+                    Some(c.shear_strength_pa),
+                    ObjectSpec::SHEAR_STRENGTH_PA,
+                ),
+                ("yield_force_n", c.yield_force_n, ObjectSpec::FORCE_LIMIT_N),
             ];
-            for (key, spread) in spreads {
+            for (key, spread, range) in spreads {
                 if let Some(s) = spread
-                    && let Err(why) = s.check()
+                    && let Err(why) = s.check(&range)
                 {
                     return Err(FileError::at(
                         text,
@@ -189,12 +212,14 @@ impl ClassCatalog {
                     .into());
                 }
             }
-            if !(0.0..0.5).contains(&c.poisson_ratio) {
+            if let Err((key, why)) =
+                ObjectSpec::POISSON_RATIO.check("poisson_ratio", c.poisson_ratio)
+            {
                 return Err(FileError::at(
                     text,
                     origin,
-                    &at("poisson_ratio"),
-                    "must be in [0, 0.5)",
+                    &at(key),
+                    format!("class `{}`: {why}", c.name),
                 )
                 .into());
             }
@@ -261,6 +286,49 @@ mod tests {
                     .check()
                     .unwrap_or_else(|(k, w)| panic!("{}: {k}: {w}", class.name));
             }
+        }
+    }
+
+    #[test]
+    fn spreads_reaching_outside_the_physical_range_are_located() {
+        let good = "name = \"x\"\n[[classes]]\nname = \"c\"\nmass_kg = { mean = 0.1, sd = 0.01 }\nwidth_m = { mean = 0.05, sd = 0.0 }\nradius_m = { mean = 0.02, sd = 0.0 }\nelastic_modulus_pa = { mean = 1e6, sd = 0.0 }\nfriction_static = { mean = 0.5, sd = 0.0 }\nshear_strength_pa = { mean = 0.0, sd = 0.0 }\n";
+        assert!(ClassCatalog::from_toml(good, "c.toml").is_ok());
+        for (from, to, key, line) in [
+            (
+                "mean = 0.1, sd = 0.01",
+                "mean = 1e308, sd = 0.0",
+                "mass_kg",
+                4,
+            ),
+            // mean − 3 sd clips at 0 kg: a massless instance could be drawn.
+            (
+                "mean = 0.1, sd = 0.01",
+                "mean = 0.1, sd = 0.1",
+                "mass_kg",
+                4,
+            ),
+            (
+                "width_m = { mean = 0.05, sd = 0.0 }",
+                "width_m = { mean = 1e-9, sd = 0.0 }",
+                "width_m",
+                5,
+            ),
+            (
+                "elastic_modulus_pa = { mean = 1e6, sd = 0.0 }",
+                "elastic_modulus_pa = { mean = 1e-300, sd = 0.0 }",
+                "elastic_modulus_pa",
+                7,
+            ),
+        ] {
+            let e = ClassCatalog::from_toml(&good.replace(from, to), "c.toml")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with(&format!("c.toml:{line}:"))
+                    && e.contains(&format!("classes[0].{key}"))
+                    && e.contains("physical range"),
+                "{to}: {e}"
+            );
         }
     }
 

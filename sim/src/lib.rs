@@ -38,7 +38,7 @@ pub use hand::{
     FingerDrive, HandLink, HandModel, JawModel, MAX_FINGERS, RobotiqModel, Side, SimParallelJaw,
     SimRobotiq3f, SimTorqueHand, TorqueHandModel,
 };
-pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec};
+pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec, PhysicalRange};
 pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome};
 pub use scenario::{Phase, PhaseKind, Scenario};
 pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};
