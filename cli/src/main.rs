@@ -400,7 +400,7 @@ fn main() -> ExitCode {
     match dispatch(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", gentlegrip_cli::errors::error_text(&e));
             ExitCode::FAILURE
         }
     }

@@ -68,6 +68,86 @@ fn check_prints_the_resolved_pipeline() {
 }
 
 #[test]
+fn every_preset_passes_check_with_its_stages_started() {
+    for p in gentlegrip_cli::presets().unwrap() {
+        let o = gentlegrip(&["check", p.to_str().unwrap()]);
+        assert!(o.status.success(), "{}: {}", p.display(), stderr(&o));
+        assert!(
+            stdout(&o).contains("started       every stage"),
+            "{}",
+            stdout(&o)
+        );
+    }
+}
+
+/// `check` and `run` both refuse `text` at `key`, naming `needle` exactly once.
+fn check_and_run_refuse(name: &str, text: &str, key: &str, needle: &str) {
+    let f = temp_file(name, text);
+    for cmd in ["check", "run"] {
+        let o = gentlegrip(&[cmd, f.to_str().unwrap()]);
+        assert_located_failure(&o, &f, &[&format!("key `{key}`"), needle]);
+        assert_eq!(
+            stderr(&o).matches(needle).count(),
+            1,
+            "{cmd}: each message once: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn check_refuses_what_run_refuses_at_start() {
+    let preset_text =
+        |name: &str| std::fs::read_to_string(gentlegrip_cli::pipelines_dir().join(name)).unwrap();
+    // The LSTM detector without its `weights` key.
+    let models = gentlegrip_cli::pipelines_dir().join("../models/");
+    let lstm = preset_text("biotac-lstm-pid.toml").replace(
+        "type = \"lstm_slip\"                  # eq 3: non-contact / contact / slip\nweights = \"../models/biotac-detector.bpk\"",
+        "type = \"lstm_slip\"",
+    );
+    let lstm = lstm.replace("\"../models/", &format!("\"{}", models.display()));
+    assert!(
+        !lstm.contains("lstm_slip\"                  #"),
+        "edit applied"
+    );
+    check_and_run_refuse(
+        "no-weights.toml",
+        &lstm,
+        "detector",
+        "no trained detector loaded",
+    );
+    // OptoForce low-pass above half its 333 Hz sample rate.
+    let opto = preset_text("baseline-robotiq-optoforce.toml").replace(
+        "report = \"newtons\"",
+        "report = \"newtons\"\nlowpass_hz = 200.0",
+    );
+    check_and_run_refuse(
+        "nyquist.toml",
+        &opto,
+        "sensor",
+        "lowpass_hz must lie below half of rate_hz",
+    );
+    // A calibration of 3 taxels for the 4-taxel magnetic fingertip.
+    let mut cal: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    cal["taxels"].as_array_mut().unwrap().truncate(3);
+    let cal_file = temp_file("cal3.json", &cal.to_string());
+    let magnetic = preset_text("baseline-magnetic.toml")
+        .replace("calibration/magnetic-sim.json", cal_file.to_str().unwrap());
+    check_and_run_refuse(
+        "three-taxels.toml",
+        &magnetic,
+        "estimators[0]",
+        "taxel count differs",
+    );
+}
+
+#[test]
 fn run_holds_the_apple_with_the_baseline() {
     let o = gentlegrip(&[
         "run",

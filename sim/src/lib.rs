@@ -12,12 +12,15 @@
 //! - [`Scenario`]: timed phases (grasp, lift, hold, release) with arm motion.
 //! - [`SimRun`]: a world, a pipeline and a scenario stepped together, scored
 //!   into a [`TrialOutcome`] with a time series.
+//! - [`start_check`]: build and start a pipeline's stages as a trial would, then
+//!   stop them (the start-time half of `gentlegrip check`).
 //!
 //! Deterministic for a seed: the only randomness is the sensor noise, drawn from
 //! a ChaCha stream seeded from the trial seed; the wall clock is never read.
 
 pub mod batch;
 mod catalog;
+mod check;
 mod classes;
 mod error;
 mod files;
@@ -31,6 +34,7 @@ pub mod stats;
 mod world;
 
 pub use catalog::Catalog;
+pub use check::{StartCheck, start_check};
 pub use classes::{ClassCatalog, ObjectClass, Spread};
 pub use error::SimError;
 pub use force_sensor::SimForceSensor;

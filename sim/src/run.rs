@@ -1,7 +1,7 @@
 //! One simulated trial: a world, a pipeline and a scenario stepped together.
 
 use crate::error::SimError;
-use crate::hand::{HandLink, Side};
+use crate::hand::{HandLink, HandModel, Side};
 use crate::hertz::minimum_grip_force_n;
 use crate::object::ObjectSpec;
 use crate::scenario::{PhaseKind, Scenario};
@@ -204,38 +204,8 @@ impl SimRun {
                 key: gentlegrip_core::toml_file::path_text(&path),
                 why,
             })?;
-        if !SIMULATED_HANDS.contains(&actuator) {
-            return Err(SimError::NotSimulated(actuator.to_string()));
-        }
-        let (contacts_tx, contacts_rx) = handoff(ContactState::new(spec.fingers));
-        let (state_tx, state_rx) = handoff(GripperState::new(spec.fingers));
-        let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(spec.command_mode, spec.fingers));
-        let model = Arc::new(OnceLock::new());
-        let mut resources = Resources::new();
-        resources.insert(ContactFeed {
-            contacts: contacts_rx,
-            noise_seed: seed ^ 0x5EED_F0E5,
-        });
-        resources.insert(HandLink {
-            model: Arc::clone(&model),
-            commands: cmd_tx,
-            state: state_rx,
-        });
-        let pipeline = build(&mut resources)?;
-        let hand = model
-            .get()
-            .cloned()
-            .ok_or_else(|| SimError::NotSimulated(actuator.to_string()))?;
-        let world = World::new(
-            object,
-            hand,
-            PHYSICS_STEP,
-            WorldPorts {
-                contacts: contacts_tx,
-                gripper: state_tx,
-                commands: cmd_rx,
-            },
-        )?;
+        let (pipeline, hand, ports) = wire(actuator, spec, build, seed)?;
+        let world = World::new(object, hand, PHYSICS_STEP, ports)?;
         let end = scenario.duration();
         let ticks = end.as_nanos() / pipeline.period().as_nanos().max(1) + 2;
         let hold_start = scenario.start_of_last(PhaseKind::Hold).unwrap_or(end);
@@ -284,6 +254,12 @@ impl SimRun {
             excess_impulse_n_s: 0.0,
             faulted_ticks: 0,
         })
+    }
+
+    /// Stop the pipeline without running the scenario (the gripper holds its
+    /// last safe command); [`SimRun::run`] stops it by itself.
+    pub fn stop(&mut self) {
+        self.pipeline.stop(self.now);
     }
 
     /// The true minimum per-finger force at mass `m`, interpolated between the
@@ -458,6 +434,45 @@ impl SimRun {
         };
         (outcome, self.trace)
     }
+}
+
+/// Build and start a pipeline whose actuator is a simulated hand, wired to the
+/// ports of a world yet to be made: the pipeline, the hand it drives and the
+/// world's ends of the ports. The one way a trial (and `check`) starts stages.
+pub(crate) fn wire(
+    actuator: &str,
+    spec: &gentlegrip_core::GripperSpec,
+    build: impl FnOnce(&mut Resources) -> Result<Pipeline, SimError>,
+    seed: u64,
+) -> Result<(Pipeline, HandModel, WorldPorts), SimError> {
+    if !SIMULATED_HANDS.contains(&actuator) {
+        return Err(SimError::NotSimulated(actuator.to_string()));
+    }
+    let (contacts_tx, contacts_rx) = handoff(ContactState::new(spec.fingers));
+    let (state_tx, state_rx) = handoff(GripperState::new(spec.fingers));
+    let (cmd_tx, cmd_rx) = handoff(ActuatorCommand::new(spec.command_mode, spec.fingers));
+    let model = Arc::new(OnceLock::new());
+    let mut resources = Resources::new();
+    resources.insert(ContactFeed {
+        contacts: contacts_rx,
+        noise_seed: seed ^ 0x5EED_F0E5,
+    });
+    resources.insert(HandLink {
+        model: Arc::clone(&model),
+        commands: cmd_tx,
+        state: state_rx,
+    });
+    let pipeline = build(&mut resources)?;
+    let hand = model
+        .get()
+        .cloned()
+        .ok_or_else(|| SimError::NotSimulated(actuator.to_string()))?;
+    let ports = WorldPorts {
+        contacts: contacts_tx,
+        gripper: state_tx,
+        commands: cmd_rx,
+    };
+    Ok((pipeline, hand, ports))
 }
 
 /// Force above which a finger counts as touching for t_g, newtons.

@@ -1,12 +1,17 @@
-//! `gentlegrip check`: validate a pipeline file and print it resolved.
+//! `gentlegrip check`: validate a pipeline file, start its stages as `run` does,
+//! and print it resolved.
 
-use gentlegrip_core::{ConfigError, PipelineConfig};
+use gentlegrip_core::PipelineConfig;
+use gentlegrip_sim::{SimError, StartCheck, start_check};
 use std::fmt::Write;
 use std::path::Path;
 
-/// Load and check `path`; return a report of the resolved pipeline with every default filled in.
-pub fn check(path: &Path) -> Result<String, ConfigError> {
+/// Load and check `path`, then build and start its stages as `gentlegrip run` does
+/// and stop them ([`start_check`]); return a report of the resolved pipeline with
+/// every default filled in, and of what was started.
+pub fn check(path: &Path) -> Result<String, SimError> {
     let config = PipelineConfig::load(path)?;
+    let resolved = toml::to_string(&config);
     let mut out = String::new();
     let sensor = config.sensor.spec();
     let gripper = config.actuator.spec();
@@ -53,8 +58,41 @@ pub fn check(path: &Path) -> Result<String, ConfigError> {
         gripper.command_max,
         if gripper.has_wrist { ", wrist" } else { "" }
     );
+    match start_check(config)? {
+        StartCheck::InWorld { object } => {
+            let _ = writeln!(
+                out,
+                "  started       every stage, as `run` starts them, in a simulated world holding `{object}`; stopped again"
+            );
+        }
+        StartCheck::WithoutWorld {
+            started,
+            not_started,
+        } => {
+            let names = |v: Vec<String>| {
+                if v.is_empty() {
+                    "none".to_string()
+                } else {
+                    v.join(", ")
+                }
+            };
+            let _ = writeln!(
+                out,
+                "  started       {} (no simulated world: the actuator is not simulated); stopped again",
+                names(
+                    started
+                        .iter()
+                        .map(|(role, name)| format!("{role} `{name}`"))
+                        .collect()
+                )
+            );
+            for (role, name, why) in not_started {
+                let _ = writeln!(out, "  not started   {role} `{name}`: {why}");
+            }
+        }
+    }
     let _ = writeln!(out, "\nresolved (every default filled in):\n");
-    match toml::to_string(&config) {
+    match resolved {
         Ok(text) => out.push_str(&text),
         Err(e) => {
             let _ = writeln!(out, "(cannot print the resolved file: {e})");

@@ -455,6 +455,12 @@ impl PipelineConfig {
         }
     }
 
+    /// A build or start error of this file's stages as a located error pointing at
+    /// the stage's table (for hosts that start stages one by one, as `check` does).
+    pub fn locate(&self, e: BuildError) -> ConfigError {
+        locate(self.source.as_ref(), e)
+    }
+
     /// Build and start the pipeline, with errors located in the file.
     pub fn build(mut self, resources: &mut Resources) -> Result<Pipeline, ConfigError> {
         let source = self.source.take();
