@@ -26,6 +26,7 @@ use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 
 pub mod commands;
+pub mod csv_table;
 pub mod errors;
 pub mod evals;
 pub mod experiments;

@@ -753,6 +753,42 @@ fn batch_writes_tables() {
 }
 
 #[test]
+fn batch_csv_keeps_an_awkward_object_name_in_one_field() {
+    let name = "a,\"b\"\nc";
+    let catalog = temp_file(
+        "awkward-catalog.toml",
+        "name = \"awkward\"\n[[objects]]\nname = \"a,\\\"b\\\"\\nc\"\nmass_kg = 0.1\nwidth_m = 0.05\nradius_m = 0.02\nelastic_modulus_pa = 1e6\nfriction_static = 0.5\nfriction_kinetic = 0.4\n",
+    );
+    let dir = std::env::temp_dir().join(format!("gentlegrip-awkward-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "batch",
+        "--pipeline",
+        &preset("baseline-constant-force.toml"),
+        "--catalog",
+        catalog.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (file, rows) in [("trials.csv", 2), ("summary.csv", 1)] {
+        let mut r = csv::Reader::from_path(dir.join(file)).unwrap();
+        let objects = r
+            .headers()
+            .unwrap()
+            .iter()
+            .position(|h| h == "object")
+            .unwrap();
+        let records: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+        assert_eq!(records.len(), rows, "{file}");
+        for rec in &records {
+            assert_eq!(&rec[objects], name, "{file}");
+        }
+    }
+}
+
+#[test]
 fn objects_and_scenarios_are_listed() {
     let o = gentlegrip(&["objects"]);
     assert!(o.status.success());

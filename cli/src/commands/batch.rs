@@ -1,5 +1,6 @@
 //! `gentlegrip batch`: pipelines × objects × trials in parallel, with CSV, JSON and a summary table.
 
+use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, SummaryRow};
 use gentlegrip_sim::{ObjectSpec, Scenario, TraceRow, TrialOutcome};
@@ -111,61 +112,57 @@ pub fn table(rows: &[SummaryRow]) -> String {
 /// Write `trials.csv`, `trials.json`, `summary.csv` and `summary.json` into `dir`.
 pub fn write(dir: &Path, report: &BatchReport) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut csv = String::from(
-        "pipeline,object,seed,success,lifted,broken,dropped,f_g_n,t_g_s,minimum_force_n,overload_n,max_grip_force_n,squeeze_work_j,excess_impulse_n_s,max_deformation_pct,slip_distance_m,interventions,faulted_ticks\n",
-    );
+    let mut csv = CsvTable::new(
+        "pipeline,object,seed,success,lifted,broken,dropped,f_g_n,t_g_s,minimum_force_n,overload_n,max_grip_force_n,squeeze_work_j,excess_impulse_n_s,max_deformation_pct,slip_distance_m,interventions,faulted_ticks",
+    )?;
     for o in &report.outcomes {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            o.pipeline,
-            o.object,
-            o.seed,
-            o.success,
-            o.lifted,
-            o.broken,
-            o.dropped,
-            o.mean_hold_force_n,
-            o.time_to_grip_s,
-            o.minimum_force_n,
-            o.overload_n,
-            o.max_grip_force_n,
-            o.squeeze_work_j,
-            o.excess_impulse_n_s,
-            o.max_deformation_pct,
-            o.slip_distance_m,
-            o.interventions.total(),
-            o.faulted_ticks
-        );
+        csv.row(&[
+            &o.pipeline,
+            &o.object,
+            &o.seed,
+            &o.success,
+            &o.lifted,
+            &o.broken,
+            &o.dropped,
+            &o.mean_hold_force_n,
+            &o.time_to_grip_s,
+            &o.minimum_force_n,
+            &o.overload_n,
+            &o.max_grip_force_n,
+            &o.squeeze_work_j,
+            &o.excess_impulse_n_s,
+            &o.max_deformation_pct,
+            &o.slip_distance_m,
+            &o.interventions.total(),
+            &o.faulted_ticks,
+        ])?;
     }
-    let mut summary = String::from(
-        "pipeline,object,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,overload_mean_n,max_deformation_mean_pct\n",
-    );
+    let mut summary = CsvTable::new(
+        "pipeline,object,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,overload_mean_n,max_deformation_mean_pct",
+    )?;
     for r in &report.summary {
-        let _ = writeln!(
-            summary,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.pipeline,
-            r.object,
-            r.trials,
-            r.success_rate,
-            r.broken,
-            r.dropped,
-            r.f_g_mean_n,
-            r.f_g_sd_n,
-            r.t_g_mean_s,
-            r.t_g_sd_s,
-            r.overload_mean_n,
-            r.max_deformation_mean_pct
-        );
+        summary.row(&[
+            &r.pipeline,
+            &r.object,
+            &r.trials,
+            &r.success_rate,
+            &r.broken,
+            &r.dropped,
+            &r.f_g_mean_n,
+            &r.f_g_sd_n,
+            &r.t_g_mean_s,
+            &r.t_g_sd_s,
+            &r.overload_mean_n,
+            &r.max_deformation_mean_pct,
+        ])?;
     }
     let files = [
-        ("trials.csv", csv),
+        ("trials.csv", csv.finish()?),
         (
             "trials.json",
             serde_json::to_string_pretty(&report.outcomes)?,
         ),
-        ("summary.csv", summary),
+        ("summary.csv", summary.finish()?),
         (
             "summary.json",
             serde_json::to_string_pretty(&report.summary)?,

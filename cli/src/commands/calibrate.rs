@@ -1,5 +1,6 @@
 //! `gentlegrip calibrate magnetic`: fit paper 000's per-taxel cubic calibration.
 
+use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_magnetic::{MagneticModel, TAXELS, calibration_session};
 use gentlegrip_polynomial_calibration::{Calibration, Sample, fit, read_session_csv};
@@ -52,21 +53,20 @@ pub fn samples(source: &Source<'_>) -> Result<(Vec<Sample>, String)> {
 
 /// Write samples as a session CSV.
 pub fn write_session(path: &Path, samples: &[Sample]) -> Result<()> {
-    let mut s = String::from("taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n\n");
+    let mut table = CsvTable::new("taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n")?;
     for x in samples {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{}",
-            x.taxel,
-            x.field_ut[0],
-            x.field_ut[1],
-            x.field_ut[2],
-            x.force_n[0],
-            x.force_n[1],
-            x.force_n[2]
-        );
+        table.row(&[
+            &x.taxel,
+            &x.field_ut[0],
+            &x.field_ut[1],
+            &x.field_ut[2],
+            &x.force_n[0],
+            &x.force_n[1],
+            &x.force_n[2],
+        ])?;
     }
-    std::fs::write(path, s).with_context(|| format!("cannot write {}", path.display()))
+    std::fs::write(path, table.finish()?)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Fit and report; the report lists per-axis RMSE and R² on the test split.

@@ -1,5 +1,6 @@
 //! `gentlegrip run`: one grasp of the pipeline in the simulator.
 
+use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_core::PipelineConfig;
 use gentlegrip_sim::{
@@ -136,44 +137,46 @@ pub fn run(
 
 /// Write the time series as CSV.
 pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
-    let mut s = String::from(
+    let mut header = String::from(
         "t_s,true_force_n,measured_force_n,measured_load_n,slip_metric,slip_flag,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s",
     );
     for i in 0..TRACE_FINGERS {
-        let _ = write!(s, ",normal_{i}_n,tangential_{i}_n");
+        let _ = write!(header, ",normal_{i}_n,tangential_{i}_n");
     }
-    s.push_str(",any_slip,pad_separation_m,rotation_rad,mass_kg\n");
+    header.push_str(",any_slip,pad_separation_m,rotation_rad,mass_kg");
+    let mut table = CsvTable::new(&header)?;
     for r in trace {
-        let _ = write!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.t_s,
-            r.true_force_n,
-            r.measured_force_n,
-            r.measured_load_n,
-            r.slip_metric,
-            u8::from(r.slip_flag),
-            r.target_force_n,
-            r.friction_n,
-            r.finger_pos_m,
-            r.command_m,
-            r.object_height_m,
-            r.arm_height_m,
-            r.slip_velocity_m_per_s
-        );
+        let mut fields: Vec<&dyn std::fmt::Display> = Vec::with_capacity(17 + 2 * TRACE_FINGERS);
+        let (slip_flag, any_slip) = (u8::from(r.slip_flag), u8::from(r.any_slip));
+        fields.extend([
+            &r.t_s as &dyn std::fmt::Display,
+            &r.true_force_n,
+            &r.measured_force_n,
+            &r.measured_load_n,
+            &r.slip_metric,
+            &slip_flag,
+            &r.target_force_n,
+            &r.friction_n,
+            &r.finger_pos_m,
+            &r.command_m,
+            &r.object_height_m,
+            &r.arm_height_m,
+            &r.slip_velocity_m_per_s,
+        ]);
         for i in 0..TRACE_FINGERS {
-            let _ = write!(s, ",{},{}", r.finger_normal_n[i], r.finger_tangential_n[i]);
+            fields.push(&r.finger_normal_n[i]);
+            fields.push(&r.finger_tangential_n[i]);
         }
-        let _ = writeln!(
-            s,
-            ",{},{},{},{}",
-            u8::from(r.any_slip),
-            r.pad_separation_m,
-            r.rotation_rad,
-            r.mass_kg
-        );
+        fields.extend([
+            &any_slip as &dyn std::fmt::Display,
+            &r.pad_separation_m,
+            &r.rotation_rad,
+            &r.mass_kg,
+        ]);
+        table.row(&fields)?;
     }
-    std::fs::write(path, s).with_context(|| format!("cannot write {}", path.display()))
+    std::fs::write(path, table.finish()?)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Draw forces and heights over time as an SVG file.

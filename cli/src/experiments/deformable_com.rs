@@ -26,6 +26,7 @@
 //! those ranges ([`object_bounds`]): the softest object gets 0.2 N / 2 N, the
 //! stiffest 0.5 N / 5 N. No other parameter differs from the presets.
 
+use crate::csv_table::CsvTable;
 use anyhow::{Context, Result, bail};
 use gentlegrip_sim::batch::{PipelineSource, TrialSpec, mean_sd, trial_seed};
 use gentlegrip_sim::{Catalog, ObjectSpec, PhaseKind, Scenario, TraceRow, TrialOutcome};
@@ -532,57 +533,53 @@ fn write_files(
     heavy: &[(&str, Vec<TraceRow>)],
 ) -> Result<Vec<PathBuf>> {
     let mut out = super::OutDir::create(dir)?;
-    let mut csv = String::from(
-        "object,contact_force_n,normal_bound_n,disturbance,strategy,trials,held,dropped,broken,detected_slips,true_slips,max_deformation_mm,max_deformation_pct,permanent_mm\n",
-    );
+    let mut csv = CsvTable::new(
+        "object,contact_force_n,normal_bound_n,disturbance,strategy,trials,held,dropped,broken,detected_slips,true_slips,max_deformation_mm,max_deformation_pct,permanent_mm",
+    )?;
     for r in &report.rows {
         for (d, per) in r.cells.iter().enumerate() {
             for (k, c) in per.iter().enumerate() {
-                let _ = writeln!(
-                    csv,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                    r.bounds.object,
-                    r.bounds.contact_force_n,
-                    r.bounds.normal_bound_n,
-                    DISTURBANCES[d].0,
-                    STRATEGIES[k].0,
-                    c.trials,
-                    c.held,
-                    c.dropped,
-                    c.broken,
-                    c.detected_slips,
-                    c.true_slips,
-                    c.max_deformation_mm,
-                    c.max_deformation_pct,
-                    c.permanent_mm
-                );
+                csv.row(&[
+                    &r.bounds.object,
+                    &r.bounds.contact_force_n,
+                    &r.bounds.normal_bound_n,
+                    &DISTURBANCES[d].0,
+                    &STRATEGIES[k].0,
+                    &c.trials,
+                    &c.held,
+                    &c.dropped,
+                    &c.broken,
+                    &c.detected_slips,
+                    &c.true_slips,
+                    &c.max_deformation_mm,
+                    &c.max_deformation_pct,
+                    &c.permanent_mm,
+                ])?;
             }
         }
     }
-    out.write("objects.csv", csv)?;
-    let mut trials = String::from(
-        "disturbance,strategy,object,held,dropped,broken,detected_slips,true_slips,slip_distance_mm,max_deformation_mm,max_deformation_pct,permanent_mm,max_force_n\n",
-    );
+    out.write("objects.csv", csv.finish()?)?;
+    let mut trials = CsvTable::new(
+        "disturbance,strategy,object,held,dropped,broken,detected_slips,true_slips,slip_distance_mm,max_deformation_mm,max_deformation_pct,permanent_mm,max_force_n",
+    )?;
     for t in metrics {
-        let _ = writeln!(
-            trials,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            DISTURBANCES[t.disturbance].0,
-            STRATEGIES[t.strategy].0,
-            t.object,
-            t.held,
-            t.dropped,
-            t.broken,
-            t.detected_slips,
-            t.true_slips,
-            t.slip_distance_mm,
-            t.max_deformation_mm,
-            t.max_deformation_pct,
-            t.permanent_mm,
-            t.max_force_n
-        );
+        trials.row(&[
+            &DISTURBANCES[t.disturbance].0,
+            &STRATEGIES[t.strategy].0,
+            &t.object,
+            &t.held,
+            &t.dropped,
+            &t.broken,
+            &t.detected_slips,
+            &t.true_slips,
+            &t.slip_distance_mm,
+            &t.max_deformation_mm,
+            &t.max_deformation_pct,
+            &t.permanent_mm,
+            &t.max_force_n,
+        ])?;
     }
-    out.write("trials.csv", trials)?;
+    out.write("trials.csv", trials.finish()?)?;
     out.write(
         "report.json",
         serde_json::to_string_pretty(report).context("cannot encode the report")?,

@@ -18,6 +18,7 @@
 //! on the per-object success rate and on the per-object mean t_g (objects where
 //! both methods succeeded at least once), as in the paper's Fig 10.
 
+use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
 use gentlegrip_sim::stats::{Wilcoxon, wilcoxon_signed_rank};
@@ -345,49 +346,45 @@ fn write_files(
     fig9: &[(String, usize, Vec<TraceRow>)],
 ) -> Result<Vec<PathBuf>> {
     let mut out = super::OutDir::create(dir)?;
-    let mut csv = String::from(
-        "id,object,fragile,method,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,slip_ticks\n",
-    );
+    let mut csv = CsvTable::new(
+        "id,object,fragile,method,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,slip_ticks",
+    )?;
     for r in &report.rows {
         for (m, s) in r.methods.iter().enumerate() {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.id,
-                r.object,
-                r.fragile,
-                METHODS[m],
-                s.trials,
-                s.success_rate,
-                s.broken,
-                s.dropped,
-                s.f_g_n.0,
-                s.f_g_n.1,
-                s.t_g_s.0,
-                s.t_g_s.1,
-                s.slip_ticks
-            );
+            csv.row(&[
+                &r.id,
+                &r.object,
+                &r.fragile,
+                &METHODS[m],
+                &s.trials,
+                &s.success_rate,
+                &s.broken,
+                &s.dropped,
+                &s.f_g_n.0,
+                &s.f_g_n.1,
+                &s.t_g_s.0,
+                &s.t_g_s.1,
+                &s.slip_ticks,
+            ])?;
         }
     }
-    out.write("objects.csv", csv)?;
+    out.write("objects.csv", csv.finish()?)?;
     let mut trials =
-        String::from("method,object,success,broken,dropped,f_g_n,t_g_s,slip_ticks,true_f_g_n\n");
+        CsvTable::new("method,object,success,broken,dropped,f_g_n,t_g_s,slip_ticks,true_f_g_n")?;
     for t in metrics {
-        let _ = writeln!(
-            trials,
-            "{},{},{},{},{},{},{},{},{}",
-            METHODS[t.method],
-            t.object,
-            t.success,
-            t.broken,
-            t.dropped,
-            t.f_g_n,
-            t.t_g_s,
-            t.slip_ticks,
-            t.true_f_g_n
-        );
+        trials.row(&[
+            &METHODS[t.method],
+            &t.object,
+            &t.success,
+            &t.broken,
+            &t.dropped,
+            &t.f_g_n,
+            &t.t_g_s,
+            &t.slip_ticks,
+            &t.true_f_g_n,
+        ])?;
     }
-    out.write("trials.csv", trials)?;
+    out.write("trials.csv", trials.finish()?)?;
     out.write(
         "report.json",
         serde_json::to_string_pretty(report).context("cannot encode the report")?,
