@@ -745,6 +745,10 @@ fn batch_writes_tables() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("apple") && out.contains("4 trial(s)"), "{out}");
+    // The chip breaks in every trial: no f_g or t_g to average, printed "–" as the
+    // experiments print it, never "NaN ± NaN".
+    let chip = out.lines().find(|l| l.contains("potato-chip")).unwrap();
+    assert!(!out.contains("NaN") && chip.contains('–'), "{out}");
     let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
     let json: serde_json::Value =

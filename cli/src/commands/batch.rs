@@ -1,6 +1,7 @@
 //! `gentlegrip batch`: pipelines × objects × trials in parallel, with CSV, JSON and a summary table.
 
 use crate::csv_table::CsvTable;
+use crate::experiments::pm;
 use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, SummaryRow};
 use gentlegrip_sim::{ObjectSpec, Scenario, TraceRow, TrialOutcome};
@@ -92,18 +93,20 @@ pub fn table(rows: &[SummaryRow]) -> String {
     for r in rows {
         let _ = writeln!(
             s,
-            "{:<28} {:<16} {:>6} {:>6.0}% {:>6} {:>7} {:>7.3} ± {:<5.3} {:>7.2} ± {:<5.2} {:>+9.3}",
+            "{:<28} {:<16} {:>6} {:>6.0}% {:>6} {:>7} {:>15} {:>15} {:>10}",
             r.pipeline,
             r.object,
             r.trials,
             100.0 * r.success_rate,
             r.broken,
             r.dropped,
-            r.f_g_mean_n,
-            r.f_g_sd_n,
-            r.t_g_mean_s,
-            r.t_g_sd_s,
-            r.overload_mean_n
+            pm((r.f_g_mean_n, r.f_g_sd_n), 3),
+            pm((r.t_g_mean_s, r.t_g_sd_s), 2),
+            if r.overload_mean_n.is_finite() {
+                format!("{:+.3}", r.overload_mean_n)
+            } else {
+                "–".to_string()
+            }
         );
     }
     s

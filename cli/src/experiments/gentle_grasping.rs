@@ -18,6 +18,7 @@
 //! on the per-object success rate and on the per-object mean t_g (objects where
 //! both methods succeeded at least once), as in the paper's Fig 10.
 
+use super::pm;
 use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
@@ -448,14 +449,6 @@ pub fn fig9_svg(object: &str, traces: &[(usize, &[TraceRow])]) -> String {
 
 fn pct(v: f64) -> String {
     format!("{:.0}%", 100.0 * v)
-}
-
-fn pm(v: (f64, f64), digits: usize) -> String {
-    if v.0.is_finite() {
-        format!("{:.*}±{:.*}", digits, v.0, digits, v.1)
-    } else {
-        "–".to_string()
-    }
 }
 
 fn p_text(w: &Option<Wilcoxon>) -> String {
