@@ -572,9 +572,8 @@ fn dispatch(command: Command) -> Result<()> {
             }
         }
         Command::Experiment(Experiment::List) => {
-            for (name, paper, what) in gentlegrip_cli::experiments::EXPERIMENTS {
-                emitln!("{name:<18} {paper}\n{:<18} {what}", "");
-            }
+            let cli = <Cli as clap::CommandFactory>::command();
+            emit!("{}", gentlegrip_cli::experiments::list_text(&cli));
         }
         Command::Experiment(Experiment::GentleGrasping {
             trials,

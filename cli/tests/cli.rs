@@ -262,7 +262,29 @@ fn missing_file_fails() {
 fn experiment_list_names_the_built_in_experiments() {
     let o = gentlegrip(&["experiment", "list"]);
     assert!(o.status.success());
-    assert!(stdout(&o).contains("gentle-grasping"), "{}", stdout(&o));
+    let listed: Vec<String> = stdout(&o)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect();
+    // Every experiment the command line runs is listed, and nothing else.
+    let help = stdout(&gentlegrip(&["experiment", "--help"]));
+    let runnable: Vec<String> = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .filter(|n| n != "list" && n != "help")
+        .collect();
+    assert_eq!(listed, runnable, "{help}");
+    for name in [
+        "gentle-grasping",
+        "deformable-com",
+        "multi-finger",
+        "biotac-detector-grid",
+    ] {
+        assert!(listed.iter().any(|l| l == name), "{name}: {listed:?}");
+    }
 }
 
 #[test]

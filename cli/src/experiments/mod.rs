@@ -83,26 +83,21 @@ impl OutDir {
     }
 }
 
-/// An experiment this build can run: (name, paper, what it does).
-pub const EXPERIMENTS: &[(&str, &str, &str)] = &[
-    (
-        "gentle-grasping",
-        "gentle-grasping-magnetic-sensors (paper 000, §III-C, Figs 8-10)",
-        "28 objects × 15 trials × G1/G2/G3 on the parallel jaw lifting at 1 mm/s; s_r, f_g, t_g, Wilcoxon G2 vs G3, Fig 9 plots",
-    ),
-    (
-        "deformable-com",
-        "kaboli-deformable-dynamic-com (paper 001, §IV, Figs 5-7)",
-        "10 objects × built-in / minimum force / Algorithm 1 × pour / rotate on the 3-finger gripper; drops, slips, deformation; Algorithm 2 on the heavy jar (Fig 6)",
-    ),
-    (
-        "biotac-detector-grid",
-        "multi-finger-biotac-force-control (paper 004, §4.1.2, Table 1)",
-        "the LSTM slip/material detector trained for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz on simulated BioTac episodes",
-    ),
-    (
-        "multi-finger",
-        "multi-finger-biotac-force-control (paper 004, §4.3)",
-        "8 objects × 10 trials pushed and shaken in the torque hand: the LSTM + GMM + PID framework vs GMM + PID at a fixed f_0",
-    ),
-];
+/// The experiments this build can run, one line each (name and description), read
+/// from `experiment`'s own subcommands in `cli` (the parsed command line), so the
+/// list is the one table of what runs and cannot leave one out.
+pub fn list_text(cli: &clap::Command) -> String {
+    let mut s = String::new();
+    let Some(experiment) = cli.find_subcommand("experiment") else {
+        return s;
+    };
+    for sub in experiment.get_subcommands() {
+        let name = sub.get_name();
+        if name == "list" || name == "help" {
+            continue;
+        }
+        let about = sub.get_about().map(|a| a.to_string()).unwrap_or_default();
+        s.push_str(&format!("{name:<22} {about}\n"));
+    }
+    s
+}
