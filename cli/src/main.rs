@@ -182,8 +182,8 @@ enum Eval {
         /// Seed of the episodes (different from the training seed).
         #[arg(long, default_value_t = 1000)]
         seed: u64,
-        /// Cut a window every this many sensor samples.
-        #[arg(long, default_value_t = 10)]
+        /// Cut a window every this many sensor samples (at least 1).
+        #[arg(long, default_value_t = 10, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
         every: usize,
     },
     /// BTS3 (BioTac SP, Shadow hand): grasp stability from the electrodes, random and

@@ -622,6 +622,18 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
 }
 
 #[test]
+fn eval_biotac_detector_refuses_every_zero() {
+    let o = gentlegrip(&["eval", "biotac-detector", "--every", "0"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("'--every <EVERY>'") && err.contains("0 is not in 1.."),
+        "{err}"
+    );
+    assert!(!stdout(&o).contains("windows"), "{}", stdout(&o));
+}
+
+#[test]
 fn multi_finger_experiment_runs_both_pipelines() {
     let dir = std::env::temp_dir().join(format!("gentlegrip-mf-{}", std::process::id()));
     let o = gentlegrip(&[
