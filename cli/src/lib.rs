@@ -30,6 +30,7 @@ pub mod csv_table;
 pub mod errors;
 pub mod evals;
 pub mod experiments;
+pub mod outputs;
 pub mod plot;
 pub mod training;
 

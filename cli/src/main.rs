@@ -3,6 +3,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use gentlegrip_cli::commands;
+use gentlegrip_cli::outputs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -135,7 +136,8 @@ enum Train {
     /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
     /// BioTac episodes of the 12 `biotac-materials` objects.
     BiotacDetector {
-        /// The weights file to write (`.json` architecture and `.metrics.json` beside it).
+        /// The weights file to write (`.json` architecture and `.metrics.json` beside it);
+        /// a folder (existing, or written with a trailing `/`) gets `biotac-detector.bpk` inside.
         #[arg(long, default_value = "models/biotac-detector.bpk")]
         out: PathBuf,
         /// Simulated episodes per object.
@@ -312,6 +314,7 @@ fn experiment_options(
     threads: Option<usize>,
 ) -> Result<gentlegrip_cli::experiments::Options> {
     set_threads(threads)?;
+    outputs::ready_dir(&out)?;
     Ok(gentlegrip_cli::experiments::Options {
         trials,
         seed,
@@ -438,6 +441,9 @@ fn dispatch(command: Command) -> Result<()> {
                 }
                 scenario = scenario.with_hold_s(hold_s);
             }
+            for path in csv.iter().chain(&plot) {
+                outputs::ready_file(path)?;
+            }
             tracing::info!(pipeline = %pipeline.display(), object = %object.name, seed, "running one grasp in the simulator");
             let report = commands::run::run(&pipeline, object, scenario, seed, true)?;
             emit!("{}", report.summary);
@@ -466,6 +472,9 @@ fn dispatch(command: Command) -> Result<()> {
                 bail!("--trials must be at least 1");
             }
             set_threads(threads)?;
+            if let Some(dir) = &out {
+                outputs::ready_dir(dir)?;
+            }
             let catalog = commands::inputs::catalog(&catalog)?;
             let chosen = if objects.is_empty() {
                 catalog.objects.clone()
@@ -502,6 +511,9 @@ fn dispatch(command: Command) -> Result<()> {
             use commands::calibrate::{Source, run, samples};
             if !(max_normal_n.is_finite() && max_normal_n > 0.0 && max_normal_n <= 100.0) {
                 bail!("--max-normal-n {max_normal_n} is outside (0, 100] N");
+            }
+            for path in out.iter().chain(&write_session) {
+                outputs::ready_file(path)?;
             }
             let source = match &session {
                 Some(p) => Source::File(p),
@@ -648,6 +660,8 @@ fn dispatch(command: Command) -> Result<()> {
             learning_rate,
         }) => {
             use gentlegrip_cli::training::biotac_detector as t;
+            let out = outputs::file_in(&out, "biotac-detector.bpk");
+            outputs::ready_file(&out)?;
             let summary = t::train_detector(&t::TrainOptions {
                 out,
                 episodes,

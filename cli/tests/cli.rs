@@ -516,14 +516,16 @@ fn eval_bts3_on_the_real_recordings_when_present() {
 
 #[test]
 fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
+    // `--out` an existing folder: the weights go inside it under the default name.
     let dir = std::env::temp_dir().join(format!("gentlegrip-lstm-{}", std::process::id()));
-    let weights = dir.join("det.bpk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let weights = dir.join("biotac-detector.bpk");
     let w = weights.to_str().unwrap();
     let o = gentlegrip(&[
         "train",
         "biotac-detector",
         "--out",
-        w,
+        dir.to_str().unwrap(),
         "--episodes",
         "1",
         "--every",
@@ -543,9 +545,10 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
         out.contains("held-out 10 %") && out.contains("material accuracy"),
         "{out}"
     );
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("det.metrics.json")).unwrap())
-            .unwrap();
+    let metrics: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("biotac-detector.metrics.json")).unwrap(),
+    )
+    .unwrap();
     let losses = metrics["losses"]["classification"].as_array().unwrap();
     assert_eq!(losses.len(), 4);
     // A trained head beats always answering the commonest contact event.
@@ -588,7 +591,7 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
     let bytes = std::fs::read(&weights).unwrap();
     let cut = dir.join("cut.bpk");
     std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
-    std::fs::copy(dir.join("det.json"), dir.join("cut.json")).unwrap();
+    std::fs::copy(dir.join("biotac-detector.json"), dir.join("cut.json")).unwrap();
     let o = gentlegrip(&[
         "eval",
         "biotac-detector",
@@ -603,7 +606,7 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
     );
     let other = dir.join("other.bpk");
     std::fs::copy(&weights, &other).unwrap();
-    let arch = std::fs::read_to_string(dir.join("det.json"))
+    let arch = std::fs::read_to_string(dir.join("biotac-detector.json"))
         .unwrap()
         .replace("\"hidden\": 32", "\"hidden\": 16");
     std::fs::write(dir.join("other.json"), arch).unwrap();
@@ -823,6 +826,84 @@ fn batch_csv_keeps_an_awkward_object_name_in_one_field() {
         for rec in &records {
             assert_eq!(&rec[objects], name, "{file}");
         }
+    }
+}
+
+#[test]
+fn unwritable_outputs_fail_before_the_work() {
+    let plain = temp_file("plain-file", "not a folder");
+    let under = |name: &str| plain.join(name).to_str().unwrap().to_string();
+    let base = preset("baseline-constant-force.toml");
+    let bts3 = temp_file("bts3-for-outputs.csv", "");
+    synthetic_bts3(&bts3);
+    let cases: Vec<Vec<String>> = vec![
+        vec!["run".into(), base.clone(), "--csv".into(), under("t.csv")],
+        vec!["run".into(), base.clone(), "--plot".into(), under("t.svg")],
+        vec![
+            "batch".into(),
+            "--pipeline".into(),
+            base.clone(),
+            "--objects".into(),
+            "apple".into(),
+            "--trials".into(),
+            "1".into(),
+            "--out".into(),
+            under("batch"),
+        ],
+        vec![
+            "calibrate".into(),
+            "magnetic".into(),
+            "--out".into(),
+            under("c.json"),
+        ],
+        vec![
+            "calibrate".into(),
+            "magnetic".into(),
+            "--write-session".into(),
+            under("s.csv"),
+        ],
+        vec![
+            "experiment".into(),
+            "gentle-grasping".into(),
+            "--trials".into(),
+            "1".into(),
+            "--objects".into(),
+            "potato-chip".into(),
+            "--out".into(),
+            under("exp"),
+        ],
+        vec![
+            "experiment".into(),
+            "biotac-detector-grid".into(),
+            "--out".into(),
+            under("grid"),
+        ],
+        vec![
+            "train".into(),
+            "biotac-detector".into(),
+            "--out".into(),
+            under("w.bpk"),
+        ],
+        vec![
+            "eval".into(),
+            "bts3".into(),
+            "--data".into(),
+            bts3.to_str().unwrap().into(),
+            "--out".into(),
+            under("bts3"),
+        ],
+    ];
+    for args in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = gentlegrip(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        // The check's own message: the work (and its printed report) never began.
+        assert!(
+            err.contains("is not writable") && err.contains("plain-file"),
+            "{args:?}: {err}"
+        );
+        assert!(stdout(&o).is_empty(), "{args:?}: {}", stdout(&o));
     }
 }
 

@@ -201,6 +201,9 @@ pub fn run(opts: &Options) -> Result<Report> {
     if opts.repeats == 0 || opts.trees == 0 {
         bail!("--repeats and --trees must be at least 1");
     }
+    if let Some(dir) = &opts.out {
+        crate::outputs::ready_dir(dir)?;
+    }
     let data = Bts3::load(&opts.data)?;
     let slipped: Vec<bool> = data.grasps.iter().map(|g| g.slipped).collect();
     let objects: Vec<&str> = data.grasps.iter().map(|g| g.object.as_str()).collect();

@@ -78,6 +78,7 @@ pub struct GridReport {
 
 /// Train and score every cell.
 pub fn run(opts: &GridOptions) -> Result<GridReport> {
+    crate::outputs::ready_dir(&opts.out)?;
     let started = Instant::now();
     let mut cells = Vec::new();
     for (a, &window) in WINDOWS.iter().enumerate() {
