@@ -453,6 +453,11 @@ fn eval_bts3_scores_both_splits_and_names_bad_files() {
         out.contains("120 grasps (40 slipped) of 10 objects"),
         "{out}"
     );
+    // Not the palm-down recording: its reference figures are not printed beside ours.
+    assert!(
+        out.contains("no reference") && !out.contains("92.6 %") && !out.contains("89.2 %"),
+        "{out}"
+    );
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     let results = report["results"].as_array().unwrap();
@@ -461,8 +466,29 @@ fn eval_bts3_scores_both_splits_and_names_bad_files() {
         // Twelve electrodes separate the classes exactly: every model finds them.
         assert!(r["mean"].as_f64().unwrap() > 0.95, "{r}");
     }
-    // Bad files: a missing column, a non-numeric value, an unknown label.
+    // Files no accuracy means anything on: one class, electrodes that never change.
     let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let one_class: Vec<String> = lines.iter().map(|l| l.replacen(",1,", ",0,", 1)).collect();
+    for l in lines.iter_mut().skip(1) {
+        let (label, _) = l.split_at(l.find(',').unwrap() + 2);
+        *l = format!("{label}{}", ",2000".repeat(72));
+    }
+    for (bad, needle) in [
+        (one_class.join("\n"), "all 120 grasp(s) held"),
+        (lines.join("\n"), "no electrode value changes"),
+    ] {
+        let path = dir.join("uninformative.csv");
+        std::fs::write(&path, bad).unwrap();
+        let o = gentlegrip(&["eval", "bts3", "--data", path.to_str().unwrap()]);
+        assert!(!o.status.success());
+        let err = stderr(&o);
+        assert!(
+            err.contains("uninformative.csv") && err.contains(needle),
+            "{needle}: {err}"
+        );
+    }
+    // Bad files: a missing column, a non-numeric value, an unknown label.
     for (bad, needle) in [
         (text.replacen(",th_biotac_24", "", 1), "header column 74"),
         (text.replacen(",2", ",2x", 1), ":2: column"),
@@ -508,6 +534,12 @@ fn eval_bts3_on_the_real_recordings_when_present() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["grasps"], 1276);
+    assert_eq!(report["reference_file"], true);
+    let out = stdout(&o);
+    assert!(
+        out.contains("92.6 %") && out.contains("matched by SHA-256"),
+        "{out}"
+    );
     for r in report["results"].as_array().unwrap() {
         // Far above the 52 % of always answering "held".
         assert!(r["mean"].as_f64().unwrap() > 0.7, "{r}");

@@ -1,6 +1,9 @@
 //! `gentlegrip eval bts3`: grasp stability (slipped vs held) from the BioTac SP
 //! electrodes of a Shadow hand's three fingers (the BTS3 file, one row per grasp).
 //!
+//! A file of one class, or whose electrodes never change, is refused: no accuracy
+//! means anything on it.
+//!
 //! Two splits, each repeated with seeds 0, 1, …:
 //! - **random**: stratified 80/20 of the grasps (the slipped share is kept in both parts);
 //! - **objects out**: a seeded 20 % of the objects (rounded) is held out whole, so
@@ -8,8 +11,9 @@
 //!
 //! Three models, on the same splits and the 72 raw electrode values (counts):
 //! - **reference**: a random forest (the model behind the reference figures:
-//!   scikit-learn's RF on this file gave 92.6 % random and 89.2 % objects out,
-//!   its SVM 94.1 % random);
+//!   scikit-learn's RF on the palm-down file gave 92.6 % random and 89.2 % objects
+//!   out, its SVM 94.1 % random; printed only beside that file, recognised by its
+//!   SHA-256, [`REFERENCE_FILE`]);
 //! - **logistic**: L2 logistic regression (C = 1) on standardised electrodes;
 //! - **ours**: the mean of the two models' P(slipped), thresholded at ½.
 //!
@@ -44,6 +48,13 @@ pub const REFERENCE: [(&str, &str, f64); 3] = [
     ("random", "SVM", 0.941),
     ("objects out", "random forest", 0.892),
 ];
+
+/// The file the reference figures were measured on: its name and SHA-256. They are
+/// printed beside another file's scores only when its content hashes the same.
+pub const REFERENCE_FILE: (&str, &str) = (
+    "biotac-palmdown-grasps.csv",
+    "7abe522411416909f6c71adc37eabc17d3ee62bed5073da1297757bea951715f",
+);
 
 /// Share of the grasps (random) or objects (objects out) held out.
 pub const TEST_SHARE: f64 = 0.2;
@@ -190,6 +201,11 @@ pub struct Report {
     pub results: Vec<SplitResult>,
     /// Trees per forest.
     pub trees: usize,
+    /// SHA-256 of the file, hex.
+    pub sha256: String,
+    /// Whether the file is the one the reference figures were measured on
+    /// ([`REFERENCE_FILE`], matched by SHA-256).
+    pub reference_file: bool,
     /// Wall time, s.
     pub wall_s: f64,
     /// Files written.
@@ -205,6 +221,8 @@ pub fn run(opts: &Options) -> Result<Report> {
         crate::outputs::ready_dir(dir)?;
     }
     let data = Bts3::load(&opts.data)?;
+    refuse_uninformative(&data)?;
+    let sha256 = sha256_of(&opts.data)?;
     let slipped: Vec<bool> = data.grasps.iter().map(|g| g.slipped).collect();
     let objects: Vec<&str> = data.grasps.iter().map(|g| g.object.as_str()).collect();
     let rows: Vec<Vec<f64>> = data.grasps.iter().map(raw_electrodes).collect();
@@ -255,6 +273,8 @@ pub fn run(opts: &Options) -> Result<Report> {
         held_out,
         results,
         trees: opts.trees,
+        reference_file: sha256 == REFERENCE_FILE.1,
+        sha256,
         wall_s: started.elapsed().as_secs_f64(),
         files: Vec::new(),
     };
@@ -262,6 +282,41 @@ pub fn run(opts: &Options) -> Result<Report> {
         report.files = write_files(dir, &report)?;
     }
     Ok(report)
+}
+
+/// Refuse a file no classifier can be scored on: grasps of one class only (every
+/// model is trivially right or wrong) or electrodes that never change (nothing to
+/// learn: any accuracy is the class share).
+fn refuse_uninformative(data: &Bts3) -> Result<()> {
+    let slipped = data.grasps.iter().filter(|g| g.slipped).count();
+    if slipped == 0 || slipped == data.grasps.len() {
+        bail!(
+            "{}: all {} grasp(s) {}: with one class there is nothing to tell apart, so no accuracy is reported",
+            data.origin,
+            data.grasps.len(),
+            if slipped == 0 { "held" } else { "slipped" }
+        );
+    }
+    let first = data.grasps.first().map(raw_electrodes).unwrap_or_default();
+    if data.grasps.iter().all(|g| raw_electrodes(g) == first) {
+        bail!(
+            "{}: no electrode value changes over the {} grasps: nothing to learn from, so no accuracy is reported",
+            data.origin,
+            data.grasps.len()
+        );
+    }
+    Ok(())
+}
+
+/// SHA-256 of a file's bytes as hex, read in blocks.
+fn sha256_of(path: &Path) -> Result<String> {
+    use sha2::Digest as _;
+    let mut file =
+        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut hasher = sha2::Sha256::new();
+    std::io::copy(&mut file, &mut hasher)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    Ok(format!("{:x}", hasher.finalize()))
 }
 
 fn write_files(dir: &Path, report: &Report) -> Result<Vec<PathBuf>> {
@@ -296,7 +351,7 @@ pub fn text(report: &Report) -> String {
         let reference = REFERENCE
             .iter()
             .find(|(split, model, _)| *split == r.split && *model == "random forest")
-            .filter(|_| r.model == Model::Reference)
+            .filter(|_| r.model == Model::Reference && report.reference_file)
             .map_or("–".to_string(), |(_, _, a)| format!("{:.1} %", 100.0 * a));
         let lo = r.accuracies.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = r
@@ -316,11 +371,20 @@ pub fn text(report: &Report) -> String {
             100.0 * hi
         );
     }
-    let _ = writeln!(
-        s,
-        "(reference: scikit-learn on the same file, one split each; its SVM: {:.1} % random)",
-        100.0 * REFERENCE[1].2
-    );
+    if report.reference_file {
+        let _ = writeln!(
+            s,
+            "(reference: scikit-learn on this file, {} (matched by SHA-256), one split each; its SVM: {:.1} % random)",
+            REFERENCE_FILE.0,
+            100.0 * REFERENCE[1].2
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "(no reference: the reference figures were measured on {}, and this file's SHA-256 differs)",
+            REFERENCE_FILE.0
+        );
+    }
     if let Some(first) = report.held_out.first() {
         let _ = writeln!(s, "objects held out with seed 0: {}", first.join(", "));
     }
