@@ -26,8 +26,11 @@ use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 
 pub mod commands;
+pub mod csv_table;
+pub mod errors;
 pub mod evals;
 pub mod experiments;
+pub mod outputs;
 pub mod plot;
 pub mod training;
 

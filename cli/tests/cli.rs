@@ -68,6 +68,86 @@ fn check_prints_the_resolved_pipeline() {
 }
 
 #[test]
+fn every_preset_passes_check_with_its_stages_started() {
+    for p in gentlegrip_cli::presets().unwrap() {
+        let o = gentlegrip(&["check", p.to_str().unwrap()]);
+        assert!(o.status.success(), "{}: {}", p.display(), stderr(&o));
+        assert!(
+            stdout(&o).contains("started       every stage"),
+            "{}",
+            stdout(&o)
+        );
+    }
+}
+
+/// `check` and `run` both refuse `text` at `key`, naming `needle` exactly once.
+fn check_and_run_refuse(name: &str, text: &str, key: &str, needle: &str) {
+    let f = temp_file(name, text);
+    for cmd in ["check", "run"] {
+        let o = gentlegrip(&[cmd, f.to_str().unwrap()]);
+        assert_located_failure(&o, &f, &[&format!("key `{key}`"), needle]);
+        assert_eq!(
+            stderr(&o).matches(needle).count(),
+            1,
+            "{cmd}: each message once: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn check_refuses_what_run_refuses_at_start() {
+    let preset_text =
+        |name: &str| std::fs::read_to_string(gentlegrip_cli::pipelines_dir().join(name)).unwrap();
+    // The LSTM detector without its `weights` key.
+    let models = gentlegrip_cli::pipelines_dir().join("../models/");
+    let lstm = preset_text("biotac-lstm-pid.toml").replace(
+        "type = \"lstm_slip\"                  # eq 3: non-contact / contact / slip\nweights = \"../models/biotac-detector.bpk\"",
+        "type = \"lstm_slip\"",
+    );
+    let lstm = lstm.replace("\"../models/", &format!("\"{}", models.display()));
+    assert!(
+        !lstm.contains("lstm_slip\"                  #"),
+        "edit applied"
+    );
+    check_and_run_refuse(
+        "no-weights.toml",
+        &lstm,
+        "detector",
+        "no trained detector loaded",
+    );
+    // OptoForce low-pass above half its 333 Hz sample rate.
+    let opto = preset_text("baseline-robotiq-optoforce.toml").replace(
+        "report = \"newtons\"",
+        "report = \"newtons\"\nlowpass_hz = 200.0",
+    );
+    check_and_run_refuse(
+        "nyquist.toml",
+        &opto,
+        "sensor",
+        "lowpass_hz must lie below half of rate_hz",
+    );
+    // A calibration of 3 taxels for the 4-taxel magnetic fingertip.
+    let mut cal: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    cal["taxels"].as_array_mut().unwrap().truncate(3);
+    let cal_file = temp_file("cal3.json", &cal.to_string());
+    let magnetic = preset_text("baseline-magnetic.toml")
+        .replace("calibration/magnetic-sim.json", cal_file.to_str().unwrap());
+    check_and_run_refuse(
+        "three-taxels.toml",
+        &magnetic,
+        "estimators[0]",
+        "taxel count differs",
+    );
+}
+
+#[test]
 fn run_holds_the_apple_with_the_baseline() {
     let o = gentlegrip(&[
         "run",
@@ -182,7 +262,29 @@ fn missing_file_fails() {
 fn experiment_list_names_the_built_in_experiments() {
     let o = gentlegrip(&["experiment", "list"]);
     assert!(o.status.success());
-    assert!(stdout(&o).contains("gentle-grasping"), "{}", stdout(&o));
+    let listed: Vec<String> = stdout(&o)
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect();
+    // Every experiment the command line runs is listed, and nothing else.
+    let help = stdout(&gentlegrip(&["experiment", "--help"]));
+    let runnable: Vec<String> = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .filter(|n| n != "list" && n != "help")
+        .collect();
+    assert_eq!(listed, runnable, "{help}");
+    for name in [
+        "gentle-grasping",
+        "deformable-com",
+        "multi-finger",
+        "biotac-detector-grid",
+    ] {
+        assert!(listed.iter().any(|l| l == name), "{name}: {listed:?}");
+    }
 }
 
 #[test]
@@ -351,6 +453,11 @@ fn eval_bts3_scores_both_splits_and_names_bad_files() {
         out.contains("120 grasps (40 slipped) of 10 objects"),
         "{out}"
     );
+    // Not the palm-down recording: its reference figures are not printed beside ours.
+    assert!(
+        out.contains("no reference") && !out.contains("92.6 %") && !out.contains("89.2 %"),
+        "{out}"
+    );
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     let results = report["results"].as_array().unwrap();
@@ -359,8 +466,29 @@ fn eval_bts3_scores_both_splits_and_names_bad_files() {
         // Twelve electrodes separate the classes exactly: every model finds them.
         assert!(r["mean"].as_f64().unwrap() > 0.95, "{r}");
     }
-    // Bad files: a missing column, a non-numeric value, an unknown label.
+    // Files no accuracy means anything on: one class, electrodes that never change.
     let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let one_class: Vec<String> = lines.iter().map(|l| l.replacen(",1,", ",0,", 1)).collect();
+    for l in lines.iter_mut().skip(1) {
+        let (label, _) = l.split_at(l.find(',').unwrap() + 2);
+        *l = format!("{label}{}", ",2000".repeat(72));
+    }
+    for (bad, needle) in [
+        (one_class.join("\n"), "all 120 grasp(s) held"),
+        (lines.join("\n"), "no electrode value changes"),
+    ] {
+        let path = dir.join("uninformative.csv");
+        std::fs::write(&path, bad).unwrap();
+        let o = gentlegrip(&["eval", "bts3", "--data", path.to_str().unwrap()]);
+        assert!(!o.status.success());
+        let err = stderr(&o);
+        assert!(
+            err.contains("uninformative.csv") && err.contains(needle),
+            "{needle}: {err}"
+        );
+    }
+    // Bad files: a missing column, a non-numeric value, an unknown label.
     for (bad, needle) in [
         (text.replacen(",th_biotac_24", "", 1), "header column 74"),
         (text.replacen(",2", ",2x", 1), ":2: column"),
@@ -406,6 +534,12 @@ fn eval_bts3_on_the_real_recordings_when_present() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["grasps"], 1276);
+    assert_eq!(report["reference_file"], true);
+    let out = stdout(&o);
+    assert!(
+        out.contains("92.6 %") && out.contains("matched by SHA-256"),
+        "{out}"
+    );
     for r in report["results"].as_array().unwrap() {
         // Far above the 52 % of always answering "held".
         assert!(r["mean"].as_f64().unwrap() > 0.7, "{r}");
@@ -414,14 +548,16 @@ fn eval_bts3_on_the_real_recordings_when_present() {
 
 #[test]
 fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
+    // `--out` an existing folder: the weights go inside it under the default name.
     let dir = std::env::temp_dir().join(format!("gentlegrip-lstm-{}", std::process::id()));
-    let weights = dir.join("det.bpk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let weights = dir.join("biotac-detector.bpk");
     let w = weights.to_str().unwrap();
     let o = gentlegrip(&[
         "train",
         "biotac-detector",
         "--out",
-        w,
+        dir.to_str().unwrap(),
         "--episodes",
         "1",
         "--every",
@@ -441,9 +577,10 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
         out.contains("held-out 10 %") && out.contains("material accuracy"),
         "{out}"
     );
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("det.metrics.json")).unwrap())
-            .unwrap();
+    let metrics: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("biotac-detector.metrics.json")).unwrap(),
+    )
+    .unwrap();
     let losses = metrics["losses"]["classification"].as_array().unwrap();
     assert_eq!(losses.len(), 4);
     // A trained head beats always answering the commonest contact event.
@@ -486,7 +623,7 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
     let bytes = std::fs::read(&weights).unwrap();
     let cut = dir.join("cut.bpk");
     std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
-    std::fs::copy(dir.join("det.json"), dir.join("cut.json")).unwrap();
+    std::fs::copy(dir.join("biotac-detector.json"), dir.join("cut.json")).unwrap();
     let o = gentlegrip(&[
         "eval",
         "biotac-detector",
@@ -501,7 +638,7 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
     );
     let other = dir.join("other.bpk");
     std::fs::copy(&weights, &other).unwrap();
-    let arch = std::fs::read_to_string(dir.join("det.json"))
+    let arch = std::fs::read_to_string(dir.join("biotac-detector.json"))
         .unwrap()
         .replace("\"hidden\": 32", "\"hidden\": 16");
     std::fs::write(dir.join("other.json"), arch).unwrap();
@@ -517,6 +654,18 @@ fn train_and_eval_biotac_detector_smoke_and_bad_weights() {
         "{}",
         stderr(&o)
     );
+}
+
+#[test]
+fn eval_biotac_detector_refuses_every_zero() {
+    let o = gentlegrip(&["eval", "biotac-detector", "--every", "0"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("'--every <EVERY>'") && err.contains("0 is not in 1.."),
+        "{err}"
+    );
+    assert!(!stdout(&o).contains("windows"), "{}", stdout(&o));
 }
 
 #[test]
@@ -665,11 +814,129 @@ fn batch_writes_tables() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("apple") && out.contains("4 trial(s)"), "{out}");
+    // The chip breaks in every trial: no f_g or t_g to average, printed "–" as the
+    // experiments print it, never "NaN ± NaN".
+    let chip = out.lines().find(|l| l.contains("potato-chip")).unwrap();
+    assert!(!out.contains("NaN") && chip.contains('–'), "{out}");
     let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json.as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn batch_csv_keeps_an_awkward_object_name_in_one_field() {
+    let name = "a,\"b\"\nc";
+    let catalog = temp_file(
+        "awkward-catalog.toml",
+        "name = \"awkward\"\n[[objects]]\nname = \"a,\\\"b\\\"\\nc\"\nmass_kg = 0.1\nwidth_m = 0.05\nradius_m = 0.02\nelastic_modulus_pa = 1e6\nfriction_static = 0.5\nfriction_kinetic = 0.4\n",
+    );
+    let dir = std::env::temp_dir().join(format!("gentlegrip-awkward-{}", std::process::id()));
+    let o = gentlegrip(&[
+        "batch",
+        "--pipeline",
+        &preset("baseline-constant-force.toml"),
+        "--catalog",
+        catalog.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (file, rows) in [("trials.csv", 2), ("summary.csv", 1)] {
+        let mut r = csv::Reader::from_path(dir.join(file)).unwrap();
+        let objects = r
+            .headers()
+            .unwrap()
+            .iter()
+            .position(|h| h == "object")
+            .unwrap();
+        let records: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+        assert_eq!(records.len(), rows, "{file}");
+        for rec in &records {
+            assert_eq!(&rec[objects], name, "{file}");
+        }
+    }
+}
+
+#[test]
+fn unwritable_outputs_fail_before_the_work() {
+    let plain = temp_file("plain-file", "not a folder");
+    let under = |name: &str| plain.join(name).to_str().unwrap().to_string();
+    let base = preset("baseline-constant-force.toml");
+    let bts3 = temp_file("bts3-for-outputs.csv", "");
+    synthetic_bts3(&bts3);
+    let cases: Vec<Vec<String>> = vec![
+        vec!["run".into(), base.clone(), "--csv".into(), under("t.csv")],
+        vec!["run".into(), base.clone(), "--plot".into(), under("t.svg")],
+        vec![
+            "batch".into(),
+            "--pipeline".into(),
+            base.clone(),
+            "--objects".into(),
+            "apple".into(),
+            "--trials".into(),
+            "1".into(),
+            "--out".into(),
+            under("batch"),
+        ],
+        vec![
+            "calibrate".into(),
+            "magnetic".into(),
+            "--out".into(),
+            under("c.json"),
+        ],
+        vec![
+            "calibrate".into(),
+            "magnetic".into(),
+            "--write-session".into(),
+            under("s.csv"),
+        ],
+        vec![
+            "experiment".into(),
+            "gentle-grasping".into(),
+            "--trials".into(),
+            "1".into(),
+            "--objects".into(),
+            "potato-chip".into(),
+            "--out".into(),
+            under("exp"),
+        ],
+        vec![
+            "experiment".into(),
+            "biotac-detector-grid".into(),
+            "--out".into(),
+            under("grid"),
+        ],
+        vec![
+            "train".into(),
+            "biotac-detector".into(),
+            "--out".into(),
+            under("w.bpk"),
+        ],
+        vec![
+            "eval".into(),
+            "bts3".into(),
+            "--data".into(),
+            bts3.to_str().unwrap().into(),
+            "--out".into(),
+            under("bts3"),
+        ],
+    ];
+    for args in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = gentlegrip(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let err = stderr(&o);
+        // The check's own message: the work (and its printed report) never began.
+        assert!(
+            err.contains("is not writable") && err.contains("plain-file"),
+            "{args:?}: {err}"
+        );
+        assert!(stdout(&o).is_empty(), "{args:?}: {}", stdout(&o));
+    }
 }
 
 #[test]

@@ -12,12 +12,15 @@
 //! - [`Scenario`]: timed phases (grasp, lift, hold, release) with arm motion.
 //! - [`SimRun`]: a world, a pipeline and a scenario stepped together, scored
 //!   into a [`TrialOutcome`] with a time series.
+//! - [`start_check`]: build and start a pipeline's stages as a trial would, then
+//!   stop them (the start-time half of `gentlegrip check`).
 //!
 //! Deterministic for a seed: the only randomness is the sensor noise, drawn from
 //! a ChaCha stream seeded from the trial seed; the wall clock is never read.
 
 pub mod batch;
 mod catalog;
+mod check;
 mod classes;
 mod error;
 mod files;
@@ -31,6 +34,7 @@ pub mod stats;
 mod world;
 
 pub use catalog::Catalog;
+pub use check::{StartCheck, start_check};
 pub use classes::{ClassCatalog, ObjectClass, Spread};
 pub use error::SimError;
 pub use force_sensor::SimForceSensor;
@@ -38,7 +42,7 @@ pub use hand::{
     FingerDrive, HandLink, HandModel, JawModel, MAX_FINGERS, RobotiqModel, Side, SimParallelJaw,
     SimRobotiq3f, SimTorqueHand, TorqueHandModel,
 };
-pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec};
+pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec, PhysicalRange};
 pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome};
 pub use scenario::{Phase, PhaseKind, Scenario};
 pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};
