@@ -38,6 +38,7 @@ impl GripperActuator for BenchGripper {
             max_command_rate_hz: 1000.0,
             has_wrist: false,
             wrist_limit_rad: 0.0,
+            force_limit: gentlegrip_core::ForceLimit::Device { rate_hz: 1000.0 },
         }
     }
     fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError> {
