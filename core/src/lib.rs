@@ -29,6 +29,7 @@ pub mod handoff;
 pub mod msg;
 pub mod noise_floor;
 pub mod pipeline;
+pub mod read_capped;
 pub mod registry;
 pub mod resources;
 pub mod spec;

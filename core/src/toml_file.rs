@@ -207,11 +207,13 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, File
     })
 }
 
-/// Read and deserialize a file; the error names the file.
+/// Read and deserialize a file (at most [`crate::read_capped::CONFIG_FILE_MAX_BYTES`]);
+/// the error names the file.
 pub fn read<T: DeserializeOwned>(path: impl AsRef<Path>) -> Result<(T, String), FileError> {
     let path = path.as_ref();
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| FileError {
+    let text = crate::read_capped::read_text(path, crate::read_capped::CONFIG_FILE_MAX_BYTES)
+        .map_err(|e| FileError {
         origin: origin.clone(),
         line: 0,
         column: 0,

@@ -40,5 +40,5 @@ pub use hand::{
 };
 pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec};
 pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome};
-pub use scenario::{Phase, PhaseKind, Scenario};
+pub use scenario::{MAX_SCENARIO_DURATION_S, Phase, PhaseKind, Scenario};
 pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};

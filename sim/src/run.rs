@@ -23,7 +23,17 @@ pub const PHYSICS_STEP: Time = Time::from_millis(1);
 /// most three; absent fingers read NaN).
 pub const TRACE_FINGERS: usize = 3;
 
-/// One row of a trial's time series, taken at every control tick.
+/// The most rows a trial's time series holds: 65,536 (about 11 MB of [`TraceRow`]s).
+///
+/// Every built-in scenario fits whole at any control rate (the longest runs 43 s,
+/// and the world ticks the pipeline at most once per 1 ms physics step). A longer
+/// run keeps every second row each time its trace fills and from then on records
+/// every second tick of those it did, so the trace still spans the whole run at a
+/// uniform, coarser spacing while its memory stays bounded.
+pub const TRACE_MAX_ROWS: usize = 1 << 16;
+
+/// One row of a trial's time series, taken at every control tick (every
+/// 2^k-th tick of a run longer than [`TRACE_MAX_ROWS`] ticks).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct TraceRow {
     /// Time, seconds.
@@ -91,7 +101,8 @@ pub struct TrialOutcome {
     /// f_g: mean true grip force over the final hold phase, newtons.
     pub mean_hold_force_n: f64,
     /// t_g: time from first contact (true force above 0.05 N) until the true grip
-    /// force first comes within 5 % of f_g, seconds (NaN without a trace or contact).
+    /// force first comes within 5 % of f_g, seconds (NaN without a trace or contact),
+    /// to the trace's row spacing (one tick unless the run outgrew [`TRACE_MAX_ROWS`]).
     pub time_to_grip_s: f64,
     /// The true minimum per-finger force that holds the object at its final mass:
     /// the F solving 2 (μF + τA(F)) = m g, newtons.
@@ -135,6 +146,15 @@ pub struct SimRun {
     next_tick: Time,
     trace: Vec<TraceRow>,
     record: bool,
+    /// Ticks the scenario needs (an upper estimate).
+    trace_ticks: usize,
+    /// Rows the trace may hold: `trace_ticks`, at most [`TRACE_MAX_ROWS`]; a run
+    /// longer than that thins its trace when full.
+    trace_limit: usize,
+    /// A row is recorded every this many ticks (doubles each time the trace thins).
+    trace_every: u64,
+    /// Ticks run so far.
+    ticks_run: u64,
     max_force_n: f64,
     max_indentation_m: f64,
     hold_force_sum: f64,
@@ -238,6 +258,7 @@ impl SimRun {
         )?;
         let end = scenario.duration();
         let ticks = end.as_nanos() / pipeline.period().as_nanos().max(1) + 2;
+        let ticks = usize::try_from(ticks).unwrap_or(usize::MAX);
         let hold_start = scenario.start_of_last(PhaseKind::Hold).unwrap_or(end);
         let lift_start = scenario
             .start_of_last(PhaseKind::Lift)
@@ -269,8 +290,12 @@ impl SimRun {
             now: Time::ZERO,
             end,
             next_tick: Time::ZERO,
-            trace: Vec::with_capacity(usize::try_from(ticks).unwrap_or(0)),
+            trace: Vec::with_capacity(ticks.min(TRACE_MAX_ROWS)),
             record: true,
+            trace_ticks: ticks,
+            trace_limit: ticks.min(TRACE_MAX_ROWS),
+            trace_every: 1,
+            ticks_run: 0,
             max_force_n: 0.0,
             max_indentation_m: 0.0,
             hold_force_sum: 0.0,
@@ -302,6 +327,41 @@ impl SimRun {
         self.record = false;
         self.trace = Vec::new();
         self
+    }
+
+    /// Hold at most `rows` (≥ 2) rows of time series instead of [`TRACE_MAX_ROWS`],
+    /// thinning it as a longer run does. Allocates.
+    pub fn with_trace_rows(mut self, rows: usize) -> Self {
+        self.trace_limit = self.trace_ticks.min(rows.max(2));
+        self.trace = Vec::with_capacity(self.trace_limit);
+        self
+    }
+
+    /// Whether this tick's row goes into the trace; thins a full trace to every
+    /// second row first when the run is longer than the trace holds. Real-time
+    /// safe (moves rows within the trace's buffer).
+    fn trace_this_tick(&mut self) -> bool {
+        let tick = self.ticks_run;
+        self.ticks_run += 1;
+        if !self.record || tick % self.trace_every != 0 {
+            return false;
+        }
+        if self.trace.len() < self.trace_limit {
+            return true;
+        }
+        if self.trace_ticks <= self.trace_limit {
+            // The scenario's own length, reached: nothing more to keep (as before the cap).
+            return false;
+        }
+        // Rows sit at ticks 0, e, 2e, …; keeping the even ones leaves ticks 0, 2e,
+        // 4e, …, and this tick (a full, even number of rows times e) is the next.
+        let kept = self.trace.len().div_ceil(2);
+        for k in 0..kept {
+            self.trace[k] = self.trace[2 * k];
+        }
+        self.trace.truncate(kept);
+        self.trace_every *= 2;
+        true
     }
 
     /// Whether the scenario has ended.
@@ -356,9 +416,10 @@ impl SimRun {
         self.next_tick += self.pipeline.period();
         let task = self.scenario.task_at(self.now);
         let truth = *self.world.truth();
+        let record = self.trace_this_tick();
         let r = self.pipeline.tick(self.now, &task);
         self.faulted_ticks += u64::from(r.fault.is_some());
-        if self.record && self.trace.len() < self.trace.capacity() {
+        if record {
             let target = match r.target.fingers[0] {
                 FingerSetpoint::Force(f) => f,
                 _ => f64::NAN,

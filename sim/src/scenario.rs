@@ -8,6 +8,14 @@ use gentlegrip_core::{TaskContext, TaskPhase, Time};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// The longest a scenario may run in total, seconds of simulated time: one hour.
+///
+/// The longest built-in protocol runs 43 s and `gentlegrip run --hold-s` offers
+/// holds of up to an hour, so an hour covers every use; at the 1 kHz physics
+/// step that is 3.6 million steps (seconds of wall time), and the trace of a run
+/// stays bounded however long it is ([`crate::run::TRACE_MAX_ROWS`]).
+pub const MAX_SCENARIO_DURATION_S: f64 = 3600.0;
+
 /// A phase name as written in a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -154,10 +162,11 @@ impl Scenario {
                     KeySegment::Key(key.into()),
                 ]
             };
-            if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= 1.0e6) {
+            if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= MAX_SCENARIO_DURATION_S)
+            {
                 return Err((
                     at("duration_s"),
-                    format!("{} is outside (0, 1e6] s", p.duration_s),
+                    format!("{} is outside (0, {MAX_SCENARIO_DURATION_S}] s", p.duration_s),
                 ));
             }
             if !(p.lift_speed_m_per_s.is_finite() && p.lift_speed_m_per_s.abs() <= 1.0) {
@@ -190,6 +199,15 @@ impl Scenario {
                     format!("{} is outside [-1000, 1000] N", p.push_force_n),
                 ));
             }
+        }
+        let total_s: f64 = self.phases.iter().map(|p| p.duration_s).sum();
+        if total_s > MAX_SCENARIO_DURATION_S {
+            return Err((
+                vec![KeySegment::Key("phases".into())],
+                format!(
+                    "the phases last {total_s} s in all; a scenario may last at most {MAX_SCENARIO_DURATION_S} s"
+                ),
+            ));
         }
         Ok(())
     }
@@ -321,6 +339,20 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("at least one phase"), "{e}");
+    }
+
+    #[test]
+    fn long_phases_and_long_scenarios_are_refused() {
+        // A 1e6 s phase once passed and grew the trace without bound.
+        let text = "name = \"x\"\n[[phases]]\nkind = \"hold\"\nduration_s = 1e6\n";
+        let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("phases[0].duration_s") && e.contains("3600"), "{e}");
+        let mut s = Scenario::grasp_lift_hold();
+        assert!(s.validate().is_ok());
+        s = s.with_hold_s(MAX_SCENARIO_DURATION_S);
+        let (path, why) = s.validate().unwrap_err();
+        assert_eq!(toml_file::path_text(&path), "phases");
+        assert!(why.contains("at most 3600 s"), "{why}");
     }
 
     #[test]

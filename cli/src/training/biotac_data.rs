@@ -32,6 +32,14 @@ pub const FEATURES: usize = 23;
 /// Relative speed above which a touching finger's window is "slip", m/s.
 pub const SLIP_SPEED_M_PER_S: f64 = 1e-3;
 
+/// Most episodes per object (`--episodes`): 100, 25 times the default.
+pub const MAX_EPISODES: u64 = 100;
+
+/// Most values a dataset may hold: 2^28 f32 (1 GiB). Its size grows with the
+/// episodes, the window length and one over `--every`; past this the build stops
+/// with an error instead of exhausting memory.
+pub const MAX_DATASET_VALUES: usize = 1 << 28;
+
 /// How windows are cut.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Windowing {
@@ -164,6 +172,12 @@ pub fn build(episodes: u64, seed: u64, cut: Windowing, progress: &dyn Fn(u64)) -
         for e in 0..episodes {
             let s = gentlegrip_sim::batch::trial_seed(seed, (k as u64) << 16 | e);
             episode(object, s, cut, &mut data)?;
+            if data.values.len() > MAX_DATASET_VALUES {
+                anyhow::bail!(
+                    "the dataset outgrew {MAX_DATASET_VALUES} values (1 GiB) after {} windows; use fewer episodes, a shorter window or a larger --every",
+                    data.len()
+                );
+            }
             done += 1;
             progress(done);
         }

@@ -115,8 +115,11 @@ pub fn split(d: &Dataset, share: f64, seed: u64) -> (Dataset, Dataset) {
 }
 
 fn simulate(episodes: u64, seed: u64, cut: Windowing, progress: bool) -> Result<Dataset> {
-    if episodes == 0 {
-        bail!("--episodes must be at least 1");
+    if !(1..=biotac_data::MAX_EPISODES).contains(&episodes) {
+        bail!(
+            "--episodes {episodes} is outside 1..={}",
+            biotac_data::MAX_EPISODES
+        );
     }
     let b = bar(12 * episodes, progress, "simulating");
     let data = biotac_data::build(episodes, seed, cut, &|n| b.set_position(n))?;
@@ -126,9 +129,14 @@ fn simulate(episodes: u64, seed: u64, cut: Windowing, progress: bool) -> Result<
 
 /// Build the dataset, train, save, score.
 pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
-    if opts.window == 0 || opts.stride == 0 || opts.every == 0 {
-        bail!("--window, --stride and --every must be at least 1");
+    if opts.every == 0 {
+        bail!("--every must be at least 1");
     }
+    // Everything the command line sets is checked before the episodes are simulated.
+    Architecture::new(FEATURES, opts.window, opts.stride)
+        .validate()
+        .map_err(|why| anyhow::anyhow!("--window {} --stride {}: {why}", opts.window, opts.stride))?;
+    opts.settings.validate()?;
     let started = Instant::now();
     let cut = Windowing {
         window: opts.window,
@@ -149,11 +157,17 @@ pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
         opts.progress,
         "training",
     );
-    let (net, losses) = train::train(&mut arch, &train_set, s, &mut |stage, _, _, loss| {
+    let trained = train::train(&mut arch, &train_set, s, &mut |stage, _, _, loss| {
         b.set_message(format!("{stage} {loss:.4}"));
         b.inc(1);
     });
     b.finish_and_clear();
+    let (net, losses) = trained.with_context(|| {
+        format!(
+            "training for {} failed; nothing was written",
+            opts.out.display()
+        )
+    })?;
     let mut inference =
         Inference::new(&arch, &net).context("the trained encoder has no forget gate")?;
     files::save(&arch, net, &opts.out)?;

@@ -213,11 +213,14 @@ fn role_of(path: &[Seg]) -> Option<PluginKind> {
 }
 
 impl PipelineConfig {
-    /// Read and check a pipeline file. Every error names the file, line:column and key.
+    /// Read and check a pipeline file (at most
+    /// [`crate::read_capped::CONFIG_FILE_MAX_BYTES`]). Every error names the file,
+    /// line:column and key.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ConfigError> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError {
+        let text = crate::read_capped::read_text(path, crate::read_capped::CONFIG_FILE_MAX_BYTES)
+            .map_err(|e| ConfigError {
             origin: origin.clone(),
             line: 0,
             column: 0,

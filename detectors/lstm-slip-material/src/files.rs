@@ -45,19 +45,61 @@ pub fn save(
     })
 }
 
-/// Load a trained network on the inference device.
+/// Load a trained network on the inference device; its architecture must be
+/// within [`Architecture::validate`]'s bounds and its weights finite.
 pub fn load(weights: &Path) -> Result<(Architecture, DetectorNet), DetectorFileError> {
     let arch_file = architecture_path(weights);
     let err = |why: String| DetectorFileError::Architecture {
         file: arch_file.display().to_string(),
         why,
     };
-    let text = std::fs::read_to_string(&arch_file).map_err(|e| err(e.to_string()))?;
+    let text = gentlegrip_core::read_capped::read_text(
+        &arch_file,
+        gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES,
+    )
+    .map_err(|e| err(e.to_string()))?;
     let arch: Architecture = serde_json::from_str(&text).map_err(|e| err(e.to_string()))?;
-    if !arch.is_valid() {
-        return Err(err("sizes or normalisation out of range".into()));
-    }
+    // Sizes first: the network and the history are allocated from them.
+    arch.validate().map_err(err)?;
     let device = gentlegrip_burn::device();
     let net = gentlegrip_burn::load(DetectorNet::new(&arch, &device), weights)?;
     Ok((arch, net))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{MAX_STRIDE, MAX_WINDOW};
+
+    #[test]
+    fn oversized_architectures_are_refused_before_allocating() {
+        let dir = std::env::temp_dir().join(format!("gg-lstm-arch-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // Each once passed `check` and aborted `run` allocating tens of gigabytes.
+        let huge = 100_000_000;
+        let cases: [(&str, fn(&mut Architecture, usize)); 5] = [
+            ("window", |a, v| a.window = v),
+            ("stride", |a, v| a.stride = v),
+            ("hidden", |a, v| a.hidden = v),
+            ("head_hidden[1]", |a, v| a.head_hidden[1] = v),
+            ("features", |a, v| a.features = v),
+        ];
+        for (key, set) in cases {
+            let mut arch = Architecture::new(23, 32, 3);
+            set(&mut arch, huge);
+            let weights = dir.join(format!("{}.bpk", key.replace(['[', ']'], "")));
+            let text = serde_json::to_string(&arch).unwrap();
+            std::fs::write(architecture_path(&weights), text).unwrap();
+            // No weights file: the architecture is refused before it is looked for.
+            let e = load(&weights).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("`{key}` = {huge}")) && e.contains(".json"),
+                "{key}: {e}"
+            );
+        }
+        let mut arch = Architecture::new(23, MAX_WINDOW, MAX_STRIDE);
+        assert!(arch.validate().unwrap_err().contains("spans"));
+        arch.stride = 1;
+        assert_eq!(arch.validate(), Ok(()));
+    }
 }

@@ -51,19 +51,73 @@ impl Architecture {
         }
     }
 
-    /// Whether the sizes are usable.
+    /// Whether the sizes are usable (see [`Architecture::validate`]).
     pub fn is_valid(&self) -> bool {
-        self.features > 0
-            && self.window > 0
-            && self.stride > 0
-            && self.hidden > 0
-            && self.head_hidden.iter().all(|&h| h > 0)
-            && self.feature_mean.len() == self.features
-            && self.feature_std.len() == self.features
-            && self.feature_std.iter().all(|s| s.is_finite() && *s > 0.0)
-            && self.feature_mean.iter().all(|m| m.is_finite())
+        self.validate().is_ok()
+    }
+
+    /// Check every size against its bound and the normalisation for finite,
+    /// positive values; the error names the field and its allowed range. The
+    /// bounds keep what a file can make the detector allocate small (network
+    /// about 20 MB at most, history rings about 50 MB at most) instead of letting a
+    /// typo like `window = 100000000` abort the process.
+    pub fn validate(&self) -> Result<(), String> {
+        let sizes = [
+            ("features", self.features, MAX_FEATURES),
+            ("window", self.window, MAX_WINDOW),
+            ("stride", self.stride, MAX_STRIDE),
+            ("hidden", self.hidden, MAX_HIDDEN),
+            ("head_hidden[0]", self.head_hidden[0], MAX_HIDDEN),
+            ("head_hidden[1]", self.head_hidden[1], MAX_HIDDEN),
+        ];
+        for (key, value, max) in sizes {
+            if !(1..=max).contains(&value) {
+                return Err(format!("`{key}` = {value} is outside 1..={max}"));
+            }
+        }
+        let span = (self.window - 1) * self.stride + 1;
+        if span > MAX_SPAN {
+            return Err(format!(
+                "`window` × `stride` spans {span} samples; at most {MAX_SPAN} (100 s of a 100 Hz sensor)"
+            ));
+        }
+        for (key, v) in [
+            ("feature_mean", &self.feature_mean),
+            ("feature_std", &self.feature_std),
+        ] {
+            if v.len() != self.features {
+                return Err(format!(
+                    "`{key}` has {} values; `features` is {}",
+                    v.len(),
+                    self.features
+                ));
+            }
+        }
+        if let Some(k) = self.feature_mean.iter().position(|m| !m.is_finite()) {
+            return Err(format!("`feature_mean[{k}]` is not finite"));
+        }
+        if let Some(k) = self
+            .feature_std
+            .iter()
+            .position(|s| !(s.is_finite() && *s > 0.0))
+        {
+            return Err(format!("`feature_std[{k}]` is not a finite positive number"));
+        }
+        Ok(())
     }
 }
+
+/// Most input features per sample (BioTac: 23).
+pub const MAX_FEATURES: usize = 256;
+/// Longest window l, samples (Table 1: at most 48).
+pub const MAX_WINDOW: usize = 512;
+/// Largest stride, sensor samples per window step (100: 1 Hz from a 100 Hz sensor).
+pub const MAX_STRIDE: usize = 100;
+/// Most sensor samples one window spans, (l − 1) · stride + 1: the history each
+/// finger keeps.
+pub const MAX_SPAN: usize = 10_000;
+/// Widest latent |h| and head layer (ours: 32 and 32, 16).
+pub const MAX_HIDDEN: usize = 512;
 
 /// Three fully connected layers: ReLU, ReLU, then logits (softmax in the loss).
 #[derive(Module, Debug)]

@@ -98,6 +98,103 @@ pub struct TrainSettings {
     pub seed: u64,
 }
 
+/// Largest Adam learning rate accepted (past 1 a step overshoots any weight scale).
+pub const MAX_LEARNING_RATE: f64 = 1.0;
+/// Most windows per batch.
+pub const MAX_BATCH: usize = 1024;
+/// Most epochs per stage.
+pub const MAX_EPOCHS: usize = 10_000;
+
+impl TrainSettings {
+    /// Check every setting against its range before any work: a NaN, infinite,
+    /// zero or negative learning rate trains a network of NaN (or nothing) that
+    /// would still be saved and run.
+    pub fn validate(&self) -> Result<(), TrainError> {
+        let lr = self.learning_rate;
+        if !(lr.is_finite() && lr > 0.0 && lr <= MAX_LEARNING_RATE) {
+            return Err(TrainError::Setting {
+                key: "learning_rate",
+                value: lr.to_string(),
+                allowed: format!("a finite number in (0, {MAX_LEARNING_RATE}]"),
+            });
+        }
+        if !(1..=MAX_BATCH).contains(&self.batch) {
+            return Err(TrainError::Setting {
+                key: "batch",
+                value: self.batch.to_string(),
+                allowed: format!("1..={MAX_BATCH} windows"),
+            });
+        }
+        for (key, epochs) in [
+            ("autoencoder_epochs", self.autoencoder_epochs),
+            ("head_epochs", self.head_epochs),
+        ] {
+            if epochs > MAX_EPOCHS {
+                return Err(TrainError::Setting {
+                    key,
+                    value: epochs.to_string(),
+                    allowed: format!("0..={MAX_EPOCHS}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Why training did not produce a network.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrainError {
+    /// A setting is outside its range (checked before any work).
+    #[error("training setting `{key}` = {value} is outside its range: {allowed}")]
+    Setting {
+        /// The setting.
+        key: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed range.
+        allowed: String,
+    },
+    /// The architecture is out of bounds or does not fit the data.
+    #[error("detector architecture: {0}")]
+    Architecture(String),
+    /// A training window holds a NaN or an infinity.
+    #[error("training window {window} holds a NaN or infinite value")]
+    NonFiniteData {
+        /// 0-based window index.
+        window: usize,
+    },
+    /// The loss became NaN or infinite: the weights are lost, so training stops
+    /// rather than save them.
+    #[error(
+        "the {stage} loss became {loss} in epoch {epoch} (a learning rate too high, or non-finite data); training stopped"
+    )]
+    NonFiniteLoss {
+        /// The stage: `encoder-decoder` or `heads`.
+        stage: &'static str,
+        /// 1-based epoch of the stage.
+        epoch: usize,
+        /// The loss of the batch that went non-finite.
+        loss: f64,
+    },
+}
+
+/// A batch's loss as a number, or the error that stops training when it is not finite.
+fn finite_loss(loss: Tensor<1>, stage: &'static str, epoch: usize) -> Result<f64, TrainError> {
+    let value = loss
+        .try_into_scalar::<f32>()
+        .map_or(f64::NAN, f64::from);
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(TrainError::NonFiniteLoss {
+            stage,
+            epoch: epoch + 1,
+            loss: value,
+        })
+    }
+}
+
 impl Default for TrainSettings {
     fn default() -> Self {
         TrainSettings {
@@ -140,21 +237,36 @@ fn labels(values: &[usize], idx: &[usize], device: &Device) -> Tensor<1, Int> {
 }
 
 /// Train a network for `arch` (its normalisation is set from `data`) and return it
-/// on the inference device with the losses.
+/// on the inference device with the losses. The settings and the architecture's
+/// sizes are checked before any work; a loss that turns NaN or infinite stops
+/// training with [`TrainError::NonFiniteLoss`].
 pub fn train(
     arch: &mut Architecture,
     data: &Dataset,
     settings: &TrainSettings,
     progress: Progress<'_>,
-) -> (DetectorNet, TrainReport) {
+) -> Result<(DetectorNet, TrainReport), TrainError> {
+    settings.validate()?;
+    if (data.window, data.features) != (arch.window, arch.features) {
+        return Err(TrainError::Architecture(format!(
+            "windows of {} × {} values for a network of {} × {}",
+            data.window, data.features, arch.window, arch.features
+        )));
+    }
+    if let Some(k) = data.values.iter().position(|v| !v.is_finite()) {
+        return Err(TrainError::NonFiniteData {
+            window: k / (data.window * data.features).max(1),
+        });
+    }
     let (mean, std) = data.normalisation();
     arch.feature_mean = mean;
     arch.feature_std = std;
+    arch.validate().map_err(TrainError::Architecture)?;
     let device = gentlegrip_burn::training_device();
     device.seed(settings.seed);
     let mut net = DetectorNet::new(arch, &device);
     let mut report = TrainReport::default();
-    let batch = settings.batch.max(1);
+    let batch = settings.batch;
 
     let mut adam = AdamConfig::new().init();
     for epoch in 0..settings.autoencoder_epochs {
@@ -165,7 +277,7 @@ pub fn train(
             let h = net.encode(x.clone());
             let y = net.decode(h, data.window);
             let loss = (y - x).powi_scalar(2).mean();
-            sum += f64::from(loss.clone().into_scalar::<f32>());
+            sum += finite_loss(loss.clone(), "encoder-decoder", epoch)?;
             n += 1.0;
             let grads = GradientsParams::from_grads(loss.backward(), &net);
             net = adam.step(settings.learning_rate, net, grads);
@@ -217,7 +329,7 @@ pub fn train(
                 heads.material.forward(h),
                 labels(&data.materials, idx, &device),
             );
-            sum += f64::from(loss.clone().into_scalar::<f32>());
+            sum += finite_loss(loss.clone(), "heads", epoch)?;
             n += 1.0;
             let grads = GradientsParams::from_grads(loss.backward(), &heads);
             heads = adam.step(settings.learning_rate, heads, grads);
@@ -231,7 +343,7 @@ pub fn train(
         material: heads.material,
         ..autoencoder
     };
-    (net, report)
+    Ok((net, report))
 }
 
 /// Accuracy and confusion matrices (rows: truth, columns: prediction).
@@ -283,4 +395,87 @@ pub fn evaluate(inference: &mut Inference, data: &Dataset) -> Evaluation {
         .sum::<usize>() as f64
         / n;
     e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Four windows of 4 samples × 2 features, two of each class.
+    fn tiny() -> (Architecture, Dataset) {
+        let mut arch = Architecture::new(2, 4, 1);
+        arch.hidden = 4;
+        arch.head_hidden = [4, 4];
+        let mut data = Dataset::new(4, 2);
+        for w in 0..4 {
+            let values: Vec<f32> = (0..8).map(|i| (i * (w + 1)) as f32).collect();
+            data.push(&values, w % 2, w % 2);
+        }
+        (arch, data)
+    }
+
+    #[test]
+    fn bad_settings_are_refused_before_any_work() {
+        let (mut arch, data) = tiny();
+        for (lr, batch) in [(f64::NAN, 5), (f64::INFINITY, 5), (0.0, 5), (-1e-3, 5), (1e-3, 0)] {
+            let settings = TrainSettings {
+                learning_rate: lr,
+                batch,
+                ..TrainSettings::default()
+            };
+            let mut epochs_run = 0;
+            let e = train(&mut arch, &data, &settings, &mut |_, _, _, _| epochs_run += 1)
+                .err()
+                .unwrap_or_else(|| panic!("lr {lr}, batch {batch} trained"));
+            assert!(matches!(e, TrainError::Setting { .. }), "{e}");
+            assert_eq!(epochs_run, 0, "lr {lr}: no epoch may run");
+        }
+        let e = TrainSettings {
+            learning_rate: f64::NAN,
+            ..TrainSettings::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("learning_rate") && e.to_string().contains("NaN"), "{e}");
+    }
+
+    #[test]
+    fn non_finite_data_and_losses_stop_training() {
+        let (mut arch, mut data) = tiny();
+        data.values[13] = f32::NAN;
+        let settings = TrainSettings {
+            autoencoder_epochs: 1,
+            head_epochs: 1,
+            ..TrainSettings::default()
+        };
+        let e = train(&mut arch, &data, &settings, &mut |_, _, _, _| {})
+            .err()
+            .unwrap_or_else(|| panic!("trained on a NaN"));
+        assert_eq!(e, TrainError::NonFiniteData { window: 1 });
+        // A loss that went NaN names its stage and 1-based epoch.
+        let device = gentlegrip_burn::device();
+        let nan = Tensor::<1>::from_data(TensorData::new(vec![f32::NAN], [1]), &device);
+        let e = finite_loss(nan, "heads", 2).unwrap_err();
+        assert!(
+            matches!(e, TrainError::NonFiniteLoss { stage: "heads", epoch: 3, .. }),
+            "{e}"
+        );
+        let one = Tensor::<1>::from_data(TensorData::new(vec![1.5f32], [1]), &device);
+        assert_eq!(finite_loss(one, "heads", 0), Ok(1.5));
+    }
+
+    #[test]
+    fn a_tiny_network_trains() {
+        let (mut arch, data) = tiny();
+        let settings = TrainSettings {
+            autoencoder_epochs: 1,
+            head_epochs: 1,
+            batch: 2,
+            learning_rate: 1e-3,
+            seed: 1,
+        };
+        let (_, report) = train(&mut arch, &data, &settings, &mut |_, _, _, _| {}).unwrap();
+        assert_eq!(report.reconstruction.len(), 1);
+        assert!(report.classification[0].is_finite());
+    }
 }

@@ -9,14 +9,15 @@
 //! Other backends would come in behind features here; none is enabled.
 //!
 //! Weight files are burn records (burnpack). [`load`] tells a missing file, an
-//! unreadable or truncated one, and one written for another architecture apart,
-//! each naming the file.
+//! unreadable, truncated or oversized one, one written for another architecture,
+//! and one holding a NaN or infinite value apart, each naming the file.
 
 pub use burn;
 
-use burn::module::Module;
+use burn::module::{Module, ModuleVisitor, Param};
 use burn::store::{ModuleRecord, RecordError};
-use burn::tensor::Device;
+use burn::tensor::{Bytes, Device, Tensor};
+use gentlegrip_core::read_capped::{WEIGHTS_FILE_MAX_BYTES, read_bytes};
 use std::path::Path;
 
 /// The inference device: the flex CPU backend.
@@ -55,6 +56,14 @@ pub enum WeightsError {
         /// burn's reason.
         why: String,
     },
+    /// A tensor holds a NaN or an infinity (a diverged training run, a corrupt file).
+    #[error("{file}: tensor `{tensor}` holds a NaN or infinite value")]
+    NonFinite {
+        /// The file.
+        file: String,
+        /// The tensor's path in the module (`encoder.input_gate.input_transform.weight`).
+        tensor: String,
+    },
     /// The file cannot be written.
     #[error("{file}: cannot write weights ({why})")]
     Write {
@@ -81,22 +90,70 @@ pub fn save<M: Module>(module: M, path: &Path) -> Result<(), WeightsError> {
 }
 
 /// Load the parameters in `path` into `module` (built with the architecture the file
-/// must match).
+/// must match). The file is read up to [`WEIGHTS_FILE_MAX_BYTES`], and every tensor
+/// must be finite: a model with a NaN weight would otherwise run, and fail quietly.
 pub fn load<M: Module>(module: M, path: &Path) -> Result<M, WeightsError> {
     let file = path.display().to_string();
     if !path.exists() {
         return Err(WeightsError::Missing { file });
     }
-    let record = ModuleRecord::load(path).map_err(|e| WeightsError::Unreadable {
+    let unreadable = |why: String| WeightsError::Unreadable {
         file: file.clone(),
-        why: record_reason(&e),
-    })?;
-    module
+        why,
+    };
+    let bytes = read_bytes(path, WEIGHTS_FILE_MAX_BYTES).map_err(|e| unreadable(e.to_string()))?;
+    let record = ModuleRecord::from_bytes(Bytes::from_bytes_vec(bytes))
+        .map_err(|e| unreadable(record_reason(&e)))?;
+    let module = module
         .try_load_record(record)
         .map_err(|e| WeightsError::Architecture {
-            file,
+            file: file.clone(),
             why: record_reason(&e),
-        })
+        })?;
+    match first_non_finite(&module) {
+        Some(tensor) => Err(WeightsError::NonFinite { file, tensor }),
+        None => Ok(module),
+    }
+}
+
+/// The path of the first float parameter of `module` holding a NaN or an infinity.
+pub fn first_non_finite<M: Module>(module: &M) -> Option<String> {
+    let mut finder = NonFiniteFinder::default();
+    module.visit(&mut finder);
+    finder.found
+}
+
+/// Walks a module's parameters, remembering the path of the first non-finite one.
+#[derive(Default)]
+struct NonFiniteFinder {
+    path: Vec<String>,
+    found: Option<String>,
+}
+
+impl ModuleVisitor for NonFiniteFinder {
+    fn enter_module(&mut self, name: &str, _container_type: &str) {
+        self.path.push(name.to_string());
+    }
+
+    fn exit_module(&mut self, _name: &str, _container_type: &str) {
+        self.path.pop();
+    }
+
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if self.found.is_some() {
+            return;
+        }
+        // A value that cannot be read back counts as not finite: it cannot be trusted.
+        let finite = param
+            .val()
+            .is_finite()
+            .all()
+            .try_into_scalar::<bool>()
+            .unwrap_or(false);
+        if !finite {
+            self.found = Some(self.path.join("."));
+        }
+    }
 }
 
 fn record_reason(e: &RecordError) -> String {
@@ -128,6 +185,7 @@ pub fn shuffled(n: usize, seed: u64) -> Vec<usize> {
 mod tests {
     use super::*;
     use burn::nn::{Linear, LinearConfig};
+    use burn::tensor::TensorData;
 
     fn dir() -> std::path::PathBuf {
         std::env::temp_dir().join(format!("gentlegrip-burn-{}", std::process::id()))
@@ -158,6 +216,25 @@ mod tests {
         let e = load::<Linear>(LinearConfig::new(5, 3).init(&d), &path).unwrap_err();
         assert!(matches!(e, WeightsError::Architecture { .. }), "{e}");
         assert!(e.to_string().contains("linear.bpk"));
+    }
+
+    #[test]
+    fn a_weight_file_with_a_nan_is_refused_naming_file_and_tensor() {
+        let d = device();
+        let path = dir().join("nan.bpk");
+        let mut a = LinearConfig::new(2, 2).init(&d);
+        let values = TensorData::new(vec![1.0f32, f32::NAN, 0.5, 0.25], [2, 2]);
+        a.weight = Param::from_tensor(Tensor::from_data(values, &d));
+        save(a, &path).unwrap();
+        let e = load(LinearConfig::new(2, 2).init(&d), &path).unwrap_err();
+        assert_eq!(
+            e,
+            WeightsError::NonFinite {
+                file: path.display().to_string(),
+                tensor: "weight".into()
+            }
+        );
+        assert!(e.to_string().contains("nan.bpk"), "{e}");
     }
 
     #[test]
