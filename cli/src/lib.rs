@@ -31,6 +31,11 @@ pub mod experiments;
 pub mod plot;
 pub mod training;
 
+/// Most worker threads any command starts (`--threads`): 256. Trials are
+/// CPU-bound, so threads beyond the cores only add memory (each running trial
+/// holds its trace); a count like 100,000 made the thread pool hang starting.
+pub const MAX_THREADS: usize = 256;
+
 /// The folder of preset pipelines shipped with the workspace.
 pub fn pipelines_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../pipelines")

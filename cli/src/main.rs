@@ -338,9 +338,16 @@ fn train_settings(
     }
 }
 
-/// Size rayon's global pool when `--threads` was given.
+/// Size rayon's global pool when `--threads` was given (at most
+/// [`gentlegrip_cli::MAX_THREADS`]).
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(n) = threads {
+        if n > gentlegrip_cli::MAX_THREADS {
+            bail!(
+                "--threads {n} is more than {}, the most worker threads gentlegrip starts",
+                gentlegrip_cli::MAX_THREADS
+            );
+        }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build_global()
@@ -462,9 +469,7 @@ fn dispatch(command: Command) -> Result<()> {
             threads,
             out,
         } => {
-            if trials == 0 {
-                bail!("--trials must be at least 1");
-            }
+            gentlegrip_sim::batch::check_trials(trials).context("--trials")?;
             set_threads(threads)?;
             let catalog = commands::inputs::catalog(&catalog)?;
             let chosen = if objects.is_empty() {
@@ -477,16 +482,23 @@ fn dispatch(command: Command) -> Result<()> {
             };
             let scenario = commands::inputs::scenario(&scenario)?;
             let paths: Vec<&std::path::Path> = pipelines.iter().map(|p| p.as_path()).collect();
-            let report = commands::batch::run(&paths, &chosen, scenario, trials, seed, true)?;
+            let report = commands::batch::run(
+                &paths,
+                &chosen,
+                scenario,
+                trials,
+                seed,
+                true,
+                out.as_deref(),
+            )?;
             emit!("{}", commands::batch::table(&report.summary));
             emitln!(
                 "{} trial(s) in {:.2} s wall on {} thread(s)",
-                report.outcomes.len(),
+                report.trials,
                 report.wall_s,
                 rayon::current_num_threads()
             );
             if let Some(dir) = out {
-                commands::batch::write(&dir, &report)?;
                 emitln!("results in {}", dir.display());
             }
         }

@@ -214,12 +214,12 @@ pub fn read<T: DeserializeOwned>(path: impl AsRef<Path>) -> Result<(T, String), 
     let origin = path.display().to_string();
     let text = crate::read_capped::read_text(path, crate::read_capped::CONFIG_FILE_MAX_BYTES)
         .map_err(|e| FileError {
-        origin: origin.clone(),
-        line: 0,
-        column: 0,
-        key: String::new(),
-        message: format!("cannot read file: {e}"),
-    })?;
+            origin: origin.clone(),
+            line: 0,
+            column: 0,
+            key: String::new(),
+            message: format!("cannot read file: {e}"),
+        })?;
     let value = from_str(&text, &origin)?;
     Ok((value, text))
 }

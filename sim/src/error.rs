@@ -49,6 +49,9 @@ pub enum SimError {
     /// A pipeline built in code failed to build.
     #[error(transparent)]
     Build(#[from] gentlegrip_core::BuildError),
+    /// A batch's repetitions per pipeline and object are outside 1..=[`crate::batch::MAX_TRIALS`].
+    #[error("{0} trials per pipeline and object is outside 1..={max}", max = crate::batch::MAX_TRIALS)]
+    TooManyTrials(u64),
     /// The pipeline's actuator is not one the simulator can drive.
     #[error(
         "the pipeline's actuator `{0}` is not a simulated gripper: use `sim_parallel_jaw` to run in the simulator"

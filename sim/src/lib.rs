@@ -39,6 +39,8 @@ pub use hand::{
     SimRobotiq3f, SimTorqueHand, TorqueHandModel,
 };
 pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec};
-pub use run::{PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome};
+pub use run::{
+    PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TRACE_MAX_ROWS, TraceRow, TrialOutcome,
+};
 pub use scenario::{MAX_SCENARIO_DURATION_S, Phase, PhaseKind, Scenario};
 pub use world::{Drive, GRAVITY_M_PER_S2, Truth, World, WorldHandles, WorldPorts, links};

@@ -343,7 +343,7 @@ impl SimRun {
     fn trace_this_tick(&mut self) -> bool {
         let tick = self.ticks_run;
         self.ticks_run += 1;
-        if !self.record || tick % self.trace_every != 0 {
+        if !self.record || !tick.is_multiple_of(self.trace_every) {
             return false;
         }
         if self.trace.len() < self.trace_limit {

@@ -162,11 +162,16 @@ impl Scenario {
                     KeySegment::Key(key.into()),
                 ]
             };
-            if !(p.duration_s.is_finite() && p.duration_s > 0.0 && p.duration_s <= MAX_SCENARIO_DURATION_S)
+            if !(p.duration_s.is_finite()
+                && p.duration_s > 0.0
+                && p.duration_s <= MAX_SCENARIO_DURATION_S)
             {
                 return Err((
                     at("duration_s"),
-                    format!("{} is outside (0, {MAX_SCENARIO_DURATION_S}] s", p.duration_s),
+                    format!(
+                        "{} is outside (0, {MAX_SCENARIO_DURATION_S}] s",
+                        p.duration_s
+                    ),
                 ));
             }
             if !(p.lift_speed_m_per_s.is_finite() && p.lift_speed_m_per_s.abs() <= 1.0) {
@@ -346,7 +351,10 @@ mod tests {
         // A 1e6 s phase once passed and grew the trace without bound.
         let text = "name = \"x\"\n[[phases]]\nkind = \"hold\"\nduration_s = 1e6\n";
         let e = Scenario::from_toml(text, "s.toml").unwrap_err().to_string();
-        assert!(e.contains("phases[0].duration_s") && e.contains("3600"), "{e}");
+        assert!(
+            e.contains("phases[0].duration_s") && e.contains("3600"),
+            "{e}"
+        );
         let mut s = Scenario::grasp_lift_hold();
         assert!(s.validate().is_ok());
         s = s.with_hold_s(MAX_SCENARIO_DURATION_S);

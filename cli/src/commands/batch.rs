@@ -1,18 +1,22 @@
 //! `gentlegrip batch`: pipelines × objects × trials in parallel, with CSV, JSON and a summary table.
 
 use anyhow::{Context, Result};
-use gentlegrip_sim::batch::{self, PipelineSource, SummaryRow};
+use gentlegrip_sim::batch::{self, Grid, PipelineSource, Summarizer, SummaryRow};
 use gentlegrip_sim::{ObjectSpec, Scenario, TraceRow, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// What a batch produced.
+/// What a batch produced. The trials themselves went to the output files as
+/// they finished; only the summary is kept.
 pub struct BatchReport {
-    /// Every trial, in grid order.
-    pub outcomes: Vec<TrialOutcome>,
+    /// Trials run.
+    pub trials: usize,
     /// Per pipeline and object.
     pub summary: Vec<SummaryRow>,
     /// Wall time, seconds.
@@ -49,7 +53,11 @@ pub fn run_trials_timed<T: Send>(
     Ok((results?, started.elapsed().as_secs_f64()))
 }
 
-/// Run every pipeline on every object `trials` times through `scenario`.
+/// Run every pipeline on every object `trials` times (1..=[`batch::MAX_TRIALS`])
+/// through `scenario`. With `out`, each trial's row goes into `trials.csv` and
+/// `trials.json` there as its round ends and the summary files follow at the
+/// end ([`write_summary`]): a batch holds a round of trials at a time, however
+/// many it runs.
 pub fn run(
     pipelines: &[&Path],
     objects: &[ObjectSpec],
@@ -57,19 +65,156 @@ pub fn run(
     trials: u64,
     seed: u64,
     progress: bool,
+    out: Option<&Path>,
 ) -> Result<BatchReport> {
+    batch::check_trials(trials)?;
     let sources = pipelines
         .iter()
         .map(|p| PipelineSource::load(p).map(Arc::new))
         .collect::<Result<Vec<_>, _>>()?;
-    let specs = batch::grid(&sources, objects, Arc::new(scenario), trials, seed);
-    let (outcomes, wall_s) = run_trials_timed(&specs, progress, |outcome, _| outcome)?;
-    let summary = batch::summarize(&outcomes);
-    Ok(BatchReport {
-        outcomes,
-        summary,
-        wall_s,
-    })
+    let grid = Grid::new(&sources, objects, Arc::new(scenario), trials, seed)?;
+    let mut files = out.map(TrialFiles::create).transpose()?;
+    let mut summary = Summarizer::default();
+    let mut count = 0;
+    let bar = trial_bar(grid.len(), progress);
+    let started = Instant::now();
+    let ran = batch::run_grid(
+        &grid,
+        &|done, _| bar.set_position(done as u64),
+        |outcome, _| outcome,
+        |outcome: TrialOutcome| -> Result<()> {
+            summary.add(&outcome);
+            count += 1;
+            files.as_mut().map_or(Ok(()), |f| f.push(&outcome))
+        },
+    );
+    bar.finish_and_clear();
+    ran?;
+    if let Some(f) = files {
+        f.finish()?;
+    }
+    let report = BatchReport {
+        trials: count,
+        summary: summary.rows(),
+        wall_s: started.elapsed().as_secs_f64(),
+    };
+    if let Some(dir) = out {
+        write_summary(dir, &report)?;
+    }
+    Ok(report)
+}
+
+/// The header of `trials.csv`.
+const TRIALS_CSV_HEADER: &str = "pipeline,object,seed,success,lifted,broken,dropped,f_g_n,t_g_s,minimum_force_n,overload_n,max_grip_force_n,squeeze_work_j,excess_impulse_n_s,max_deformation_pct,slip_distance_m,interventions,faulted_ticks\n";
+
+/// `trials.csv` and `trials.json`, written one trial at a time.
+struct TrialFiles {
+    csv: BufWriter<File>,
+    json: JsonArray<BufWriter<File>>,
+    paths: [PathBuf; 2],
+}
+
+impl TrialFiles {
+    /// Create `dir` and both files in it, before any trial runs.
+    fn create(dir: &Path) -> Result<Self> {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let paths = [dir.join("trials.csv"), dir.join("trials.json")];
+        let open = |p: &Path| {
+            File::create(p)
+                .map(BufWriter::new)
+                .with_context(|| format!("cannot write {}", p.display()))
+        };
+        let mut csv = open(&paths[0])?;
+        csv.write_all(TRIALS_CSV_HEADER.as_bytes())
+            .with_context(|| format!("cannot write {}", paths[0].display()))?;
+        let json = JsonArray::new(open(&paths[1])?);
+        Ok(TrialFiles { csv, json, paths })
+    }
+
+    /// Append one trial to both files.
+    fn push(&mut self, o: &TrialOutcome) -> Result<()> {
+        self.csv
+            .write_all(trial_csv_row(o).as_bytes())
+            .with_context(|| format!("cannot write {}", self.paths[0].display()))?;
+        self.json
+            .push(o)
+            .with_context(|| format!("cannot write {}", self.paths[1].display()))
+    }
+
+    /// Close the JSON array and flush both files.
+    fn finish(self) -> Result<()> {
+        let [csv_path, json_path] = self.paths;
+        let mut csv = self.csv;
+        csv.flush()
+            .with_context(|| format!("cannot write {}", csv_path.display()))?;
+        self.json
+            .finish()
+            .and_then(|mut w| w.flush())
+            .with_context(|| format!("cannot write {}", json_path.display()))
+    }
+}
+
+/// One row of `trials.csv`.
+fn trial_csv_row(o: &TrialOutcome) -> String {
+    format!(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        o.pipeline,
+        o.object,
+        o.seed,
+        o.success,
+        o.lifted,
+        o.broken,
+        o.dropped,
+        o.mean_hold_force_n,
+        o.time_to_grip_s,
+        o.minimum_force_n,
+        o.overload_n,
+        o.max_grip_force_n,
+        o.squeeze_work_j,
+        o.excess_impulse_n_s,
+        o.max_deformation_pct,
+        o.slip_distance_m,
+        o.interventions.total(),
+        o.faulted_ticks
+    )
+}
+
+/// A pretty-printed JSON array written one element at a time: byte for byte what
+/// `serde_json::to_string_pretty` writes for the whole array, without holding it.
+struct JsonArray<W: Write> {
+    out: W,
+    empty: bool,
+}
+
+impl<W: Write> JsonArray<W> {
+    fn new(out: W) -> Self {
+        JsonArray { out, empty: true }
+    }
+
+    /// Append `value`, indented one level as an element of the array.
+    fn push(&mut self, value: &impl Serialize) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(value)?;
+        self.out
+            .write_all(if self.empty { b"[\n" } else { b",\n" })?;
+        self.empty = false;
+        // serde_json escapes newlines inside strings, so every line break here is
+        // its own formatting and indenting each line nests the element.
+        for (i, line) in text.lines().enumerate() {
+            if i > 0 {
+                self.out.write_all(b"\n")?;
+            }
+            self.out.write_all(b"  ")?;
+            self.out.write_all(line.as_bytes())?;
+        }
+        Ok(())
+    }
+
+    /// Close the array; returns the writer.
+    fn finish(mut self) -> std::io::Result<W> {
+        self.out
+            .write_all(if self.empty { b"[]" } else { b"\n]" })?;
+        Ok(self.out)
+    }
 }
 
 /// The summary as a text table.
@@ -108,36 +253,9 @@ pub fn table(rows: &[SummaryRow]) -> String {
     s
 }
 
-/// Write `trials.csv`, `trials.json`, `summary.csv` and `summary.json` into `dir`.
-pub fn write(dir: &Path, report: &BatchReport) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut csv = String::from(
-        "pipeline,object,seed,success,lifted,broken,dropped,f_g_n,t_g_s,minimum_force_n,overload_n,max_grip_force_n,squeeze_work_j,excess_impulse_n_s,max_deformation_pct,slip_distance_m,interventions,faulted_ticks\n",
-    );
-    for o in &report.outcomes {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            o.pipeline,
-            o.object,
-            o.seed,
-            o.success,
-            o.lifted,
-            o.broken,
-            o.dropped,
-            o.mean_hold_force_n,
-            o.time_to_grip_s,
-            o.minimum_force_n,
-            o.overload_n,
-            o.max_grip_force_n,
-            o.squeeze_work_j,
-            o.excess_impulse_n_s,
-            o.max_deformation_pct,
-            o.slip_distance_m,
-            o.interventions.total(),
-            o.faulted_ticks
-        );
-    }
+/// Write `summary.csv` and `summary.json` into `dir` (created by [`run`], which
+/// wrote `trials.csv` and `trials.json` there as the trials ran).
+pub fn write_summary(dir: &Path, report: &BatchReport) -> Result<()> {
     let mut summary = String::from(
         "pipeline,object,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,overload_mean_n,max_deformation_mean_pct\n",
     );
@@ -160,11 +278,6 @@ pub fn write(dir: &Path, report: &BatchReport) -> Result<()> {
         );
     }
     let files = [
-        ("trials.csv", csv),
-        (
-            "trials.json",
-            serde_json::to_string_pretty(&report.outcomes)?,
-        ),
         ("summary.csv", summary),
         (
             "summary.json",
@@ -176,4 +289,32 @@ pub fn write(dir: &Path, report: &BatchReport) -> Result<()> {
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_streamed_json_array_is_the_whole_arrays_text() {
+        let mut a = TrialOutcome {
+            object: "a \"quoted\"\nname".into(),
+            pipeline: "p".into(),
+            seed: 3,
+            time_to_grip_s: 0.25,
+            ..TrialOutcome::default()
+        };
+        let mut all = Vec::new();
+        for n in 0..3 {
+            let mut streamed = JsonArray::new(Vec::new());
+            for o in &all {
+                streamed.push(o).unwrap();
+            }
+            let bytes = streamed.finish().unwrap();
+            let whole = serde_json::to_string_pretty(&all).unwrap();
+            assert_eq!(String::from_utf8(bytes).unwrap(), whole, "{n} elements");
+            all.push(a.clone());
+            a.seed += 1;
+        }
+    }
 }

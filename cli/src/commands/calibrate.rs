@@ -1,6 +1,7 @@
 //! `gentlegrip calibrate magnetic`: fit paper 000's per-taxel cubic calibration.
 
 use anyhow::{Context, Result};
+use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
 use gentlegrip_magnetic::{MagneticModel, TAXELS, calibration_session};
 use gentlegrip_polynomial_calibration::{Calibration, Sample, fit, read_session_csv};
 use std::fmt::Write as _;
@@ -26,8 +27,8 @@ pub fn samples(source: &Source<'_>) -> Result<(Vec<Sample>, String)> {
     Ok(match source {
         Source::File(path) => {
             let origin = path.display().to_string();
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("cannot read {origin}"))?;
+            let text = read_text(path, DATA_FILE_MAX_BYTES)
+                .with_context(|| format!("cannot read {origin}"))?;
             (read_session_csv(&text, &origin)?, origin)
         }
         Source::Simulated {
@@ -36,7 +37,8 @@ pub fn samples(source: &Source<'_>) -> Result<(Vec<Sample>, String)> {
             seed,
         } => {
             let session =
-                calibration_session(&MagneticModel::default(), *seed, *presses, *max_normal_n);
+                calibration_session(&MagneticModel::default(), *seed, *presses, *max_normal_n)
+                    .context("--presses / --max-normal-n")?;
             let samples = session
                 .into_iter()
                 .map(|s| Sample {

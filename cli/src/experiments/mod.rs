@@ -1,7 +1,7 @@
 //! Paper experiments: each reproduces one paper's evaluation in the simulator and
 //! prints the paper's numbers beside ours.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use gentlegrip_sim::{Catalog, ObjectSpec};
 use std::path::{Path, PathBuf};
 
@@ -27,11 +27,10 @@ pub struct Options {
 
 impl Options {
     /// The objects to run from `catalog`: the named ones in the given order, or all;
-    /// an unknown name fails naming it. At least one trial is required.
+    /// an unknown name fails naming it. The trials must be within
+    /// 1..=[`gentlegrip_sim::batch::MAX_TRIALS`].
     pub fn objects_of(&self, catalog: &Catalog) -> Result<Vec<ObjectSpec>> {
-        if self.trials == 0 {
-            bail!("--trials must be at least 1");
-        }
+        gentlegrip_sim::batch::check_trials(self.trials).context("--trials")?;
         if self.objects.is_empty() {
             return Ok(catalog.objects.clone());
         }

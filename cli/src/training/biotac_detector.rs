@@ -135,7 +135,9 @@ pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
     // Everything the command line sets is checked before the episodes are simulated.
     Architecture::new(FEATURES, opts.window, opts.stride)
         .validate()
-        .map_err(|why| anyhow::anyhow!("--window {} --stride {}: {why}", opts.window, opts.stride))?;
+        .map_err(|why| {
+            anyhow::anyhow!("--window {} --stride {}: {why}", opts.window, opts.stride)
+        })?;
     opts.settings.validate()?;
     let started = Instant::now();
     let cut = Windowing {

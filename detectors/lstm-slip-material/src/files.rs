@@ -71,13 +71,16 @@ mod tests {
     use super::*;
     use crate::model::{MAX_STRIDE, MAX_WINDOW};
 
+    /// Sets one size of an architecture.
+    type SetSize = fn(&mut Architecture, usize);
+
     #[test]
     fn oversized_architectures_are_refused_before_allocating() {
         let dir = std::env::temp_dir().join(format!("gg-lstm-arch-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         // Each once passed `check` and aborted `run` allocating tens of gigabytes.
         let huge = 100_000_000;
-        let cases: [(&str, fn(&mut Architecture, usize)); 5] = [
+        let cases: [(&str, SetSize); 5] = [
             ("window", |a, v| a.window = v),
             ("stride", |a, v| a.stride = v),
             ("hidden", |a, v| a.hidden = v),

@@ -101,7 +101,9 @@ impl Architecture {
             .iter()
             .position(|s| !(s.is_finite() && *s > 0.0))
         {
-            return Err(format!("`feature_std[{k}]` is not a finite positive number"));
+            return Err(format!(
+                "`feature_std[{k}]` is not a finite positive number"
+            ));
         }
         Ok(())
     }

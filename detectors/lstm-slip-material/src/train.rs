@@ -181,9 +181,7 @@ pub enum TrainError {
 
 /// A batch's loss as a number, or the error that stops training when it is not finite.
 fn finite_loss(loss: Tensor<1>, stage: &'static str, epoch: usize) -> Result<f64, TrainError> {
-    let value = loss
-        .try_into_scalar::<f32>()
-        .map_or(f64::NAN, f64::from);
+    let value = loss.try_into_scalar::<f32>().map_or(f64::NAN, f64::from);
     if value.is_finite() {
         Ok(value)
     } else {
@@ -417,16 +415,24 @@ mod tests {
     #[test]
     fn bad_settings_are_refused_before_any_work() {
         let (mut arch, data) = tiny();
-        for (lr, batch) in [(f64::NAN, 5), (f64::INFINITY, 5), (0.0, 5), (-1e-3, 5), (1e-3, 0)] {
+        for (lr, batch) in [
+            (f64::NAN, 5),
+            (f64::INFINITY, 5),
+            (0.0, 5),
+            (-1e-3, 5),
+            (1e-3, 0),
+        ] {
             let settings = TrainSettings {
                 learning_rate: lr,
                 batch,
                 ..TrainSettings::default()
             };
             let mut epochs_run = 0;
-            let e = train(&mut arch, &data, &settings, &mut |_, _, _, _| epochs_run += 1)
-                .err()
-                .unwrap_or_else(|| panic!("lr {lr}, batch {batch} trained"));
+            let e = train(&mut arch, &data, &settings, &mut |_, _, _, _| {
+                epochs_run += 1
+            })
+            .err()
+            .unwrap_or_else(|| panic!("lr {lr}, batch {batch} trained"));
             assert!(matches!(e, TrainError::Setting { .. }), "{e}");
             assert_eq!(epochs_run, 0, "lr {lr}: no epoch may run");
         }
@@ -436,7 +442,10 @@ mod tests {
         }
         .validate()
         .unwrap_err();
-        assert!(e.to_string().contains("learning_rate") && e.to_string().contains("NaN"), "{e}");
+        assert!(
+            e.to_string().contains("learning_rate") && e.to_string().contains("NaN"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -457,7 +466,14 @@ mod tests {
         let nan = Tensor::<1>::from_data(TensorData::new(vec![f32::NAN], [1]), &device);
         let e = finite_loss(nan, "heads", 2).unwrap_err();
         assert!(
-            matches!(e, TrainError::NonFiniteLoss { stage: "heads", epoch: 3, .. }),
+            matches!(
+                e,
+                TrainError::NonFiniteLoss {
+                    stage: "heads",
+                    epoch: 3,
+                    ..
+                }
+            ),
             "{e}"
         );
         let one = Tensor::<1>::from_data(TensorData::new(vec![1.5f32], [1]), &device);

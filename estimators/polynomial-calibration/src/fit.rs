@@ -63,6 +63,31 @@ pub enum CalibrationError {
         /// What is wrong (row and column where known).
         why: String,
     },
+    /// A calibration file's coefficient or standardisation is NaN or infinite, or a scale is not positive.
+    #[error(
+        "{origin}: key `{key}` is {value}; a calibration needs finite values (and positive scales)"
+    )]
+    NonFiniteCoefficient {
+        /// The file.
+        origin: String,
+        /// Where in the file (`taxels[1].weights[2][7]`).
+        key: String,
+        /// The value found.
+        value: f64,
+    },
+    /// A calibration file's polynomial gives a NaN or infinite force inside the
+    /// field range it was fitted on.
+    #[error(
+        "{origin}: taxel {taxel} gives a non-finite force for the field {field_ut:?} µT (mean ± {CHECK_SPAN_SD} standard deviations of its training fields); the coefficients are unusable"
+    )]
+    NonFiniteForce {
+        /// The file.
+        origin: String,
+        /// Taxel index.
+        taxel: usize,
+        /// The field it fails at, µT.
+        field_ut: [f64; 3],
+    },
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
@@ -124,6 +149,11 @@ pub struct Calibration {
 }
 
 const FORMAT: &str = "gentlegrip-polynomial-calibration/1";
+
+/// How far out a loaded calibration is tried, in standard deviations of its
+/// training fields per axis: every corner, edge and face centre of the box
+/// mean ± 3 sd (and the mean) must give a finite force.
+pub const CHECK_SPAN_SD: f64 = 3.0;
 
 /// Least-squares fit per taxel on a seeded 80/20 split; scores on the held-out 20 %.
 pub fn fit(
@@ -266,7 +296,11 @@ impl Calibration {
     /// Read a calibration written by [`Calibration::save`]; a corrupt or foreign file is an error naming it.
     pub fn load(path: &Path) -> Result<Self, CalibrationError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| CalibrationError::Io {
+        let text = gentlegrip_core::read_capped::read_text(
+            path,
+            gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES,
+        )
+        .map_err(|source| CalibrationError::Io {
             path: origin.clone(),
             source,
         })?;
@@ -286,21 +320,60 @@ impl Calibration {
                 why: format!("format `{}`, expected `{FORMAT}`", cal.format),
             });
         }
-        let finite = cal.taxels.iter().all(|t| {
-            t.mean_ut
-                .iter()
-                .chain(&t.scale_ut)
-                .chain(t.weights.iter().flatten())
-                .all(|x| x.is_finite())
-                && t.scale_ut.iter().all(|&s| s > 0.0)
-        });
-        if cal.taxels.is_empty() || !finite {
+        if cal.taxels.is_empty() {
             return Err(CalibrationError::Malformed {
                 origin: origin.into(),
-                why: "no taxels, or a non-finite or zero coefficient".into(),
+                why: "no taxels".into(),
             });
         }
+        cal.check_usable(origin)?;
         Ok(cal)
+    }
+
+    /// Every value finite, every scale positive, and every taxel's force finite
+    /// over its own calibrated range (the box [`CHECK_SPAN_SD`] standard deviations
+    /// around its training mean): huge coefficients are finite yet overflow to
+    /// infinite forces, which would reach the controller as a valid estimate.
+    fn check_usable(&self, origin: &str) -> Result<(), CalibrationError> {
+        for (k, t) in self.taxels.iter().enumerate() {
+            let named = [
+                ("mean_ut", t.mean_ut.as_slice()),
+                ("scale_ut", t.scale_ut.as_slice()),
+            ]
+            .into_iter()
+            .flat_map(|(name, v)| {
+                v.iter()
+                    .enumerate()
+                    .map(move |(i, x)| (format!("{name}[{i}]"), *x, name == "scale_ut"))
+            })
+            .chain(t.weights.iter().enumerate().flat_map(|(axis, w)| {
+                w.iter()
+                    .enumerate()
+                    .map(move |(i, x)| (format!("weights[{axis}][{i}]"), *x, false))
+            }));
+            for (key, value, positive) in named {
+                if !value.is_finite() || (positive && value <= 0.0) {
+                    return Err(CalibrationError::NonFiniteCoefficient {
+                        origin: origin.into(),
+                        key: format!("taxels[{k}].{key}"),
+                        value,
+                    });
+                }
+            }
+            for corner in 0..27 {
+                let step = [corner % 3, corner / 3 % 3, corner / 9].map(|d| d as f64 - 1.0);
+                let field_ut: [f64; 3] =
+                    std::array::from_fn(|i| t.mean_ut[i] + CHECK_SPAN_SD * step[i] * t.scale_ut[i]);
+                if !t.force_n(field_ut).iter().all(|f| f.is_finite()) {
+                    return Err(CalibrationError::NonFiniteForce {
+                        origin: origin.into(),
+                        taxel: k,
+                        field_ut,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 }
 
@@ -446,6 +519,39 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("missing.json"), "{e}");
+    }
+
+    #[test]
+    fn coefficients_that_overflow_or_are_not_finite_are_refused_at_load() {
+        let cal = fit(&synthetic(300), 2, 1, "test").unwrap();
+        // Finite, so JSON carries it, yet the cubic terms overflow to ±inf.
+        let mut huge = cal.clone();
+        huge.taxels[1].weights[2][19] = 1e307;
+        let text = serde_json::to_string(&huge).unwrap();
+        let e = Calibration::from_json(&text, "cal.json").unwrap_err();
+        assert!(
+            matches!(e, CalibrationError::NonFiniteForce { taxel: 1, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("cal.json: taxel 1"), "{e}");
+        // JSON cannot spell NaN (it parses as no number at all), so the value
+        // checks meet a zero scale from a file and a NaN only from code.
+        let mut zero = cal.clone();
+        zero.taxels[0].scale_ut[2] = 0.0;
+        let text = serde_json::to_string(&zero).unwrap();
+        let e = Calibration::from_json(&text, "cal.json").unwrap_err();
+        assert!(
+            matches!(&e, CalibrationError::NonFiniteCoefficient { key, .. } if key == "taxels[0].scale_ut[2]"),
+            "{e}"
+        );
+        let mut nan = cal.clone();
+        nan.taxels[0].weights[1][3] = f64::NAN;
+        let e = nan.check_usable("cal.json").unwrap_err();
+        assert!(
+            matches!(&e, CalibrationError::NonFiniteCoefficient { key, .. } if key == "taxels[0].weights[1][3]"),
+            "{e}"
+        );
+        assert!(cal.check_usable("cal.json").is_ok());
     }
 
     #[test]

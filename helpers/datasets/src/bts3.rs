@@ -7,6 +7,7 @@
 //! the sensor's raw 12-bit readings (counts).
 
 use crate::DatasetError;
+use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
 use std::path::Path;
 
 /// Fingers per grasp.
@@ -48,10 +49,10 @@ pub fn header() -> Vec<String> {
 }
 
 impl Bts3 {
-    /// Read a BTS3 CSV file.
+    /// Read a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]).
     pub fn load(path: &Path) -> Result<Self, DatasetError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| DatasetError::Io {
+        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
             file: file.clone(),
             why: e.to_string(),
         })?;

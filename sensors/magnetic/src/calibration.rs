@@ -16,17 +16,41 @@ pub struct CalibrationSample {
     pub force_n: [f64; 3],
 }
 
+/// Most presses per taxel of a simulated session: 10,000 (the default is 150).
+/// That is 400,000 samples (about 22 MB), fitted in seconds; a count like 10^8
+/// would ask for hundreds of gigabytes.
+pub const MAX_PRESSES: usize = 10_000;
+
+/// Why a simulated calibration session cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SessionError {
+    /// The press count is outside 1..=[`MAX_PRESSES`].
+    #[error("{0} presses per taxel is outside 1..={MAX_PRESSES}")]
+    Presses(usize),
+    /// The largest normal force is not a positive finite number of newtons.
+    #[error("largest normal force {0} N is not a positive finite number")]
+    MaxNormal(f64),
+}
+
 /// A calibration session as in paper 000 §II-A: each bare dome (no silicone skin,
 /// so no skin coupling or relaxation) is pressed and sheared in random directions
 /// while the arm's F/T sensor records the reference force. `presses` presses per
 /// taxel, each sampled at 10 points while loading; normal force up to `max_normal_n`,
-/// shear up to 0.6 of the normal force. F/T noise 0.02 N per axis.
+/// shear up to 0.6 of the normal force. F/T noise 0.02 N per axis. The counts are
+/// checked before anything is allocated.
 pub fn calibration_session(
     model: &MagneticModel,
     seed: u64,
     presses: usize,
     max_normal_n: f64,
-) -> Vec<CalibrationSample> {
+) -> Result<Vec<CalibrationSample>, SessionError> {
+    if !(1..=MAX_PRESSES).contains(&presses) {
+        return Err(SessionError::Presses(presses));
+    }
+    if !(max_normal_n.is_finite() && max_normal_n > 0.0) {
+        return Err(SessionError::MaxNormal(max_normal_n));
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(TAXELS * presses * 10);
     for taxel in 0..TAXELS {
@@ -54,7 +78,7 @@ pub fn calibration_session(
             }
         }
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -64,12 +88,30 @@ mod tests {
     #[test]
     fn sessions_are_reproducible_and_cover_every_taxel() {
         let m = MagneticModel::default();
-        let a = calibration_session(&m, 3, 20, 5.0);
-        let b = calibration_session(&m, 3, 20, 5.0);
+        let a = calibration_session(&m, 3, 20, 5.0).unwrap();
+        let b = calibration_session(&m, 3, 20, 5.0).unwrap();
         assert_eq!(a, b);
         assert_eq!(a.len(), 4 * 20 * 10);
         for k in 0..4 {
             assert!(a.iter().any(|s| s.taxel == k && s.force_n[2] > 1.0));
         }
+    }
+
+    #[test]
+    fn press_counts_are_bounded_before_any_allocation() {
+        let m = MagneticModel::default();
+        // 10^8 presses once aborted allocating 224 GB.
+        assert_eq!(
+            calibration_session(&m, 1, 100_000_000, 5.0),
+            Err(SessionError::Presses(100_000_000))
+        );
+        assert_eq!(
+            calibration_session(&m, 1, 0, 5.0),
+            Err(SessionError::Presses(0))
+        );
+        assert!(matches!(
+            calibration_session(&m, 1, 10, f64::NAN),
+            Err(SessionError::MaxNormal(_))
+        ));
     }
 }

@@ -26,6 +26,6 @@ mod calibration;
 mod model;
 mod sensor;
 
-pub use calibration::{CalibrationSample, calibration_session};
+pub use calibration::{CalibrationSample, MAX_PRESSES, SessionError, calibration_session};
 pub use model::{MagneticModel, TAXELS, TaxelState};
 pub use sensor::SimMagnetic2x2;

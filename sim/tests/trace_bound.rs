@@ -1,0 +1,65 @@
+//! A run longer than its trace holds thins the trace to every 2^k-th tick, so its
+//! memory stays bounded while the rows still span the run evenly.
+#![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
+
+use gentlegrip_core::PipelineConfig;
+use gentlegrip_sim::{Catalog, Scenario, SimRun, TRACE_MAX_ROWS};
+
+// The pipeline's plugins.
+use gentlegrip_baseline as _;
+use gentlegrip_taxel_force as _;
+
+const PIPELINE: &str = r#"
+name = "thin"
+[sensor]
+type = "sim_force_sensor"
+[[estimators]]
+type = "taxel_force"
+[target]
+type = "constant_force"
+force_n = 2.0
+[controller]
+type = "force_to_position"
+[actuator]
+type = "sim_parallel_jaw"
+"#;
+
+fn run(rows: Option<usize>) -> (gentlegrip_sim::TrialOutcome, Vec<gentlegrip_sim::TraceRow>) {
+    let config = PipelineConfig::from_toml(PIPELINE, "thin.toml").unwrap();
+    let apple = Catalog::builtin("default")
+        .unwrap()
+        .get("apple")
+        .unwrap()
+        .clone();
+    let run = SimRun::new(config, apple, Scenario::grasp_lift_hold(), 3).unwrap();
+    match rows {
+        Some(r) => run.with_trace_rows(r).run(),
+        None => run.run(),
+    }
+}
+
+#[test]
+fn a_long_run_thins_its_trace_evenly_over_the_whole_run() {
+    let (outcome, full) = run(None);
+    // 6 s at 50 Hz: one row per tick, far below the cap.
+    assert_eq!(full.len() as u64, outcome.ticks);
+    assert!(full.len() < TRACE_MAX_ROWS);
+    let (_, thin) = run(Some(16));
+    assert!((8..=16).contains(&thin.len()), "{} rows", thin.len());
+    // Every kept row is the full trace's row of every 2^k-th tick, and the last
+    // kept row is within one spacing of the end.
+    let every = full.iter().position(|r| r.t_s == thin[1].t_s).unwrap();
+    assert!(every.is_power_of_two() && every > 1, "every {every} ticks");
+    for (k, row) in thin.iter().enumerate() {
+        assert_eq!(
+            format!("{row:?}"),
+            format!("{:?}", full[k * every]),
+            "row {k}"
+        );
+    }
+    let last = (thin.len() - 1) * every;
+    assert!(
+        full.len() - 1 - last < every,
+        "the rows stop at tick {last}"
+    );
+}
