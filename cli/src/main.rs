@@ -73,13 +73,13 @@ enum Command {
         /// A scenario file, or a built-in scenario name.
         #[arg(long, default_value = "grasp-lift-hold")]
         scenario: String,
-        /// Repetitions per pipeline and object.
+        /// Repetitions per pipeline and object (at most 10,000).
         #[arg(long, default_value_t = 5)]
         trials: u64,
         /// Seed of the batch (each trial's seed derives from it).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
         /// Folder for trials.csv, trials.json, summary.csv, summary.json.
@@ -98,7 +98,7 @@ enum Command {
         /// Seed of the simulated session and of the train/test split.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Presses per taxel of the simulated session.
+        /// Presses per taxel of the simulated session (at most 10,000).
         #[arg(long, default_value_t = 150)]
         presses: usize,
         /// Largest normal force of the simulated presses, N.
@@ -138,7 +138,7 @@ enum Train {
         /// The weights file to write (`.json` architecture and `.metrics.json` beside it).
         #[arg(long, default_value = "models/biotac-detector.bpk")]
         out: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 4)]
         episodes: u64,
         /// Seed of the episodes, the split and the initial weights.
@@ -162,7 +162,7 @@ enum Train {
         /// Windows per batch (the paper: 5).
         #[arg(long, default_value_t = 5)]
         batch: usize,
-        /// Adam learning rate (the paper: 1e-5).
+        /// Adam learning rate, in (0, 1] (the paper: 1e-5).
         #[arg(long, default_value_t = 1e-5)]
         learning_rate: f64,
     },
@@ -176,7 +176,7 @@ enum Eval {
         /// The weights file (`gentlegrip train biotac-detector` wrote it).
         #[arg(long, default_value = "models/biotac-detector.bpk")]
         weights: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 2)]
         episodes: u64,
         /// Seed of the episodes (different from the training seed).
@@ -201,7 +201,7 @@ enum Eval {
         /// Folder for report.json.
         #[arg(long, default_value = "results/bts3")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -220,7 +220,7 @@ enum Experiment {
     List,
     /// Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9.
     GentleGrasping {
-        /// Trials per object and method (the paper: 15).
+        /// Trials per object and method (the paper: 15); at most 10,000.
         #[arg(long, default_value_t = 15)]
         trials: u64,
         /// Seed of the experiment.
@@ -232,13 +232,13 @@ enum Experiment {
         /// Folder for objects.csv, trials.csv, report.json and the Fig 9 plots.
         #[arg(long, default_value = "results/gentle-grasping")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
     /// Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand.
     MultiFinger {
-        /// Trials per object (the paper: 10).
+        /// Trials per object (the paper: 10); at most 10,000.
         #[arg(long, default_value_t = 10)]
         trials: u64,
         /// Seed of the experiment.
@@ -250,7 +250,7 @@ enum Experiment {
         /// Folder for report.json and the force plots.
         #[arg(long, default_value = "results/multi-finger")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -259,7 +259,7 @@ enum Experiment {
         /// Folder for every cell's weights and grid.json.
         #[arg(long, default_value = "results/biotac-detector-grid")]
         out: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 3)]
         episodes: u64,
         /// Seed.
@@ -284,7 +284,7 @@ enum Experiment {
     /// Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate,
     /// drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6).
     DeformableCom {
-        /// Trials per object, strategy and disturbance (the paper gives no count).
+        /// Trials per object, strategy and disturbance (the paper gives no count); at most 10,000.
         #[arg(long, default_value_t = 5)]
         trials: u64,
         /// Seed of the experiment.
@@ -296,7 +296,7 @@ enum Experiment {
         /// Folder for objects.csv, trials.csv, report.json and the Fig 5–7 plots.
         #[arg(long, default_value = "results/deformable-com")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },

@@ -56,6 +56,16 @@ fn batch_trials_and_threads_are_bounded() {
 }
 
 #[test]
+fn bts3_repeats_and_trees_are_bounded_before_the_data_is_read() {
+    for (flag, value) in [("--trees", "1000000000"), ("--repeats", "1000000000")] {
+        refused(
+            &["eval", "bts3", "--data", "/nonexistent.csv", flag, value],
+            &[value, "10000", "1000"],
+        );
+    }
+}
+
+#[test]
 fn calibration_presses_are_bounded() {
     // 10^8 presses once aborted allocating 224 GB.
     refused(

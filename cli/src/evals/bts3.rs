@@ -196,10 +196,19 @@ pub struct Report {
     pub files: Vec<PathBuf>,
 }
 
+/// Most repetitions of each split (`--repeats`).
+pub const MAX_REPEATS: u64 = 1000;
+/// Most trees per forest (`--trees`; one forest is held at a time).
+pub const MAX_TREES: usize = 10_000;
+
 /// Run the evaluation.
 pub fn run(opts: &Options) -> Result<Report> {
-    if opts.repeats == 0 || opts.trees == 0 {
-        bail!("--repeats and --trees must be at least 1");
+    if !(1..=MAX_REPEATS).contains(&opts.repeats) || !(1..=MAX_TREES).contains(&opts.trees) {
+        bail!(
+            "--repeats {} and --trees {} must be within 1..={MAX_REPEATS} and 1..={MAX_TREES}",
+            opts.repeats,
+            opts.trees
+        );
     }
     let data = Bts3::load(&opts.data)?;
     let slipped: Vec<bool> = data.grasps.iter().map(|g| g.slipped).collect();
