@@ -329,17 +329,20 @@ impl SimRun {
         self
     }
 
-    /// Hold at most `rows` (≥ 2) rows of time series instead of [`TRACE_MAX_ROWS`],
-    /// thinning it as a longer run does. Allocates.
+    /// Hold at most `rows` rows of time series (rounded down to an even number, at
+    /// least 2) instead of [`TRACE_MAX_ROWS`], thinning it as a longer run does.
+    /// Allocates.
     pub fn with_trace_rows(mut self, rows: usize) -> Self {
-        self.trace_limit = self.trace_ticks.min(rows.max(2));
+        // Even, so that the tick after a full trace falls on the thinned spacing.
+        self.trace_limit = self.trace_ticks.min(rows.max(2) & !1);
         self.trace = Vec::with_capacity(self.trace_limit);
         self
     }
 
     /// Whether this tick's row goes into the trace; thins a full trace to every
     /// second row first when the run is longer than the trace holds. Real-time
-    /// safe (moves rows within the trace's buffer).
+    /// safe: no allocation (thinning moves rows within the trace's buffer, once
+    /// per doubling of the run).
     fn trace_this_tick(&mut self) -> bool {
         let tick = self.ticks_run;
         self.ticks_run += 1;

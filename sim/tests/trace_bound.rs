@@ -44,7 +44,8 @@ fn a_long_run_thins_its_trace_evenly_over_the_whole_run() {
     // 6 s at 50 Hz: one row per tick, far below the cap.
     assert_eq!(full.len() as u64, outcome.ticks);
     assert!(full.len() < TRACE_MAX_ROWS);
-    let (_, thin) = run(Some(16));
+    // An odd cap is taken as the even one below it, keeping the spacing even.
+    let (_, thin) = run(Some(17));
     assert!((8..=16).contains(&thin.len()), "{} rows", thin.len());
     // Every kept row is the full trace's row of every 2^k-th tick, and the last
     // kept row is within one spacing of the end.
