@@ -4,17 +4,34 @@
 
 use anyhow::{Context, Result};
 use std::fmt::Display;
+use std::io::Write;
 
-/// A CSV table built in memory, header first.
-pub struct CsvTable {
-    writer: csv::Writer<Vec<u8>>,
+/// A CSV table, header first, built in memory (the default) or streamed to a writer.
+pub struct CsvTable<W: Write = Vec<u8>> {
+    writer: csv::Writer<W>,
 }
 
 impl CsvTable {
-    /// A table whose header is `columns`, comma-separated (names hold no commas).
+    /// An in-memory table whose header is `columns`, comma-separated (names hold no commas).
     pub fn new(columns: &str) -> Result<Self> {
+        CsvTable::to_writer(Vec::new(), columns)
+    }
+
+    /// The table as text.
+    pub fn finish(self) -> Result<String> {
+        let bytes = self
+            .writer
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("cannot finish a CSV table: {}", e.error()))?;
+        String::from_utf8(bytes).context("a CSV table is not UTF-8")
+    }
+}
+
+impl<W: Write> CsvTable<W> {
+    /// A table written to `out` as rows arrive, header `columns` first.
+    pub fn to_writer(out: W, columns: &str) -> Result<Self> {
         let mut table = CsvTable {
-            writer: csv::Writer::from_writer(Vec::new()),
+            writer: csv::Writer::from_writer(out),
         };
         table
             .writer
@@ -30,13 +47,9 @@ impl CsvTable {
             .context("cannot write a CSV row")
     }
 
-    /// The table as text.
-    pub fn finish(self) -> Result<String> {
-        let bytes = self
-            .writer
-            .into_inner()
-            .map_err(|e| anyhow::anyhow!("cannot finish a CSV table: {}", e.error()))?;
-        String::from_utf8(bytes).context("a CSV table is not UTF-8")
+    /// Write out everything buffered.
+    pub fn flush(&mut self) -> Result<()> {
+        self.writer.flush().context("cannot write a CSV table")
     }
 }
 

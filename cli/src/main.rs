@@ -74,13 +74,13 @@ enum Command {
         /// A scenario file, or a built-in scenario name.
         #[arg(long, default_value = "grasp-lift-hold")]
         scenario: String,
-        /// Repetitions per pipeline and object.
+        /// Repetitions per pipeline and object (at most 10,000).
         #[arg(long, default_value_t = 5)]
         trials: u64,
         /// Seed of the batch (each trial's seed derives from it).
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
         /// Folder for trials.csv, trials.json, summary.csv, summary.json.
@@ -99,7 +99,7 @@ enum Command {
         /// Seed of the simulated session and of the train/test split.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Presses per taxel of the simulated session.
+        /// Presses per taxel of the simulated session (at most 10,000).
         #[arg(long, default_value_t = 150)]
         presses: usize,
         /// Largest normal force of the simulated presses, N.
@@ -140,7 +140,7 @@ enum Train {
         /// a folder (existing, or written with a trailing `/`) gets `biotac-detector.bpk` inside.
         #[arg(long, default_value = "models/biotac-detector.bpk")]
         out: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 4)]
         episodes: u64,
         /// Seed of the episodes, the split and the initial weights.
@@ -164,7 +164,7 @@ enum Train {
         /// Windows per batch (the paper: 5).
         #[arg(long, default_value_t = 5)]
         batch: usize,
-        /// Adam learning rate (the paper: 1e-5).
+        /// Adam learning rate, in (0, 1] (the paper: 1e-5).
         #[arg(long, default_value_t = 1e-5)]
         learning_rate: f64,
     },
@@ -178,7 +178,7 @@ enum Eval {
         /// The weights file (`gentlegrip train biotac-detector` wrote it).
         #[arg(long, default_value = "models/biotac-detector.bpk")]
         weights: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 2)]
         episodes: u64,
         /// Seed of the episodes (different from the training seed).
@@ -203,7 +203,7 @@ enum Eval {
         /// Folder for report.json.
         #[arg(long, default_value = "results/bts3")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -222,7 +222,7 @@ enum Experiment {
     List,
     /// Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9.
     GentleGrasping {
-        /// Trials per object and method (the paper: 15).
+        /// Trials per object and method (the paper: 15); at most 10,000.
         #[arg(long, default_value_t = 15)]
         trials: u64,
         /// Seed of the experiment.
@@ -234,13 +234,13 @@ enum Experiment {
         /// Folder for objects.csv, trials.csv, report.json and the Fig 9 plots.
         #[arg(long, default_value = "results/gentle-grasping")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
     /// Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand.
     MultiFinger {
-        /// Trials per object (the paper: 10).
+        /// Trials per object (the paper: 10); at most 10,000.
         #[arg(long, default_value_t = 10)]
         trials: u64,
         /// Seed of the experiment.
@@ -252,7 +252,7 @@ enum Experiment {
         /// Folder for report.json and the force plots.
         #[arg(long, default_value = "results/multi-finger")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -261,7 +261,7 @@ enum Experiment {
         /// Folder for every cell's weights and grid.json.
         #[arg(long, default_value = "results/biotac-detector-grid")]
         out: PathBuf,
-        /// Simulated episodes per object.
+        /// Simulated episodes per object (at most 100).
         #[arg(long, default_value_t = 3)]
         episodes: u64,
         /// Seed.
@@ -286,7 +286,7 @@ enum Experiment {
     /// Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate,
     /// drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6).
     DeformableCom {
-        /// Trials per object, strategy and disturbance (the paper gives no count).
+        /// Trials per object, strategy and disturbance (the paper gives no count); at most 10,000.
         #[arg(long, default_value_t = 5)]
         trials: u64,
         /// Seed of the experiment.
@@ -298,7 +298,7 @@ enum Experiment {
         /// Folder for objects.csv, trials.csv, report.json and the Fig 5–7 plots.
         #[arg(long, default_value = "results/deformable-com")]
         out: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -341,9 +341,16 @@ fn train_settings(
     }
 }
 
-/// Size rayon's global pool when `--threads` was given.
+/// Size rayon's global pool when `--threads` was given (at most
+/// [`gentlegrip_cli::MAX_THREADS`]).
 fn set_threads(threads: Option<usize>) -> Result<()> {
     if let Some(n) = threads {
+        if n > gentlegrip_cli::MAX_THREADS {
+            bail!(
+                "--threads {n} is more than {}, the most worker threads gentlegrip starts",
+                gentlegrip_cli::MAX_THREADS
+            );
+        }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
             .build_global()
@@ -468,9 +475,7 @@ fn dispatch(command: Command) -> Result<()> {
             threads,
             out,
         } => {
-            if trials == 0 {
-                bail!("--trials must be at least 1");
-            }
+            gentlegrip_sim::batch::check_trials(trials).context("--trials")?;
             set_threads(threads)?;
             if let Some(dir) = &out {
                 outputs::ready_dir(dir)?;
@@ -486,16 +491,23 @@ fn dispatch(command: Command) -> Result<()> {
             };
             let scenario = commands::inputs::scenario(&scenario)?;
             let paths: Vec<&std::path::Path> = pipelines.iter().map(|p| p.as_path()).collect();
-            let report = commands::batch::run(&paths, &chosen, scenario, trials, seed, true)?;
+            let report = commands::batch::run(
+                &paths,
+                &chosen,
+                scenario,
+                trials,
+                seed,
+                true,
+                out.as_deref(),
+            )?;
             emit!("{}", commands::batch::table(&report.summary));
             emitln!(
                 "{} trial(s) in {:.2} s wall on {} thread(s)",
-                report.outcomes.len(),
+                report.trials,
                 report.wall_s,
                 rayon::current_num_threads()
             );
             if let Some(dir) = out {
-                commands::batch::write(&dir, &report)?;
                 emitln!("results in {}", dir.display());
             }
         }
