@@ -651,6 +651,9 @@ impl World {
         let load = m * (g + arm_accel) - f_ext;
         self.axial_load_n = if both_sides { load * sin_t } else { 0.0 };
         let on_table = self.truth.object_height_m <= 0.0;
+        // World-vertical speed of an object sliding at `v` along the pads (inclined by
+        // θ) while the fingers carry it sideways with the arm.
+        let vertical = |v: f64| v * cos_t + arm_speed * sin_t * sin_t;
         // Friction the pads must supply for the object to move with the arm.
         let need = load * cos_t;
         let g_t = g * cos_t;
@@ -677,7 +680,8 @@ impl World {
                     -capacity_kinetic
                 };
                 let mut v_new = v_o + ((fr + ext_t) / m - g_t) * dt;
-                if on_table && v_new < 0.0 {
+                // The table stops an object sliding into it, whichever way the pads point.
+                if on_table && vertical(v_new) < 0.0 {
                     v_new = 0.0;
                 }
                 let rel_new = v_new - arm_speed_t;
@@ -705,15 +709,14 @@ impl World {
         }
         // Height is world-vertical: held, the object rises with the arm plus its
         // slide along the pads (inclined by θ); free, `v_o` is already vertical.
-        let vertical_speed = if touching {
-            v_o * cos_t + arm_speed * sin_t * sin_t
-        } else {
-            v_o
-        };
+        let vertical_speed = if touching { vertical(v_o) } else { v_o };
         let mut h = self.truth.object_height_m + vertical_speed * dt;
         if h <= 0.0 {
             h = 0.0;
-            v_o = v_o.max(0.0);
+            // On the table the object cannot move down: it comes to rest.
+            if vertical_speed < 0.0 {
+                v_o = 0.0;
+            }
             // Resting on the table with the arm not rising: nothing slides.
             if arm_speed_t <= 0.0 {
                 stuck = true;
