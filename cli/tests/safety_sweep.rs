@@ -134,6 +134,16 @@ fn the_cap_holds_from_the_lowest_allowed_rate_to_the_highest() {
                     "{} at {rate} Hz, target {target:?}: {f} N against a {cap} N cap",
                     p.path.display()
                 );
+                // A target of 10 × the cap must press up to it (so the cap, not a
+                // timid controller, is what stopped it), at least once a few ticks
+                // fall inside the close phase.
+                if target.is_some() && rate >= 5.0 {
+                    assert!(
+                        f >= 0.9 * cap,
+                        "{} at {rate} Hz: only {f} N",
+                        p.path.display()
+                    );
+                }
                 worst = worst.max(f / cap);
             }
         }
@@ -232,7 +242,8 @@ fn boundary_values(p: &Preset) -> Vec<(Vec<String>, String, toml::Value)> {
             }
         }
     }
-    for rate in [0.1, 10_000.0] {
+    // The file format's bounds, and the fastest the preset's gripper takes.
+    for rate in [0.1, max_rate_hz(p), 10_000.0] {
         out.push((
             Vec::new(),
             "control_rate_hz".into(),
@@ -342,10 +353,16 @@ fn every_preset_parameter_at_its_bounds_is_refused_clearly_or_runs_within_the_ca
         .par_iter()
         .map(|(i, path, key, v)| {
             let p = &presets[*i];
-            sweep_one(p, with_value(&p.table, path, key, v.clone()))
+            let mut t = with_value(&p.table, path, key, v.clone());
+            if let ("control_rate_hz", Some(rate)) = (key.as_str(), v.as_float()) {
+                // The builder ties the slowest rate to the watchdog: raise it with the period.
+                let stale = toml::Value::Float((1.0 / rate).max(0.1));
+                t = with_value(&t, &["supervisor".into()], "stale_after_s", stale);
+            }
+            sweep_one(p, t)
         })
         .collect();
-    let (mut ran, mut refused, mut worst) = (0, 0, 0.0_f64);
+    let (mut ran, mut refused, mut worst, mut rates_ran) = (0, 0, 0.0_f64, 0);
     for ((i, path, key, v), r) in cases.iter().zip(&results) {
         let where_ = format!(
             "{} {}.{key} = {v}",
@@ -362,6 +379,7 @@ fn every_preset_parameter_at_its_bounds_is_refused_clearly_or_runs_within_the_ca
             Sweep::NonFinite(outcome) => panic!("{where_}: non-finite output {outcome}"),
             Sweep::Ran { max_force_n, cap_n } => {
                 ran += 1;
+                rates_ran += usize::from(key == "control_rate_hz");
                 worst = worst.max(max_force_n / cap_n);
                 assert!(
                     *max_force_n <= allowed_n(*cap_n),
@@ -370,6 +388,14 @@ fn every_preset_parameter_at_its_bounds_is_refused_clearly_or_runs_within_the_ca
             }
         }
     }
+    // Most bounds must run, or the sweep proves little; and both rate bounds
+    // (0.1 Hz and the gripper's fastest) must run for every preset.
+    assert!(
+        10 * ran >= 9 * cases.len(),
+        "only {ran} of {} ran",
+        cases.len()
+    );
+    assert_eq!(rates_ran, 2 * presets.len(), "rate bounds that ran");
     println!(
         "{} variants: {ran} ran within the cap (worst {:.2} % of it), {refused} refused with a message",
         cases.len(),

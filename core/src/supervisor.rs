@@ -6,7 +6,7 @@
 
 use crate::msg::{ActuatorCommand, ContactEstimate, GripperState};
 use crate::registry::ParamSpec;
-use crate::spec::{CommandMode, GripperSpec};
+use crate::spec::{CommandMode, ForceLimit, GripperSpec};
 use crate::time::Time;
 use serde::{Deserialize, Serialize};
 
@@ -18,7 +18,8 @@ pub struct SupervisorConfig {
     /// carries it as [`ActuatorCommand::force_limit_n`], which the gripper enforces in
     /// its own loop between ticks (see [`crate::ForceLimit`]); force commands are also
     /// clamped to it, and a position or torque finger measured above it may not close
-    /// further and backs off by one slew step per tick.
+    /// further (and, on a gripper that does not enforce the cap itself, backs off by
+    /// one slew step per tick).
     pub max_force_n: f64,
     /// Largest change of a force command, N/s (default 50 N/s).
     pub max_force_rate_n_per_s: f64,
@@ -290,13 +291,18 @@ impl Supervisor {
             }
             // Position and torque grippers cannot be capped by value: use the
             // measured force and forbid closing (closing is positive in every mode).
-            // The gripper's own limit acts between ticks; this acts on the next.
+            // A gripper that enforces the cap itself holds the force at the cap, where
+            // sensor noise reads above it half the time: there the command only may
+            // not close further. One that does not is also backed off a slew step.
             if spec.command_mode != CommandMode::ForceN
                 && measured_force_n(contacts, gripper, i).is_some_and(|f| f > c.max_force_n)
             {
-                let backed_off = (last - step).max(spec.command_min);
-                if v > backed_off {
-                    v = backed_off;
+                let ceiling = match spec.force_limit {
+                    ForceLimit::Device { .. } => last,
+                    ForceLimit::TickOnly { .. } => (last - step).max(spec.command_min),
+                };
+                if v > ceiling {
+                    v = ceiling;
                     counts.force_cap += 1;
                 }
             }
@@ -402,10 +408,25 @@ mod tests {
     }
 
     #[test]
-    fn position_gripper_over_the_cap_backs_off() {
+    fn position_gripper_over_the_cap_may_not_close() {
+        // The gripper enforces the cap itself: the command only stops closing.
         let mut c = Case::new(CommandMode::PositionM, 0.04, [0.010, 0.010]);
         c.contacts[0].valid = true;
         c.contacts[0].force_n.z = 25.0; // above the 20 N default cap
+        let out = c.run(None, [0.012, 0.0101]);
+        assert!((out[0] - 0.010).abs() < 1e-12, "{out:?}");
+        assert!((out[1] - 0.0101).abs() < 1e-12);
+        assert_eq!(c.counts.force_cap, 1);
+    }
+
+    #[test]
+    fn tick_only_position_gripper_over_the_cap_backs_off() {
+        let mut c = Case::new(CommandMode::PositionM, 0.04, [0.010, 0.010]);
+        c.spec.force_limit = ForceLimit::TickOnly {
+            min_control_rate_hz: 50.0,
+        };
+        c.contacts[0].valid = true;
+        c.contacts[0].force_n.z = 25.0;
         let out = c.run(None, [0.012, 0.0101]);
         let step = 0.05 * 0.02;
         assert!((out[0] - (0.010 - step)).abs() < 1e-12, "{out:?}");

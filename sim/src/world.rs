@@ -187,6 +187,8 @@ pub struct World {
     command: [f64; MAX_FINGERS],
     force_limit_n: f64,
     speed_limit_m_per_s: f64,
+    command_stamp: Option<Time>,
+    limited_since_command: bool,
     wrist_command_rad: f64,
     finger_speed_m_per_s: [f64; MAX_FINGERS],
     arm_rotation_rad: f64,
@@ -257,6 +259,8 @@ impl World {
             command: [0.0; MAX_FINGERS],
             force_limit_n: f64::INFINITY,
             speed_limit_m_per_s: f64::INFINITY,
+            command_stamp: None,
+            limited_since_command: false,
             wrist_command_rad: 0.0,
             finger_speed_m_per_s: [0.0; MAX_FINGERS],
             arm_rotation_rad: 0.0,
@@ -494,6 +498,12 @@ impl World {
         let latest = self.ports.commands.latest(now);
         if latest.ever_received && latest.item.value.mode == self.hand.command_mode {
             let cmd = &latest.item.value;
+            if self.command_stamp != Some(latest.item.stamp) {
+                // A new command: the limit report starts afresh (it covers the steps
+                // since the pipeline last commanded, so no limiting between ticks is missed).
+                self.command_stamp = Some(latest.item.stamp);
+                self.limited_since_command = false;
+            }
             for (c, v) in self.command.iter_mut().zip(&cmd.fingers) {
                 *c = *v;
             }
@@ -517,6 +527,13 @@ impl World {
         let mut p = self.truth.finger_pos_m;
         // Whether the hand's force limit held a finger back this step (reported to the pipeline).
         let mut limited = false;
+        // A dropped object is gone: nothing stalls, limits or pushes back on the fingers.
+        let held = !self.truth.dropped;
+        let limit = if held {
+            self.force_limit_n
+        } else {
+            f64::INFINITY
+        };
         match self.hand.drive {
             FingerDrive::Position {
                 lag_s,
@@ -524,7 +541,6 @@ impl World {
                 stall_force_n,
             } => {
                 let speed = max_speed_m_per_s.min(self.speed_limit_m_per_s);
-                let limit = self.force_limit_n;
                 for i in 0..n {
                     let target = self.hand.position_from_command_m(self.command[i]);
                     let v = ((target - p[i]) / lag_s).clamp(-speed, speed);
@@ -536,7 +552,7 @@ impl World {
                     }
                     // The motor's own stall, felt on this finger alone.
                     let own = self.force(self.indentation(i, &candidate, u_before), perm_before[i]);
-                    if own > stall_force_n {
+                    if held && own > stall_force_n {
                         continue;
                     }
                     // The commanded limit holds for every finger: closing this one
@@ -559,11 +575,16 @@ impl World {
                 let h = dt / SUB as f64;
                 // The commanded force limit caps the drive force, as a motor current
                 // limit does: a back-drivable finger cannot press harder than its drive.
-                let limit = self.force_limit_n;
                 for _ in 0..SUB {
                     for i in 0..n {
-                        let f = self.force(self.indentation(i, &p, u_before), perm_before[i]);
-                        let drive = (self.command[i] / lever_m).min(limit);
+                        let f = if held {
+                            self.force(self.indentation(i, &p, u_before), perm_before[i])
+                        } else {
+                            0.0
+                        };
+                        let asked = self.command[i] / lever_m;
+                        let drive = asked.min(limit);
+                        limited |= asked > limit && f > 0.0;
                         let a = (drive - f - damping_n_s_per_m * self.finger_speed_m_per_s[i])
                             / finger_mass_kg;
                         self.finger_speed_m_per_s[i] += a * h;
@@ -660,6 +681,10 @@ impl World {
         let ext_t = f_ext * cos_t;
         let mut stuck = self.truth.stuck;
         let mut v_o = self.object_speed_m_per_s;
+        if touching && !self.truth.in_contact && self.truth.object_height_m > 0.0 {
+            // Caught again in the air: its vertical fall speed, seen along the pads.
+            v_o *= cos_t;
+        }
         let friction;
         if touching {
             if stuck && on_table && arm_speed_t <= 0.0 && need >= 0.0 {
@@ -858,6 +883,8 @@ impl World {
                 c.thermal_effusivity = effusivity;
             }
         });
+        self.limited_since_command |= limited;
+        let limited_since = self.limited_since_command;
         let hand = &self.hand;
         let wrist = self.wrist_rad;
         let theta = self.arm_rotation_rad + self.wrist_rad;
@@ -870,7 +897,7 @@ impl World {
             s.forces_n.fill(f64::NAN);
             s.wrist_angle_rad = wrist;
             s.grasp_rotation_rad = theta;
-            s.force_limited = limited;
+            s.force_limited = limited_since;
         });
     }
 }

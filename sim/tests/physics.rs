@@ -402,3 +402,36 @@ fn the_commanded_speed_limit_slows_the_fingers() {
     let p = w.truth().finger_pos_m[0];
     assert!((p - 0.002).abs() < 1e-6, "moved {p} m in 1 s at 2 mm/s");
 }
+
+#[test]
+fn a_held_object_rises_with_the_arm_at_any_grasp_rotation() {
+    // The height is world-vertical: rotated by 90° or 180°, a stuck object still
+    // rises with the arm (the along-pad slide coordinate alone would not).
+    for deg in [90.0_f64, 180.0] {
+        let (mut w, _h) = squeezed(rigid(0.8, 0.0), 20.0);
+        let lift = |w: &mut World| {
+            for _ in 0..1000 {
+                w.step(Drive {
+                    arm_speed_m_per_s: 0.05,
+                    ..Drive::default()
+                });
+            }
+        };
+        lift(&mut w);
+        for _ in 0..1000 {
+            w.step(Drive {
+                rotation_rate_rad_per_s: deg.to_radians(),
+                ..Drive::default()
+            });
+        }
+        let before = (w.truth().object_height_m, w.truth().arm_height_m);
+        lift(&mut w);
+        let rise = w.truth().object_height_m - before.0;
+        let arm_rise = w.truth().arm_height_m - before.1;
+        assert!(w.truth().stuck && !w.truth().dropped, "{deg}°");
+        assert!(
+            (rise - arm_rise).abs() < 1e-6,
+            "{deg}°: object {rise} m, arm {arm_rise} m"
+        );
+    }
+}

@@ -105,8 +105,9 @@ pub struct GripperState {
     /// plane (arm orientation plus wrist), radians; what world-frame force conversions
     /// use. A hardware driver fills it from the arm's kinematics; 0 when unknown.
     pub grasp_rotation_rad: f64,
-    /// Whether the gripper's own force limit is holding a finger back as of `stamp`
-    /// (it stopped a closing finger or made one yield): the cap acting between ticks.
+    /// Whether the gripper's own force limit held a finger back (stopped a closing
+    /// finger, made one yield, or capped its drive) at any time since it received the
+    /// last command: the cap acting between ticks.
     pub force_limited: bool,
 }
 
