@@ -184,8 +184,10 @@ pub fn trial_metrics(
     lift_start_s: f64,
 ) -> TrialMetrics {
     let after_lift = || trace.iter().filter(move |r| r.t_s >= lift_start_s);
+    // Only while the pads touch the object: after a drop the fingers close on nothing.
     let deformation_m = trace
         .iter()
+        .filter(|r| r.true_force_n > 0.0)
         .map(|r| width_m - r.pad_separation_m)
         .filter(|d| d.is_finite())
         .fold(0.0, f64::max);
