@@ -443,10 +443,7 @@ fn dispatch(command: Command) -> Result<()> {
             let object = catalog.get(&object)?.clone();
             let mut scenario = commands::inputs::scenario(&scenario)?;
             if let Some(hold_s) = hold_s {
-                if !(hold_s.is_finite() && hold_s > 0.0 && hold_s <= 3600.0) {
-                    bail!("--hold-s {hold_s} is outside (0, 3600] s");
-                }
-                scenario = scenario.with_hold_s(hold_s);
+                scenario = commands::inputs::with_hold(scenario, hold_s)?;
             }
             for path in csv.iter().chain(&plot) {
                 outputs::ready_file(path)?;

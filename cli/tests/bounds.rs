@@ -111,3 +111,23 @@ fn training_refuses_bad_settings_before_simulating() {
     );
     assert!(!out.exists(), "nothing may be written");
 }
+
+#[test]
+fn run_hold_is_bounded_by_what_the_scenario_leaves() {
+    let p = preset("baseline-constant-force.toml");
+    // `--hold-s 3600` once passed the hold's own bound and was then refused by the
+    // scenario's total with a message about its phases, naming no flag.
+    refused(
+        &["run", "--pipeline", &p, "--hold-s", "3600"],
+        &[
+            "--hold-s 3600",
+            "3604 s in all",
+            "at most 3600 s",
+            "at most 3596 s",
+        ],
+    );
+    refused(
+        &["run", "--pipeline", &p, "--hold-s", "NaN"],
+        &["--hold-s NaN", "(0, 3600] s"],
+    );
+}

@@ -45,7 +45,8 @@ pub use msg::*;
 pub use noise_floor::ReleasedNoise;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,
-    PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageRole, TickRecord,
+    PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageRole, StartOrder, StartOutcome,
+    TickRecord,
 };
 pub use registry::{ParamSpec, ParamValue, PluginDescriptor, PluginKind};
 pub use resources::Resources;

@@ -9,8 +9,8 @@ use crate::run::{PHYSICS_STEP, SIMULATED_HANDS, wire};
 use crate::world::World;
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
-    BuildError, ContactFeed, ContactState, ErrorKind, Lifecycle, PipelineConfig, Resources,
-    StageRole, StartContext, Time,
+    ContactFeed, ContactState, ErrorKind, PipelineConfig, Resources, StageRole, StartContext,
+    StartOrder, StartOutcome, Time,
 };
 
 /// What [`start_check`] started.
@@ -97,55 +97,32 @@ fn start_without_world(mut config: PipelineConfig) -> Result<StartCheck, SimErro
         resources: &mut resources,
     };
     let actuator = config.actuator.typetag_name();
-    let mut not_started = Vec::new();
-    let mut stages: Vec<(StageRole, &'static str, &mut dyn Lifecycle)> = vec![(
-        StageRole::Sensor,
-        config.sensor.typetag_name(),
+    // The actuator is left out: `check` opens no gripper.
+    let mut order = StartOrder::new(
         &mut *config.sensor,
-    )];
-    for (i, e) in config.estimators.iter_mut().enumerate() {
-        stages.push((StageRole::Estimator(i), e.typetag_name(), &mut **e));
-    }
-    if let Some(d) = config.detector.as_mut() {
-        stages.push((StageRole::Detector, d.typetag_name(), &mut **d));
-    }
-    stages.push((
-        StageRole::Target,
-        config.target.typetag_name(),
+        None,
+        &mut config.estimators,
+        config.detector.as_deref_mut(),
         &mut *config.target,
-    ));
-    stages.push((
-        StageRole::Controller,
-        config.controller.typetag_name(),
         &mut *config.controller,
-    ));
-    let mut started = Vec::new();
-    let mut failure = None;
-    for (role, name, stage) in &mut stages {
-        match stage.start(&mut ctx) {
-            Ok(()) => started.push((*role, *name)),
-            Err(e) if *role == StageRole::Sensor && wants_a_device(e.kind()) => {
-                not_started.push((*role, *name, format!("needs its device: {e}")));
-            }
-            Err(source) => {
-                failure = Some(BuildError::Start {
-                    role: *role,
-                    stage: name.to_string(),
-                    source,
-                });
-                break;
-            }
-        }
-    }
-    for (role, _, stage) in &mut stages {
-        if started.iter().any(|(r, _)| r == role) {
-            stage.stop();
-        }
-    }
-    drop(stages);
+    );
+    let outcome = order.start(&mut ctx, |role, e| {
+        role == StageRole::Sensor && wants_a_device(e.kind())
+    });
+    order.stop(&outcome.started);
+    drop(order);
+    let StartOutcome {
+        started,
+        tolerated,
+        failure,
+    } = outcome;
     if let Some(e) = failure {
         return Err(config.locate(e).into());
     }
+    let mut not_started: Vec<_> = tolerated
+        .into_iter()
+        .map(|(role, name, e)| (role, name, format!("needs its device: {e}")))
+        .collect();
     not_started.push((
         StageRole::Actuator,
         actuator,

@@ -91,10 +91,7 @@ pub fn run(
         },
     );
     bar.finish_and_clear();
-    ran?;
-    if let Some(f) = files {
-        f.finish()?;
-    }
+    close_after(files, ran)?;
     let report = BatchReport {
         trials: count,
         summary: summary.rows(),
@@ -104,6 +101,14 @@ pub fn run(
         write_summary(dir, &report)?;
     }
     Ok(report)
+}
+
+/// Finish the trial files whether or not the batch `ran` to its end, so that a
+/// batch that fails mid-run still leaves a closed `trials.json` of the trials it
+/// finished; the batch's own error comes first.
+fn close_after(files: Option<TrialFiles>, ran: Result<()>) -> Result<()> {
+    let closed = files.map_or(Ok(()), TrialFiles::finish);
+    ran.and(closed)
 }
 
 /// The header of `trials.csv`.
@@ -289,6 +294,22 @@ pub fn write_summary(dir: &Path, report: &BatchReport) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_batch_that_fails_mid_run_still_closes_its_trial_files() {
+        let dir =
+            std::env::temp_dir().join(format!("gentlegrip-batch-close-{}", std::process::id()));
+        let mut files = TrialFiles::create(&dir).unwrap();
+        files.push(&TrialOutcome::default()).unwrap();
+        let e = close_after(Some(files), Err(anyhow::anyhow!("trial 2 failed"))).unwrap_err();
+        assert_eq!(e.to_string(), "trial 2 failed");
+        let text = std::fs::read_to_string(dir.join("trials.json")).unwrap();
+        let trials: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+        assert_eq!(trials.len(), 1);
+        let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 2, "{csv}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn the_streamed_json_array_is_the_whole_arrays_text() {

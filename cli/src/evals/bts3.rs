@@ -229,9 +229,11 @@ pub fn run(opts: &Options) -> Result<Report> {
     if let Some(dir) = &opts.out {
         crate::outputs::ready_dir(dir)?;
     }
-    let data = Bts3::load(&opts.data)?;
+    // One capped read: the bytes scored are the bytes hashed.
+    let text = Bts3::load_text(&opts.data)?;
+    let data = Bts3::parse(&text, &opts.data.display().to_string())?;
     refuse_uninformative(&data)?;
-    let sha256 = sha256_of(&opts.data)?;
+    let sha256 = sha256_hex(text.as_bytes());
     let slipped: Vec<bool> = data.grasps.iter().map(|g| g.slipped).collect();
     let objects: Vec<&str> = data.grasps.iter().map(|g| g.object.as_str()).collect();
     let rows: Vec<Vec<f64>> = data.grasps.iter().map(raw_electrodes).collect();
@@ -317,15 +319,10 @@ fn refuse_uninformative(data: &Bts3) -> Result<()> {
     Ok(())
 }
 
-/// SHA-256 of a file's bytes as hex, read in blocks.
-fn sha256_of(path: &Path) -> Result<String> {
+/// SHA-256 of `bytes` as hex.
+fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest as _;
-    let mut file =
-        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut hasher = sha2::Sha256::new();
-    std::io::copy(&mut file, &mut hasher)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    Ok(format!("{:x}", hasher.finalize()))
+    format!("{:x}", sha2::Sha256::digest(bytes))
 }
 
 fn write_files(dir: &Path, report: &Report) -> Result<Vec<PathBuf>> {
@@ -407,6 +404,14 @@ pub fn text(report: &Report) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_hash_is_of_the_bytes_given() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
 
     #[test]
     fn the_stratified_split_keeps_the_class_shares() {

@@ -3,6 +3,7 @@ use crate::msg::{
     ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame,
 };
 use crate::pipeline::check::unmet;
+use crate::pipeline::start::StartOrder;
 use crate::pipeline::tick::Pipeline;
 use crate::registry::PluginKind;
 use crate::resources::Resources;
@@ -238,47 +239,28 @@ impl PipelineBuilder {
             control_period: period,
             resources,
         };
-        let started = |role: StageRole, name: &str, r: Result<(), StageError>| {
-            r.map_err(|source| BuildError::Start {
-                role,
-                stage: name.to_string(),
-                source,
-            })
-        };
-        started(
-            StageRole::Sensor,
-            self.sensor.typetag_name(),
-            self.sensor.start(&mut ctx),
-        )?;
-        started(
-            StageRole::Actuator,
-            self.actuator.typetag_name(),
-            self.actuator.start(&mut ctx),
-        )?;
-        for (i, e) in self.estimators.iter_mut().enumerate() {
-            started(StageRole::Estimator(i), e.typetag_name(), e.start(&mut ctx))?;
+        let mut order = StartOrder::new(
+            &mut *self.sensor,
+            Some(&mut *self.actuator),
+            &mut self.estimators,
+            self.detector.as_deref_mut(),
+            &mut *self.target,
+            &mut *self.controller,
+        );
+        if let Some(e) = order.start(&mut ctx, |_, _| false).failure {
+            return Err(e);
         }
-        if let Some(d) = self.detector.as_mut() {
-            started(StageRole::Detector, d.typetag_name(), d.start(&mut ctx))?;
-        }
-        started(
-            StageRole::Target,
-            self.target.typetag_name(),
-            self.target.start(&mut ctx),
-        )?;
-        started(
-            StageRole::Controller,
-            self.controller.typetag_name(),
-            self.controller.start(&mut ctx),
-        )?;
+        drop(order);
 
         let fingers = gripper_spec.fingers;
         let mut gripper_state = GripperState::new(fingers);
-        started(
-            StageRole::Actuator,
-            self.actuator.typetag_name(),
-            self.actuator.read_state(Time::ZERO, &mut gripper_state),
-        )?;
+        self.actuator
+            .read_state(Time::ZERO, &mut gripper_state)
+            .map_err(|source| BuildError::Start {
+                role: StageRole::Actuator,
+                stage: self.actuator.typetag_name().to_string(),
+                source,
+            })?;
         let mode = gripper_spec.command_mode;
         let mut initial = ActuatorCommand::new(mode, fingers);
         if matches!(mode, CommandMode::PositionM | CommandMode::PositionCounts) {

@@ -177,6 +177,23 @@ pub enum TrainError {
         /// The loss of the batch that went non-finite.
         loss: f64,
     },
+    /// A weight of the trained network is NaN or infinite (a last optimiser step
+    /// that diverged leaves no loss to see it): training stops rather than save it.
+    #[error(
+        "the trained network's tensor `{tensor}` holds a NaN or infinite value; training stopped"
+    )]
+    NonFiniteWeights {
+        /// The tensor's path in the network (`slip.l3.weight`).
+        tensor: String,
+    },
+}
+
+/// The network itself, or the error that stops training when a weight is not finite.
+fn finite_weights(net: DetectorNet) -> Result<DetectorNet, TrainError> {
+    match gentlegrip_burn::first_non_finite(&net) {
+        Some(tensor) => Err(TrainError::NonFiniteWeights { tensor }),
+        None => Ok(net),
+    }
 }
 
 /// A batch's loss as a number, or the error that stops training when it is not finite.
@@ -237,7 +254,8 @@ fn labels(values: &[usize], idx: &[usize], device: &Device) -> Tensor<1, Int> {
 /// Train a network for `arch` (its normalisation is set from `data`) and return it
 /// on the inference device with the losses. The settings and the architecture's
 /// sizes are checked before any work; a loss that turns NaN or infinite stops
-/// training with [`TrainError::NonFiniteLoss`].
+/// training with [`TrainError::NonFiniteLoss`], and a trained weight that is NaN
+/// or infinite with [`TrainError::NonFiniteWeights`].
 pub fn train(
     arch: &mut Architecture,
     data: &Dataset,
@@ -341,7 +359,8 @@ pub fn train(
         material: heads.material,
         ..autoencoder
     };
-    Ok((net, report))
+    // Each loss is read before its step, so the last step's result is checked here.
+    Ok((finite_weights(net)?, report))
 }
 
 /// Accuracy and confusion matrices (rows: truth, columns: prediction).
@@ -398,6 +417,7 @@ pub fn evaluate(inference: &mut Inference, data: &Dataset) -> Evaluation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use burn::module::Param;
 
     /// Four windows of 4 samples × 2 features, two of each class.
     fn tiny() -> (Architecture, Dataset) {
@@ -478,6 +498,30 @@ mod tests {
         );
         let one = Tensor::<1>::from_data(TensorData::new(vec![1.5f32], [1]), &device);
         assert_eq!(finite_loss(one, "heads", 0), Ok(1.5));
+    }
+
+    #[test]
+    fn a_trained_network_with_a_nan_weight_is_refused_naming_the_tensor() {
+        let (arch, _) = tiny();
+        let device = gentlegrip_burn::device();
+        let net = DetectorNet::new(&arch, &device);
+        assert!(finite_weights(net.clone()).is_ok());
+        let mut poisoned = net;
+        let w = poisoned.slip.l3.weight.val();
+        let mut values = w.to_data().try_to_vec::<f32>().unwrap();
+        values[0] = f32::NAN;
+        poisoned.slip.l3.weight = Param::from_tensor(Tensor::from_data(
+            TensorData::new(values, w.shape()),
+            &device,
+        ));
+        let e = finite_weights(poisoned).unwrap_err();
+        assert_eq!(
+            e,
+            TrainError::NonFiniteWeights {
+                tensor: "slip.l3.weight".into()
+            }
+        );
+        assert!(e.to_string().contains("slip.l3.weight"), "{e}");
     }
 
     #[test]

@@ -51,12 +51,16 @@ pub fn header() -> Vec<String> {
 impl Bts3 {
     /// Read a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]).
     pub fn load(path: &Path) -> Result<Self, DatasetError> {
-        let file = path.display().to_string();
-        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
-            file: file.clone(),
+        Self::parse(&Self::load_text(path)?, &path.display().to_string())
+    }
+
+    /// The text of a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]), for a caller
+    /// that needs the bytes as well as the grasps ([`Self::parse`] them).
+    pub fn load_text(path: &Path) -> Result<String, DatasetError> {
+        read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
+            file: path.display().to_string(),
             why: e.to_string(),
-        })?;
-        Self::parse(&text, &file)
+        })
     }
 
     /// Parse BTS3 CSV text; `origin` names it in errors.
