@@ -118,7 +118,7 @@ fn run_hold_is_bounded_by_what_the_scenario_leaves() {
     // `--hold-s 3600` once passed the hold's own bound and was then refused by the
     // scenario's total with a message about its phases, naming no flag.
     refused(
-        &["run", "--pipeline", &p, "--hold-s", "3600"],
+        &["run", &p, "--hold-s", "3600"],
         &[
             "--hold-s 3600",
             "3604 s in all",
@@ -127,7 +127,7 @@ fn run_hold_is_bounded_by_what_the_scenario_leaves() {
         ],
     );
     refused(
-        &["run", "--pipeline", &p, "--hold-s", "NaN"],
+        &["run", &p, "--hold-s", "NaN"],
         &["--hold-s NaN", "(0, 3600] s"],
     );
 }
