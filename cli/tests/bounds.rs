@@ -3,21 +3,8 @@
 //! memory, hung, or trained a model of NaN.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use std::process::{Command, Output};
-
-fn gentlegrip(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gentlegrip"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn preset(name: &str) -> String {
-    gentlegrip_cli::pipelines_dir()
-        .join(name)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{gentlegrip, preset};
 
 /// The command fails, naming every needle in its error.
 fn refused(args: &[&str], needles: &[&str]) {

@@ -2,21 +2,10 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gentlegrip(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gentlegrip"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn preset(name: &str) -> String {
-    gentlegrip_cli::pipelines_dir()
-        .join(name)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{gentlegrip, preset};
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gentlegrip-cli-test-{}", std::process::id()));

@@ -211,17 +211,23 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, File
 /// the error names the file.
 pub fn read<T: DeserializeOwned>(path: impl AsRef<Path>) -> Result<(T, String), FileError> {
     let path = path.as_ref();
-    let origin = path.display().to_string();
-    let text = crate::read_capped::read_text(path, crate::read_capped::CONFIG_FILE_MAX_BYTES)
-        .map_err(|e| FileError {
-            origin: origin.clone(),
+    let text = read_text(path)?;
+    let value = from_str(&text, &path.display().to_string())?;
+    Ok((value, text))
+}
+
+/// The text of a configuration file (at most
+/// [`crate::read_capped::CONFIG_FILE_MAX_BYTES`]); the error names the file.
+pub fn read_text(path: &Path) -> Result<String, FileError> {
+    crate::read_capped::read_text(path, crate::read_capped::CONFIG_FILE_MAX_BYTES).map_err(|e| {
+        FileError {
+            origin: path.display().to_string(),
             line: 0,
             column: 0,
             key: String::new(),
             message: format!("cannot read file: {e}"),
-        })?;
-    let value = from_str(&text, &origin)?;
-    Ok((value, text))
+        }
+    })
 }
 
 #[cfg(test)]

@@ -5,7 +5,6 @@ use crate::object::ObjectSpec;
 use crate::run::{SimRun, TraceRow, TrialOutcome};
 use crate::scenario::Scenario;
 use gentlegrip_core::PipelineConfig;
-use gentlegrip_core::read_capped::{CONFIG_FILE_MAX_BYTES, read_text};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -39,15 +38,7 @@ impl PipelineSource {
     pub fn load(path: &std::path::Path) -> Result<Self, SimError> {
         let origin = path.display().to_string();
         PipelineConfig::load(path)?;
-        let text = read_text(path, CONFIG_FILE_MAX_BYTES).map_err(|e| {
-            SimError::File(gentlegrip_core::toml_file::FileError {
-                origin: origin.clone(),
-                line: 0,
-                column: 0,
-                key: String::new(),
-                message: format!("cannot read file: {e}"),
-            })
-        })?;
+        let text = gentlegrip_core::toml_file::read_text(path).map_err(SimError::File)?;
         Ok(PipelineSource {
             origin,
             text,

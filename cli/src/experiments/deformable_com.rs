@@ -938,7 +938,13 @@ mod tests {
             t_s: t,
             pad_separation_m: sep_mm * 1e-3,
             slip_velocity_m_per_s: if slipping { -0.01 } else { 0.0 },
+            true_force_n: 1.0,
             ..TraceRow::default()
+        };
+        // After a drop the fingers close on nothing: not a deformation.
+        let dropped = TraceRow {
+            true_force_n: 0.0,
+            ..row(5.0, 10.0, false)
         };
         let trace = [
             row(0.0, 150.0, false),
@@ -946,6 +952,7 @@ mod tests {
             row(2.0, 60.0, true),
             row(3.0, 61.0, false),
             row(4.0, 64.0, true),
+            dropped,
         ];
         let outcome = TrialOutcome {
             object: "x".into(),
