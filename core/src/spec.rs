@@ -211,22 +211,6 @@ pub enum ForceLimit {
     },
 }
 
-impl fmt::Display for ForceLimit {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ForceLimit::Device { rate_hz } => {
-                write!(f, "enforced by the device at {rate_hz} Hz")
-            }
-            ForceLimit::TickOnly {
-                min_control_rate_hz,
-            } => write!(
-                f,
-                "enforced only by the supervisor each tick (safe at {min_control_rate_hz} Hz or faster)"
-            ),
-        }
-    }
-}
-
 /// One thing a stage needs from the sensor, the gripper or an earlier stage.
 ///
 /// The builder checks every requirement before anything runs and names both

@@ -448,7 +448,9 @@ impl World {
     /// Position fingers pressed past `limit` (by the other side or by the load)
     /// yield, each by at most `max_step_m` this step: the hand's force stop acting
     /// between control ticks. A few Newton steps on each finger's own contact
-    /// stiffness; the object's re-balancing is why one is not enough.
+    /// stiffness; the object's re-balancing is why one is not enough. Returns
+    /// whether any finger yielded, and the object's axial position for the final
+    /// `p` when the last balance solved was for it (the step then need not solve again).
     #[allow(clippy::needless_range_loop)]
     fn yield_to_limit(
         &self,
@@ -456,15 +458,16 @@ impl World {
         perm: &[f64; MAX_FINGERS],
         limit: f64,
         max_step_m: f64,
-    ) -> bool {
+    ) -> (bool, Option<f64>) {
         let start = *p;
         let mut yielded = false;
         for _ in 0..4 {
             let u = self.solve_axial(p, perm, self.axial_load_n);
             let mut moved = false;
             for i in 0..self.n {
-                let elastic = self.indentation(i, p, u) - perm[i];
-                let f = self.force(self.indentation(i, p, u), perm[i]);
+                let d = self.indentation(i, p, u);
+                let elastic = d - perm[i];
+                let f = self.force(d, perm[i]);
                 if f <= limit || elastic <= 0.0 {
                     continue;
                 }
@@ -478,11 +481,11 @@ impl World {
                 }
             }
             if !moved {
-                break;
+                return (yielded, Some(u));
             }
             yielded = true;
         }
-        yielded
+        (yielded, None)
     }
 
     /// Advance one step under `drive`. Real-time safe: no allocation.
@@ -527,6 +530,8 @@ impl World {
         let mut p = self.truth.finger_pos_m;
         // Whether the hand's force limit held a finger back this step (reported to the pipeline).
         let mut limited = false;
+        // The object's balance for the final finger positions, if the limit already solved it.
+        let mut balanced_u = None;
         // A dropped object is gone: nothing stalls, limits or pushes back on the fingers.
         let held = !self.truth.dropped;
         let limit = if held {
@@ -562,7 +567,10 @@ impl World {
                     p = candidate;
                 }
                 if limit.is_finite() {
-                    limited |= self.yield_to_limit(&mut p, &perm_before, limit, speed * dt);
+                    let yielded;
+                    (yielded, balanced_u) =
+                        self.yield_to_limit(&mut p, &perm_before, limit, speed * dt);
+                    limited |= yielded;
                 }
             }
             FingerDrive::Torque {
@@ -611,10 +619,10 @@ impl World {
         let mut perm = perm_before;
         let mut d = [0.0; MAX_FINGERS];
         let mut f = [0.0; MAX_FINGERS];
-        let u = if self.truth.dropped {
-            u_before
-        } else {
-            self.solve_axial(&p, &perm_before, self.axial_load_n)
+        let u = match (self.truth.dropped, balanced_u) {
+            (true, _) => u_before,
+            (false, Some(u)) => u,
+            (false, None) => self.solve_axial(&p, &perm_before, self.axial_load_n),
         };
         let mut capacity = 0.0;
         let mut capacity_kinetic = 0.0;
@@ -725,8 +733,8 @@ impl World {
             // Free flight happens in the world frame: gravity pulls down whatever the
             // grasp's rotation, and the height becomes the height above the table.
             if self.truth.in_contact {
-                // At release the object keeps the arm's speed plus its slide along the pads.
-                v_o = arm_speed + (v_o - arm_speed_t) * cos_t;
+                // At release the object keeps the vertical speed it had in the pads.
+                v_o = vertical(v_o);
             }
             stuck = false;
             friction = 0.0;
