@@ -5,7 +5,7 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, PipelineConfig, SlipEstimate,
+    Estimates, FingerSetpoint, ForceTarget, Lifecycle, PipelineConfig, Setpoints, SlipEstimate,
     StageError, TaskPhase, TickContext, Time,
 };
 use gentlegrip_sim::{ObjectSpec, Scenario, SimRun, TrialOutcome};
@@ -76,7 +76,7 @@ impl ForceTarget for RampForce {
         ctx: &TickContext<'_>,
         _estimates: &Estimates,
         _slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         if ctx.task.phase == TaskPhase::Release {
             out.set_all(FingerSetpoint::Open);

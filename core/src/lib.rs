@@ -12,7 +12,7 @@
 //! | [`TactileSensor`] | the device | [`TactileFrame`] |
 //! | [`ContactEstimator`] | frame | [`Estimates`] (contacts, [`ObjectBelief`]) |
 //! | [`SlipDetector`] | frame, estimates | [`SlipEstimate`] per finger |
-//! | [`ForceTarget`] | estimates, slip | [`ForceCommand`] |
+//! | [`ForceTarget`] | estimates, slip | [`Setpoints`] |
 //! | [`GripController`] | estimates, setpoints | [`ActuatorCommand`] |
 //! | [`Supervisor`] (core, not a plugin) | command, contacts | the command sent |
 //! | [`GripperActuator`] | the command sent | the device, [`GripperState`] |

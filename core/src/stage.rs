@@ -13,7 +13,7 @@
 
 use crate::error::StageError;
 use crate::msg::{
-    ActuatorCommand, Estimates, ForceCommand, GripperState, ReadStatus, SlipEstimate, TactileFrame,
+    ActuatorCommand, Estimates, GripperState, ReadStatus, Setpoints, SlipEstimate, TactileFrame,
     TaskContext,
 };
 use crate::resources::Resources;
@@ -117,7 +117,9 @@ pub trait SlipDetector: Lifecycle + Send {
     ) -> Result<(), StageError>;
 }
 
-/// Decides how firmly each finger should hold (force search, regulation, minimum force).
+/// Decides how firmly each finger should hold (force search, regulation, minimum force),
+/// as [`Setpoints`]: a force, a position, open or hold per finger. The trait keeps the
+/// design card's name; its output is named for what it carries.
 #[typetag::serde(tag = "type")]
 pub trait ForceTarget: Lifecycle + Send {
     /// What this target needs. Called at build time.
@@ -130,7 +132,7 @@ pub trait ForceTarget: Lifecycle + Send {
         ctx: &TickContext<'_>,
         estimates: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError>;
 }
 
@@ -148,7 +150,7 @@ pub trait GripController: Lifecycle + Send {
         &mut self,
         ctx: &TickContext<'_>,
         estimates: &Estimates,
-        target: &ForceCommand,
+        target: &Setpoints,
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError>;
 }

@@ -209,7 +209,7 @@ impl ForceTarget for StepTarget {
         _ctx: &TickContext<'_>,
         _e: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         let t = self.ticks;
         self.ticks += 1;
@@ -250,7 +250,7 @@ impl GripController for ForcePassThrough {
         &mut self,
         _ctx: &TickContext<'_>,
         _e: &Estimates,
-        target: &ForceCommand,
+        target: &Setpoints,
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError> {
         for (o, t) in out.fingers.iter_mut().zip(&target.fingers) {

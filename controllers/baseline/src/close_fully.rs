@@ -1,6 +1,6 @@
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, SlipEstimate, StageError,
+    Estimates, FingerSetpoint, ForceTarget, Lifecycle, Setpoints, SlipEstimate, StageError,
     TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
@@ -27,7 +27,7 @@ impl ForceTarget for CloseFully {
         ctx: &TickContext<'_>,
         _estimates: &Estimates,
         _slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         out.set_all(match ctx.task.phase {
             TaskPhase::Idle => FingerSetpoint::Hold,

@@ -1,6 +1,6 @@
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, SlipEstimate, StageError,
+    Estimates, FingerSetpoint, ForceTarget, Lifecycle, Setpoints, SlipEstimate, StageError,
     TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
@@ -56,7 +56,7 @@ impl ForceTarget for ConstantForce {
         ctx: &TickContext<'_>,
         _estimates: &Estimates,
         _slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         let setpoint = match ctx.task.phase {
             TaskPhase::Idle => FingerSetpoint::Hold,

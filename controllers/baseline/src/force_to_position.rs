@@ -1,7 +1,7 @@
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, ForceCommand, GripController,
-    Lifecycle, Provision, Requirement, StageError, TickContext,
+    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, GripController, Lifecycle, Provision,
+    Requirement, Setpoints, StageError, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -105,7 +105,7 @@ impl GripController for ForceToPosition {
         &mut self,
         ctx: &TickContext<'_>,
         estimates: &Estimates,
-        target: &ForceCommand,
+        target: &Setpoints,
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError> {
         let dt = ctx.period.as_secs_f64();

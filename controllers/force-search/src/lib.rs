@@ -36,8 +36,8 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, ReleasedNoise,
-    Requirement, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
+    ErrorKind, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ReleasedNoise, Requirement,
+    Setpoints, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -276,7 +276,7 @@ impl ForceTarget for ForceSearch {
         ctx: &TickContext<'_>,
         estimates: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         // Moving the state out (and back) lets the update read the parameters; no allocation.
         let mut st = std::mem::take(&mut self.state);
@@ -293,7 +293,7 @@ impl ForceSearch {
         ctx: &TickContext<'_>,
         estimates: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) {
         let fz = estimates
             .contacts

@@ -49,8 +49,8 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle,
-    Provision, Requirement, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
+    CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceTarget, Lifecycle, Provision,
+    Requirement, Setpoints, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
 };
 use gentlegrip_tangential_increment::outside_cone;
 use serde::{Deserialize, Serialize};
@@ -304,7 +304,7 @@ impl ForceTarget for KaboliRegulation {
         ctx: &TickContext<'_>,
         estimates: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         let n = out.fingers.len().min(MAX_FINGERS);
         let normal = |i: usize| normal_n(estimates, i);
@@ -475,7 +475,7 @@ mod tests {
         phase: TaskPhase,
         (normal_n, tangential_n): (f64, f64),
         slipping: bool,
-    ) -> ForceCommand {
+    ) -> Setpoints {
         let task = TaskContext::in_phase(phase);
         let mut gripper = GripperState::new(3);
         gripper.positions.fill(0.0);
@@ -509,12 +509,12 @@ mod tests {
             },
             ..SlipEstimate::default()
         }; 3];
-        let mut out = ForceCommand::new(3);
+        let mut out = Setpoints::new(3);
         r.process(&ctx, &e, &slip, &mut out).unwrap();
         out
     }
 
-    fn counts(out: &ForceCommand) -> Vec<f64> {
+    fn counts(out: &Setpoints) -> Vec<f64> {
         out.fingers
             .iter()
             .map(|f| match f {

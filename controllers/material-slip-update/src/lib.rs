@@ -34,7 +34,7 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceCommand, ForceTarget, Lifecycle, ObjectBelief, SlipEstimate,
+    Estimates, FingerSetpoint, ForceTarget, Lifecycle, ObjectBelief, Setpoints, SlipEstimate,
     StageError, TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
@@ -171,7 +171,7 @@ impl ForceTarget for MaterialSlipUpdate {
         ctx: &TickContext<'_>,
         estimates: &Estimates,
         slip: &[SlipEstimate],
-        out: &mut ForceCommand,
+        out: &mut Setpoints,
     ) -> Result<(), StageError> {
         if matches!(ctx.task.phase, TaskPhase::Idle | TaskPhase::Release) {
             self.reset();

@@ -30,8 +30,8 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceCommand,
-    GripController, Lifecycle, Provision, Requirement, StageError, StartContext, TickContext,
+    ActuatorCommand, CommandMode, ErrorKind, Estimates, FingerSetpoint, GripController, Lifecycle,
+    Provision, Requirement, Setpoints, StageError, StartContext, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -150,7 +150,7 @@ impl GripController for PidForce {
         &mut self,
         ctx: &TickContext<'_>,
         estimates: &Estimates,
-        target: &ForceCommand,
+        target: &Setpoints,
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError> {
         let dt = ctx.period.as_secs_f64().max(1e-9);
@@ -240,7 +240,7 @@ mod tests {
         if let Some(f) = force_n {
             e.contacts[0].set_force(Vector3::new(0.0, 0.0, f), 0.2);
         }
-        let mut target = ForceCommand::new(1);
+        let mut target = Setpoints::new(1);
         target.fingers[0] = FingerSetpoint::Force(f_d);
         let mut out = ActuatorCommand::new(CommandMode::TorqueNm, 1);
         pid.process(&ctx, &e, &target, &mut out).unwrap();

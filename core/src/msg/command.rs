@@ -15,19 +15,21 @@ pub enum FingerSetpoint {
     Position(f64),
 }
 
-/// The force target's output: a setpoint per finger and an optional wrist angle.
+/// The force target's output: one [`FingerSetpoint`] per finger (a force, a position,
+/// open or hold) and an optional wrist angle. Named for what it holds: the
+/// [`crate::ForceTarget`] stage decides more than forces.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ForceCommand {
+pub struct Setpoints {
     /// One setpoint per finger.
     pub fingers: Vec<FingerSetpoint>,
     /// Wrist rotation target in radians, if the target asks for one (paper 001 Algorithm 2).
     pub wrist_angle_rad: Option<f64>,
 }
 
-impl ForceCommand {
+impl Setpoints {
     /// All fingers on hold. Allocates.
     pub fn new(fingers: usize) -> Self {
-        ForceCommand {
+        Setpoints {
             fingers: vec![FingerSetpoint::Hold; fingers],
             wrist_angle_rad: None,
         }

@@ -10,7 +10,7 @@ mod estimate;
 mod frame;
 mod task;
 
-pub use command::{ActuatorCommand, FingerSetpoint, ForceCommand, GripperState};
+pub use command::{ActuatorCommand, FingerSetpoint, GripperState, Setpoints};
 pub use contact::{ContactState, FingerContact};
 pub use estimate::{
     BeliefValue, ContactEstimate, Estimates, ObjectBelief, SlipEstimate, SlipState,

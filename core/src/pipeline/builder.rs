@@ -1,7 +1,5 @@
 use crate::error::StageError;
-use crate::msg::{
-    ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame,
-};
+use crate::msg::{ActuatorCommand, Estimates, GripperState, Setpoints, SlipEstimate, TactileFrame};
 use crate::pipeline::check::unmet;
 use crate::pipeline::start::StartOrder;
 use crate::pipeline::tick::Pipeline;
@@ -286,7 +284,7 @@ impl PipelineBuilder {
             gripper_state,
             estimates,
             slip: vec![SlipEstimate::default(); fingers],
-            target_out: ForceCommand::new(fingers),
+            target_out: Setpoints::new(fingers),
             requested: initial.clone(),
             commanded: initial.clone(),
             supervisor: Supervisor::new(self.supervisor, initial),

@@ -1,7 +1,5 @@
 use crate::error::ErrorKind;
-use crate::msg::{
-    ActuatorCommand, Estimates, ForceCommand, GripperState, SlipEstimate, TactileFrame,
-};
+use crate::msg::{ActuatorCommand, Estimates, GripperState, Setpoints, SlipEstimate, TactileFrame};
 use crate::pipeline::StageRole;
 use crate::supervisor::Interventions;
 use crate::time::Time;
@@ -50,7 +48,7 @@ pub struct TickRecord<'a> {
     /// Per-finger slip.
     pub slip: &'a [SlipEstimate],
     /// The force target's setpoints.
-    pub target: &'a ForceCommand,
+    pub target: &'a Setpoints,
     /// The controller's command before the supervisor.
     pub requested: &'a ActuatorCommand,
     /// The command sent to the actuator.

@@ -1,7 +1,7 @@
 use crate::error::StageError;
 use crate::msg::{
-    ActuatorCommand, ContactEstimate, Estimates, ForceCommand, GripperState, ReadStatus,
-    SlipEstimate, TactileFrame, TaskContext,
+    ActuatorCommand, ContactEstimate, Estimates, GripperState, ReadStatus, Setpoints, SlipEstimate,
+    TactileFrame, TaskContext,
 };
 use crate::pipeline::StageRole;
 use crate::pipeline::record::{FrameStatus, StageFault, TickRecord};
@@ -29,7 +29,7 @@ pub struct Pipeline {
     pub(crate) gripper_state: GripperState,
     pub(crate) estimates: Estimates,
     pub(crate) slip: Vec<SlipEstimate>,
-    pub(crate) target_out: ForceCommand,
+    pub(crate) target_out: Setpoints,
     pub(crate) requested: ActuatorCommand,
     pub(crate) commanded: ActuatorCommand,
     pub(crate) supervisor: Supervisor,
