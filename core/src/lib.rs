@@ -22,12 +22,14 @@
 //! No burn, no I/O and no threads here except [`handoff`] and the
 //! [`FixedRateRunner`].
 
+pub mod build;
 pub mod electrode_grid;
 pub mod error;
 pub mod feed;
 pub mod handoff;
 pub mod msg;
 pub mod noise_floor;
+pub mod params;
 pub mod pipeline;
 pub mod read_capped;
 pub mod registry;
@@ -38,6 +40,10 @@ pub mod supervisor;
 pub mod time;
 pub mod toml_file;
 
+pub use build::{
+    ActuatorParams, Assets, BuildContext, ControllerParams, DetectorParams, EmbeddedFiles,
+    EstimatorParams, FileBase, FileRef, ParamsError, SensorParams, TargetParams,
+};
 pub use electrode_grid::{ElectrodeGrid, ImageFill};
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
@@ -45,14 +51,14 @@ pub use msg::*;
 pub use noise_floor::ReleasedNoise;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,
-    PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageRole, StartOrder, StartOutcome,
-    TickRecord,
+    PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageNames, StageRole, StartOrder,
+    StartOutcome, TickRecord,
 };
 pub use registry::{ParamSpec, ParamValue, PluginDescriptor, PluginKind};
 pub use resources::Resources;
 pub use spec::{
-    CommandMode, ForceLimit, GripperSpec, ImageSpec, Provision, Requirement, SensorSpec,
-    TaxelQuantity,
+    CommandMode, ForceLimit, GripperSpec, ImageSpec, MAX_FINGERS, Provision, Requirement,
+    SensorSpec, TaxelQuantity,
 };
 pub use stage::{
     ContactEstimator, ForceTarget, GripController, GripperActuator, Lifecycle, SlipDetector,
@@ -63,5 +69,7 @@ pub use time::Time;
 
 #[doc(hidden)]
 pub use inventory;
+#[doc(hidden)]
+pub use serde;
 #[doc(hidden)]
 pub use typetag;

@@ -6,6 +6,11 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// Most fingers a sensor or gripper may have. Stages keep per-finger state in fixed
+/// arrays of this size (no allocation in the tick); the builder refuses a sensor or
+/// gripper with more, so no stage needs its own check.
+pub const MAX_FINGERS: usize = 5;
+
 /// The physical quantity a 3-axis taxel reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

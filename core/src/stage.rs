@@ -1,11 +1,15 @@
 //! The stage traits of the tick.
 //!
-//! `sensor.read → estimators → detector → force target → controller → supervisor → actuator`.
+//! `sensor.read → estimators → detector → estimators' after-slip phase → force target →
+//! controller → supervisor → actuator`.
 //!
 //! Every trait shares one [`Lifecycle`] with no-op defaults. Methods marked
 //! **real-time safe** run inside the tick and must not allocate, block on a lock,
 //! do I/O (other than the sensor read and actuator write) or format strings;
 //! the zero-allocation test enforces the first of these for every preset.
+//!
+//! Stages are runtime objects: plugins build them from plain parameters (see
+//! [`crate::build`]), so the traits here carry no serde.
 //!
 //! By construction a sensor cannot command: [`TactileSensor`] gets no access to
 //! the actuator or to any command, and only the pipeline (after the supervisor)
@@ -34,6 +38,14 @@ pub struct StartContext<'a> {
 
 /// The lifecycle every stage shares. All methods have no-op defaults.
 pub trait Lifecycle {
+    /// The stage's name in messages. A pipeline built from a file names each stage by
+    /// its `type` instead; this default (the Rust type's own name) names stages a
+    /// program builds itself.
+    fn type_name(&self) -> &'static str {
+        let full = std::any::type_name::<Self>();
+        let path = full.split('<').next().unwrap_or(full);
+        path.rsplit("::").next().unwrap_or(path)
+    }
     /// Called once after the pipeline is built and before the first tick: open
     /// devices, take resources, size internal buffers. May allocate; not real-time safe.
     fn start(&mut self, _ctx: &mut StartContext<'_>) -> Result<(), StageError> {
@@ -65,7 +77,6 @@ pub struct TickContext<'a> {
 }
 
 /// A tactile sensor: hardware driver or simulated model. Reads only; cannot command.
-#[typetag::serde(tag = "type")]
 pub trait TactileSensor: Lifecycle + Send {
     /// What the sensor delivers; the builder sizes the frame from it. Called at build time.
     fn spec(&self) -> SensorSpec;
@@ -78,7 +89,6 @@ pub trait TactileSensor: Lifecycle + Send {
 /// Raw frame → contact estimates and object beliefs (calibration, contact regions,
 /// friction and weight, material). Estimators run in order; each sees what earlier
 /// ones wrote.
-#[typetag::serde(tag = "type")]
 pub trait ContactEstimator: Lifecycle + Send {
     /// What this estimator needs. Called at build time.
     fn requirements(&self) -> Vec<Requirement> {
@@ -98,10 +108,22 @@ pub trait ContactEstimator: Lifecycle + Send {
         frame: &TactileFrame,
         estimates: &mut Estimates,
     ) -> Result<(), StageError>;
+    /// Update the estimates that depend on this tick's slip decision (for example a
+    /// friction coefficient measured at slip onset). Runs after the detector, in chain
+    /// order, so the force target sees the result in the same tick. Default: nothing.
+    /// **Real-time safe.**
+    fn after_slip(
+        &mut self,
+        _ctx: &TickContext<'_>,
+        _frame: &TactileFrame,
+        _slip: &[SlipEstimate],
+        _estimates: &mut Estimates,
+    ) -> Result<(), StageError> {
+        Ok(())
+    }
 }
 
 /// Decides per finger whether the contact slips.
-#[typetag::serde(tag = "type")]
 pub trait SlipDetector: Lifecycle + Send {
     /// What this detector needs. Called at build time.
     fn requirements(&self) -> Vec<Requirement> {
@@ -120,7 +142,6 @@ pub trait SlipDetector: Lifecycle + Send {
 /// Decides how firmly each finger should hold (force search, regulation, minimum force),
 /// as [`Setpoints`]: a force, a position, open or hold per finger. The trait keeps the
 /// design card's name; its output is named for what it carries.
-#[typetag::serde(tag = "type")]
 pub trait ForceTarget: Lifecycle + Send {
     /// What this target needs. Called at build time.
     fn requirements(&self) -> Vec<Requirement> {
@@ -137,7 +158,6 @@ pub trait ForceTarget: Lifecycle + Send {
 }
 
 /// Turns setpoints into gripper commands (admittance, PID, LQR, position pass-through).
-#[typetag::serde(tag = "type")]
 pub trait GripController: Lifecycle + Send {
     /// What this controller needs. Called at build time.
     fn requirements(&self) -> Vec<Requirement> {
@@ -164,7 +184,6 @@ pub trait GripController: Lifecycle + Send {
 /// [`crate::ForceLimit::Device`] in its spec; one that cannot declares
 /// [`crate::ForceLimit::TickOnly`] with the slowest control rate at which the
 /// supervisor's once-per-tick check is enough, and the builder refuses slower pipelines.
-#[typetag::serde(tag = "type")]
 pub trait GripperActuator: Lifecycle + Send {
     /// What the gripper accepts, including who enforces the force cap. Called at build time.
     fn spec(&self) -> GripperSpec;

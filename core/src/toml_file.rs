@@ -9,33 +9,6 @@ use std::fmt;
 use std::path::Path;
 use toml::de::DeValue;
 
-thread_local! {
-    static BASE_DIR: std::cell::RefCell<Option<std::path::PathBuf>> = const { std::cell::RefCell::new(None) };
-}
-
-/// Run `f` with relative paths resolved against `dir` (the folder of the file being read).
-pub fn with_base_dir<T>(dir: Option<&Path>, f: impl FnOnce() -> T) -> T {
-    let previous = BASE_DIR.with(|b| b.replace(dir.map(Path::to_path_buf)));
-    let out = f();
-    BASE_DIR.with(|b| *b.borrow_mut() = previous);
-    out
-}
-
-/// A path written in a file, resolved against that file's folder while it is being read
-/// (see [`with_base_dir`]); absolute paths and paths read outside a file stay as they are.
-/// Plugins that name other files (calibrations, weights) call this in their `Deserialize`.
-pub fn resolve_path(written: &str) -> std::path::PathBuf {
-    let p = Path::new(written);
-    if p.is_absolute() {
-        return p.to_path_buf();
-    }
-    BASE_DIR.with(|b| {
-        b.borrow()
-            .as_ref()
-            .map_or_else(|| p.to_path_buf(), |dir| dir.join(p))
-    })
-}
-
 /// One step of a key path: a table key or an array index.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum KeySegment {

@@ -1,6 +1,7 @@
 //! Small in-test plugins that exercise the pipeline mechanics without any method crate.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 #![allow(missing_docs, dead_code)]
+// Test plugins are their own parameters; runtime counters are skipped by serde.
 
 use gentlegrip_core::*;
 use serde::{Deserialize, Serialize};
@@ -58,7 +59,13 @@ impl ScriptedSensor {
 
 impl Lifecycle for ScriptedSensor {}
 
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_scripted_sensor")]
+impl SensorParams for ScriptedSensor {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl TactileSensor for ScriptedSensor {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new("scripted", self.fingers, 100.0).with_taxels(1, TaxelQuantity::ForceN)
@@ -93,7 +100,13 @@ gentlegrip_core::register_plugin!(ScriptedSensor, kind: Sensor, name: "test_scri
 #[serde(default, deny_unknown_fields)]
 pub struct MarkerOnlySensor {}
 impl Lifecycle for MarkerOnlySensor {}
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_marker_sensor")]
+impl SensorParams for MarkerOnlySensor {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl TactileSensor for MarkerOnlySensor {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new("marker-only", 2, 25.0).with_markers(63)
@@ -110,7 +123,13 @@ gentlegrip_core::register_plugin!(MarkerOnlySensor, kind: Sensor, name: "test_ma
 #[serde(default, deny_unknown_fields)]
 pub struct TaxelForce {}
 impl Lifecycle for TaxelForce {}
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_taxel_force")]
+impl EstimatorParams for TaxelForce {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl ContactEstimator for TaxelForce {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Taxels {
@@ -148,7 +167,13 @@ impl Default for LowForceSlip {
     }
 }
 impl Lifecycle for LowForceSlip {}
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_low_force_slip")]
+impl DetectorParams for LowForceSlip {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn SlipDetector>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl SlipDetector for LowForceSlip {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
@@ -202,7 +227,13 @@ impl Lifecycle for StepTarget {
         self.ticks = 0;
     }
 }
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_step_target")]
+impl TargetParams for StepTarget {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ForceTarget>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl ForceTarget for StepTarget {
     fn process(
         &mut self,
@@ -241,7 +272,13 @@ gentlegrip_core::register_plugin!(StepTarget, kind: Target, name: "test_step_tar
 #[serde(default, deny_unknown_fields)]
 pub struct ForcePassThrough {}
 impl Lifecycle for ForcePassThrough {}
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_force_pass_through")]
+impl ControllerParams for ForcePassThrough {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripController>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl GripController for ForcePassThrough {
     fn command_modes(&self) -> &'static [CommandMode] {
         &[CommandMode::ForceN]
@@ -293,7 +330,13 @@ impl Lifecycle for RecordingGripper {
         Ok(())
     }
 }
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_recording_gripper")]
+impl ActuatorParams for RecordingGripper {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripperActuator>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl GripperActuator for RecordingGripper {
     fn spec(&self) -> GripperSpec {
         GripperSpec {

@@ -183,38 +183,38 @@ fn runner_counts_deadline_misses() {
 
 #[test]
 fn code_built_pipelines_check_parameter_ranges_too() {
-    let builder = |target: StepTarget, supervisor: SupervisorConfig| {
+    let mut config = PipelineConfig::from_toml(BASE, "<test>").unwrap();
+    let mut target = StepTarget::default();
+    target.force_n = 75.0;
+    config.target = Box::new(target);
+    let msg = config
+        .build(&mut Resources::new())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        msg.contains("target.force_n") && msg.contains("75") && msg.contains("[0, 50] N"),
+        "{msg}"
+    );
+    let builder = |supervisor: SupervisorConfig| {
         PipelineBuilder::new(
             Box::new(ScriptedSensor::default()),
-            Box::new(target),
+            Box::new(StepTarget::default()),
             Box::new(ForcePassThrough::default()),
             Box::new(RecordingGripper::default()),
         )
         .estimator(Box::new(TaxelForce::default()))
         .supervisor(supervisor)
     };
-    let mut target = StepTarget::default();
-    target.force_n = 75.0;
-    let e = builder(target, SupervisorConfig::default())
-        .build(&mut Resources::new())
-        .err()
-        .unwrap();
-    let msg = e.to_string();
-    assert!(matches!(e, BuildError::OutOfRange { .. }), "{msg}");
-    assert!(
-        msg.contains("target `test_step_target`")
-            && msg.contains("force_n")
-            && msg.contains("[0, 50] N"),
-        "{msg}"
-    );
     let supervisor = SupervisorConfig {
         max_force_n: -1.0,
         ..SupervisorConfig::default()
     };
-    let e = builder(StepTarget::default(), supervisor)
+    let e = builder(supervisor)
         .build(&mut Resources::new())
         .err()
         .unwrap();
+    assert!(matches!(e, BuildError::OutOfRange { .. }), "{e}");
     assert!(
         e.to_string().contains("supervisor") && e.to_string().contains("max_force_n"),
         "{e}"

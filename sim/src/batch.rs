@@ -21,28 +21,22 @@ pub const MAX_TRIALS: u64 = 10_000;
 /// small.
 pub const TRIALS_PER_THREAD_PER_ROUND: usize = 8;
 
-/// A pipeline file's text and where it came from (parsed afresh per trial:
-/// stages hold state, so trials never share a pipeline).
+/// A parsed pipeline and where it came from. Trials never share a pipeline (stages
+/// hold state): each builds its own from this config, without reading any file again.
 #[derive(Debug, Clone)]
 pub struct PipelineSource {
     /// File name or other origin, for messages.
     pub origin: String,
-    /// The TOML text.
-    pub text: String,
-    /// The folder relative paths in the text (calibration files) resolve against.
-    pub base_dir: Option<std::path::PathBuf>,
+    /// The parsed, checked pipeline.
+    pub config: PipelineConfig,
 }
 
 impl PipelineSource {
     /// Read a pipeline file and check it once, so a bad file fails before any trial runs.
     pub fn load(path: &std::path::Path) -> Result<Self, SimError> {
-        let origin = path.display().to_string();
-        PipelineConfig::load(path)?;
-        let text = gentlegrip_core::toml_file::read_text(path).map_err(SimError::File)?;
         Ok(PipelineSource {
-            origin,
-            text,
-            base_dir: path.parent().map(std::path::Path::to_path_buf),
+            origin: path.display().to_string(),
+            config: PipelineConfig::load(path)?,
         })
     }
 }
@@ -212,13 +206,8 @@ fn run_counted<T: Send>(
     specs
         .par_iter()
         .map(|spec| {
-            let source = &spec.pipeline;
-            let config =
-                gentlegrip_core::toml_file::with_base_dir(source.base_dir.as_deref(), || {
-                    PipelineConfig::from_toml(&source.text, &source.origin)
-                })?;
             let run = SimRun::new(
-                config,
+                &spec.pipeline.config,
                 spec.object.clone(),
                 (*spec.scenario).clone(),
                 spec.seed,

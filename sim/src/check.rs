@@ -9,8 +9,8 @@ use crate::run::{PHYSICS_STEP, SIMULATED_HANDS, wire};
 use crate::world::World;
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
-    ContactFeed, ContactState, ErrorKind, PipelineConfig, Resources, StageRole, StartContext,
-    StartOrder, StartOutcome, Time,
+    BuildContext, ContactFeed, ContactState, ErrorKind, PipelineBuilder, PipelineConfig, Resources,
+    StageRole, StartContext, StartOutcome, Time,
 };
 
 /// What [`start_check`] started.
@@ -58,12 +58,16 @@ fn probe_object(open_width_m: f64) -> ObjectSpec {
 /// started (`check` opens no gripper).
 ///
 /// Any other start failure is an error naming the file, line:column and stage.
-pub fn start_check(config: PipelineConfig) -> Result<StartCheck, SimError> {
-    let actuator = config.actuator.typetag_name();
+pub fn start_check(config: &PipelineConfig) -> Result<StartCheck, SimError> {
+    let builder = config.into_builder(&BuildContext::new(&config.files))?;
+    let (actuator, spec) = builder.actuator();
     if SIMULATED_HANDS.contains(&actuator) {
-        let spec = config.actuator.spec();
-        let (mut pipeline, hand, ports) =
-            wire(actuator, &spec, |r| Ok(config.build(r)?), CHECK_SEED)?;
+        let (mut pipeline, hand, ports) = wire(
+            actuator,
+            &spec,
+            |r| builder.build(r).map_err(|e| config.locate(e).into()),
+            CHECK_SEED,
+        )?;
         let object = probe_object(hand.open_width_m);
         let name = object.name.clone();
         let world = World::new(object, hand, PHYSICS_STEP, ports);
@@ -71,7 +75,7 @@ pub fn start_check(config: PipelineConfig) -> Result<StartCheck, SimError> {
         world?;
         return Ok(StartCheck::InWorld { object: name });
     }
-    start_without_world(config)
+    start_without_world(config, builder)
 }
 
 /// Whether a sensor's start failure means "no device here" rather than a bad parameter.
@@ -82,9 +86,11 @@ fn wants_a_device(kind: ErrorKind) -> bool {
     )
 }
 
-fn start_without_world(mut config: PipelineConfig) -> Result<StartCheck, SimError> {
-    let sensor_spec = config.sensor.spec();
-    let gripper_spec = config.actuator.spec();
+fn start_without_world(
+    config: &PipelineConfig,
+    mut builder: PipelineBuilder,
+) -> Result<StartCheck, SimError> {
+    let (sensor_spec, gripper_spec) = builder.specs();
     let (_world_end, contacts) = handoff(ContactState::new(gripper_spec.fingers));
     let mut resources = Resources::new().with(ContactFeed {
         contacts,
@@ -93,19 +99,12 @@ fn start_without_world(mut config: PipelineConfig) -> Result<StartCheck, SimErro
     let mut ctx = StartContext {
         sensor: &sensor_spec,
         gripper: &gripper_spec,
-        control_period: Time::period_of_hz(config.control_rate_hz),
+        control_period: builder.control_period(),
         resources: &mut resources,
     };
-    let actuator = config.actuator.typetag_name();
+    let actuator = builder.actuator().0;
     // The actuator is left out: `check` opens no gripper.
-    let mut order = StartOrder::new(
-        &mut *config.sensor,
-        None,
-        &mut config.estimators,
-        config.detector.as_deref_mut(),
-        &mut *config.target,
-        &mut *config.controller,
-    );
+    let mut order = builder.start_order(false);
     let outcome = order.start(&mut ctx, |role, e| {
         role == StageRole::Sensor && wants_a_device(e.kind())
     });

@@ -5,16 +5,12 @@
 //! Robotiq-like gripper and the torque hand oppose finger A to fingers B and C).
 
 use gentlegrip_core::handoff::{Publisher, Subscriber};
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, ForceLimit, GripperActuator, GripperSpec,
-    GripperState, Lifecycle, StageError, StartContext, Time,
+    ActuatorCommand, ActuatorParams, BuildContext, CommandMode, ErrorKind, ForceLimit,
+    GripperActuator, GripperSpec, GripperState, Lifecycle, ParamsError, StageError, StartContext,
+    Time,
 };
-use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
-
-/// Most fingers a simulated hand has.
-pub const MAX_FINGERS: usize = 5;
 
 /// Every simulated hand enforces the commanded force limit inside each physics step
 /// (see [`crate::World::step`]).
@@ -156,161 +152,103 @@ impl HandPort {
     }
 }
 
-/// Declares a hand plugin: the parameter struct (with `model()` and `spec()`) plus a
-/// [`HandPort`], serialized as its parameters, under a typetag name.
-macro_rules! hand_plugin {
-    ($plugin:ident, $params:ty, $name:literal) => {
-        #[doc = concat!("The `", $name, "` [`GripperActuator`] plugin; its parameters are [`", stringify!($params), "`].")]
-        #[derive(Default)]
-        pub struct $plugin {
-            params: $params,
-            port: HandPort,
-        }
+/// A simulated hand as a pipeline stage: its world model, its spec and the port
+/// the world attaches at start. Built from [`JawModel`], [`RobotiqModel`] or
+/// [`TorqueHandModel`] parameters (or `SimHand::from` them in code).
+pub struct SimHand {
+    name: &'static str,
+    model: HandModel,
+    spec: GripperSpec,
+    port: HandPort,
+}
 
-        impl From<$params> for $plugin {
-            fn from(params: $params) -> Self {
-                $plugin { params, port: HandPort::default() }
-            }
+impl SimHand {
+    fn new(name: &'static str, model: HandModel, spec: GripperSpec) -> Self {
+        SimHand {
+            name,
+            model,
+            spec,
+            port: HandPort::default(),
         }
+    }
 
-        impl<'de> Deserialize<'de> for $plugin {
-            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                <$params>::deserialize(d).map(Self::from)
-            }
-        }
+    /// The world's model of this hand.
+    pub fn model(&self) -> &HandModel {
+        &self.model
+    }
+}
 
-        impl Serialize for $plugin {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                self.params.serialize(s)
-            }
-        }
+impl Lifecycle for SimHand {
+    /// The hand's `type` name (`sim_parallel_jaw`, ...), also for a hand built in
+    /// code, so the simulator recognises its own hands.
+    fn type_name(&self) -> &'static str {
+        self.name
+    }
+    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        self.port.attach(ctx, self.model.clone())
+    }
+}
 
-        impl $plugin {
-            /// The parameters.
-            pub fn params(&self) -> &$params {
-                &self.params
-            }
-        }
+impl GripperActuator for SimHand {
+    fn spec(&self) -> GripperSpec {
+        self.spec.clone()
+    }
+    fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError> {
+        self.port.read_state(now, state)
+    }
+    fn command(&mut self, now: Time, command: &ActuatorCommand) -> Result<(), StageError> {
+        self.port.command(now, command)
+    }
+}
 
-        impl Lifecycle for $plugin {
-            fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-                let model = self.params.model();
-                self.port.attach(ctx, model)
+/// Each hand's parameters become a [`SimHand`] the same way.
+macro_rules! hand_params {
+    ($params:ty, $name:literal) => {
+        impl From<$params> for SimHand {
+            fn from(p: $params) -> Self {
+                SimHand::new($name, p.model(), p.spec())
             }
         }
 
         #[typetag::serde(name = $name)]
-        impl GripperActuator for $plugin {
-            fn spec(&self) -> GripperSpec {
-                self.params.spec()
-            }
-            fn read_state(&mut self, now: Time, state: &mut GripperState) -> Result<(), StageError> {
-                self.port.read_state(now, state)
-            }
-            fn command(&mut self, now: Time, command: &ActuatorCommand) -> Result<(), StageError> {
-                self.port.command(now, command)
+        impl ActuatorParams for $params {
+            fn build(
+                &self,
+                _ctx: &BuildContext<'_>,
+            ) -> Result<Box<dyn GripperActuator>, ParamsError> {
+                self.check_ranges()?;
+                Ok(Box::new(SimHand::from(self.clone())))
             }
         }
     };
 }
 
-/// Parameters of the simulated position-controlled parallel jaw (Schunk EGK-40-like, paper 000).
-/// Defaults are assumptions of the order of the EGK 40's datasheet, not measurements.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct JawModel {
-    /// Distance between the pads when fully open, metres (default 0.10 m).
-    pub open_width_m: f64,
-    /// Travel of each finger, metres (default 0.05 m).
-    pub stroke_m: f64,
-    /// Finger speed limit, m/s (default 0.05 m/s).
-    pub max_speed_m_per_s: f64,
-    /// Position-loop time constant, seconds (default 0.02 s).
-    pub lag_s: f64,
-    /// Grip force at which a finger stalls, newtons (default 150 N).
-    pub max_force_n: f64,
-    /// Pad elastic modulus, pascals (default 1 MPa, silicone).
-    pub pad_modulus_pa: f64,
-    /// Pad Poisson ratio (default 0.48).
-    pub pad_poisson_ratio: f64,
-    /// Pad radius of curvature, metres (default 0.02 m).
-    pub pad_radius_m: f64,
-    /// Largest command rate the interface accepts, Hz (default 100 Hz).
-    pub max_command_rate_hz: f64,
-}
-
-impl Default for JawModel {
-    fn default() -> Self {
-        JawModel {
-            open_width_m: 0.10,
-            stroke_m: 0.05,
-            max_speed_m_per_s: 0.05,
-            lag_s: 0.02,
-            max_force_n: 150.0,
-            pad_modulus_pa: 1.0e6,
-            pad_poisson_ratio: 0.48,
-            pad_radius_m: 0.02,
-            max_command_rate_hz: 100.0,
-        }
+gentlegrip_core::params! {
+    /// Parameters of the simulated position-controlled parallel jaw (Schunk EGK-40-like, paper 000).
+    /// Defaults are assumptions of the order of the EGK 40's datasheet, not measurements.
+    pub struct JawModel {
+        /// Distance between the pads when fully open, metres.
+        pub open_width_m: f64 = 0.10 => float("m", 0.005, 1.0),
+        /// Travel of each finger, metres.
+        pub stroke_m: f64 = 0.05 => float("m", 0.001, 0.5),
+        /// Finger speed limit, m/s.
+        pub max_speed_m_per_s: f64 = 0.05 => float("m/s", 1e-4, 2.0),
+        /// Position-loop time constant, seconds.
+        pub lag_s: f64 = 0.02 => float("s", 1e-4, 1.0),
+        /// Grip force at which a finger stalls, newtons.
+        pub max_force_n: f64 = 150.0 => float("N", 0.1, 2000.0),
+        /// Pad elastic modulus (silicone), pascals.
+        pub pad_modulus_pa: f64 = 1.0e6 => float("Pa", 1e3, 1e12),
+        /// Pad Poisson ratio.
+        pub pad_poisson_ratio: f64 = 0.48 => float("1", 0.0, 0.4999),
+        /// Pad radius of curvature, metres.
+        pub pad_radius_m: f64 = 0.02 => float("m", 1e-4, f64::INFINITY),
+        /// Largest command rate the interface accepts, Hz.
+        pub max_command_rate_hz: f64 = 100.0 => float("Hz", 1.0, 10_000.0),
     }
 }
 
 impl JawModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "open_width_m",
-            "m",
-            0.10,
-            0.005,
-            1.0,
-            "pad distance fully open",
-        ),
-        ParamSpec::float("stroke_m", "m", 0.05, 0.001, 0.5, "travel per finger"),
-        ParamSpec::float(
-            "max_speed_m_per_s",
-            "m/s",
-            0.05,
-            1e-4,
-            2.0,
-            "finger speed limit",
-        ),
-        ParamSpec::float("lag_s", "s", 0.02, 1e-4, 1.0, "position-loop time constant"),
-        ParamSpec::float("max_force_n", "N", 150.0, 0.1, 2000.0, "stall force"),
-        ParamSpec::float(
-            "pad_modulus_pa",
-            "Pa",
-            1.0e6,
-            1e3,
-            1e12,
-            "pad elastic modulus",
-        ),
-        ParamSpec::float(
-            "pad_poisson_ratio",
-            "1",
-            0.48,
-            0.0,
-            0.4999,
-            "pad Poisson ratio",
-        ),
-        ParamSpec::float(
-            "pad_radius_m",
-            "m",
-            0.02,
-            1e-4,
-            f64::INFINITY,
-            "pad radius of curvature",
-        ),
-        ParamSpec::float(
-            "max_command_rate_hz",
-            "Hz",
-            100.0,
-            1.0,
-            10_000.0,
-            "command rate limit",
-        ),
-    ];
-
     /// The world's model of this jaw.
     pub fn model(&self) -> HandModel {
         HandModel {
@@ -348,139 +286,45 @@ impl JawModel {
     }
 }
 
-hand_plugin!(SimParallelJaw, JawModel, "sim_parallel_jaw");
+hand_params!(JawModel, "sim_parallel_jaw");
 
-gentlegrip_core::register_plugin!(SimParallelJaw, kind: Actuator, name: "sim_parallel_jaw",
+gentlegrip_core::register_plugin!(JawModel, kind: Actuator, name: "sim_parallel_jaw",
     paper: "simulator (paper 000's Schunk EGK-40 setup)",
     equation: "first-order position lag with speed limit; Hertz pads",
     summary: "simulated two-finger position-controlled parallel jaw",
     params: JawModel::PARAMS);
 
-/// Parameters of the simulated Robotiq-3-finger-like gripper (paper 001): finger A
-/// opposes fingers B and C; each finger takes a position in counts 0 (open) – 255
-/// (closed) and stops closing at its built-in force limit (about 15 N in paper 001's
-/// adaptive-grasp baseline). The arm's wrist rotates the grasp (Algorithm 2).
-/// Geometry and speeds are assumptions of the order of the product's datasheet.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RobotiqModel {
-    /// Pad distance between finger A and fingers B/C when fully open, m (default 0.155 m).
-    pub open_width_m: f64,
-    /// Fingertip travel from 0 to 255 counts, m (default 0.075 m).
-    pub stroke_m: f64,
-    /// Finger speed limit, m/s (default 0.05 m/s).
-    pub max_speed_m_per_s: f64,
-    /// Position-loop time constant, s (default 0.03 s).
-    pub lag_s: f64,
-    /// Built-in force stop per finger, N (default 15 N, paper 001).
-    pub force_stop_n: f64,
-    /// Pad modulus (OptoForce silicone dome), Pa (default 1 MPa).
-    pub pad_modulus_pa: f64,
-    /// Pad Poisson ratio (default 0.48).
-    pub pad_poisson_ratio: f64,
-    /// Pad radius of curvature, m (default 0.01 m, an OptoForce dome).
-    pub pad_radius_m: f64,
-    /// Wrist rotation speed, rad/s (default 0.5 rad/s).
-    pub wrist_speed_rad_per_s: f64,
-    /// Largest command rate, Hz (default 100 Hz; paper 001 controls at 50 Hz).
-    pub max_command_rate_hz: f64,
-}
-
-impl Default for RobotiqModel {
-    fn default() -> Self {
-        RobotiqModel {
-            open_width_m: 0.155,
-            stroke_m: 0.075,
-            max_speed_m_per_s: 0.05,
-            lag_s: 0.03,
-            force_stop_n: 15.0,
-            pad_modulus_pa: 1.0e6,
-            pad_poisson_ratio: 0.48,
-            pad_radius_m: 0.01,
-            wrist_speed_rad_per_s: 0.5,
-            max_command_rate_hz: 100.0,
-        }
+gentlegrip_core::params! {
+    /// Parameters of the simulated Robotiq-3-finger-like gripper (paper 001): finger A
+    /// opposes fingers B and C; each finger takes a position in counts 0 (open) – 255
+    /// (closed) and stops closing at its built-in force limit (about 15 N in paper 001's
+    /// adaptive-grasp baseline). The arm's wrist rotates the grasp (Algorithm 2).
+    /// Geometry and speeds are assumptions of the order of the product's datasheet.
+    pub struct RobotiqModel {
+        /// Pad distance between finger A and fingers B/C when fully open, m.
+        pub open_width_m: f64 = 0.155 => float("m", 0.01, 1.0),
+        /// Fingertip travel from 0 to 255 counts, m.
+        pub stroke_m: f64 = 0.075 => float("m", 0.001, 0.5),
+        /// Finger speed limit, m/s.
+        pub max_speed_m_per_s: f64 = 0.05 => float("m/s", 1e-4, 2.0),
+        /// Position-loop time constant, s.
+        pub lag_s: f64 = 0.03 => float("s", 1e-4, 1.0),
+        /// Built-in force stop per finger, N (15 N: paper 001's adaptive grasp).
+        pub force_stop_n: f64 = 15.0 => float("N", 0.1, 500.0),
+        /// Pad modulus (OptoForce silicone dome), Pa.
+        pub pad_modulus_pa: f64 = 1.0e6 => float("Pa", 1e3, 1e12),
+        /// Pad Poisson ratio.
+        pub pad_poisson_ratio: f64 = 0.48 => float("1", 0.0, 0.4999),
+        /// Pad radius of curvature (an OptoForce dome), m.
+        pub pad_radius_m: f64 = 0.01 => float("m", 1e-4, f64::INFINITY),
+        /// Wrist rotation speed, rad/s.
+        pub wrist_speed_rad_per_s: f64 = 0.5 => float("rad/s", 0.0, 10.0),
+        /// Largest command rate, Hz (paper 001 controls at 50 Hz).
+        pub max_command_rate_hz: f64 = 100.0 => float("Hz", 1.0, 10_000.0),
     }
 }
 
 impl RobotiqModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "open_width_m",
-            "m",
-            0.155,
-            0.01,
-            1.0,
-            "pad distance fully open",
-        ),
-        ParamSpec::float(
-            "stroke_m",
-            "m",
-            0.075,
-            0.001,
-            0.5,
-            "fingertip travel over 0–255 counts",
-        ),
-        ParamSpec::float(
-            "max_speed_m_per_s",
-            "m/s",
-            0.05,
-            1e-4,
-            2.0,
-            "finger speed limit",
-        ),
-        ParamSpec::float("lag_s", "s", 0.03, 1e-4, 1.0, "position-loop time constant"),
-        ParamSpec::float(
-            "force_stop_n",
-            "N",
-            15.0,
-            0.1,
-            500.0,
-            "built-in force stop per finger",
-        ),
-        ParamSpec::float(
-            "pad_modulus_pa",
-            "Pa",
-            1.0e6,
-            1e3,
-            1e12,
-            "pad elastic modulus",
-        ),
-        ParamSpec::float(
-            "pad_poisson_ratio",
-            "1",
-            0.48,
-            0.0,
-            0.4999,
-            "pad Poisson ratio",
-        ),
-        ParamSpec::float(
-            "pad_radius_m",
-            "m",
-            0.01,
-            1e-4,
-            f64::INFINITY,
-            "pad radius of curvature",
-        ),
-        ParamSpec::float(
-            "wrist_speed_rad_per_s",
-            "rad/s",
-            0.5,
-            0.0,
-            10.0,
-            "wrist rotation speed",
-        ),
-        ParamSpec::float(
-            "max_command_rate_hz",
-            "Hz",
-            100.0,
-            1.0,
-            10_000.0,
-            "command rate limit",
-        ),
-    ];
-
     /// The world's model of this gripper.
     pub fn model(&self) -> HandModel {
         HandModel {
@@ -518,131 +362,44 @@ impl RobotiqModel {
     }
 }
 
-hand_plugin!(SimRobotiq3f, RobotiqModel, "sim_robotiq_3f");
+hand_params!(RobotiqModel, "sim_robotiq_3f");
 
-gentlegrip_core::register_plugin!(SimRobotiq3f, kind: Actuator, name: "sim_robotiq_3f",
+gentlegrip_core::register_plugin!(RobotiqModel, kind: Actuator, name: "sim_robotiq_3f",
     paper: "simulator (kaboli-deformable-dynamic-com: Robotiq 3-finger, counts 0-255)",
     equation: "per-finger position in counts, first-order lag, built-in force stop; wrist rotation θ",
     summary: "simulated 3-finger position-controlled gripper with force stop and wrist",
     params: RobotiqModel::PARAMS);
 
-/// Parameters of the simulated torque-controlled 3-finger hand (paper 004: thumb
-/// opposing first and middle finger). Each joint torque τ drives its fingertip
-/// through a lever: m_f p̈ = τ / L − F − b ṗ. Values are assumptions of the order
-/// of a Shadow-hand finger.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct TorqueHandModel {
-    /// Pad distance between thumb and fingers when open, m (default 0.12 m).
-    pub open_width_m: f64,
-    /// Fingertip travel, m (default 0.06 m).
-    pub stroke_m: f64,
-    /// Lever from joint to fingertip, m (default 0.05 m).
-    pub lever_m: f64,
-    /// Effective fingertip mass, kg (default 0.03 kg).
-    pub finger_mass_kg: f64,
-    /// Damping at the fingertip, N·s/m (default 3 N·s/m).
-    pub damping_n_s_per_m: f64,
-    /// Largest joint torque magnitude, N·m (default 0.5 N·m).
-    pub max_torque_nm: f64,
-    /// Pad modulus (BioTac skin over fluid), Pa (default 0.3 MPa).
-    pub pad_modulus_pa: f64,
-    /// Pad Poisson ratio (default 0.48).
-    pub pad_poisson_ratio: f64,
-    /// Pad radius of curvature, m (default 0.008 m, a BioTac tip).
-    pub pad_radius_m: f64,
-    /// Largest command rate, Hz (default 500 Hz).
-    pub max_command_rate_hz: f64,
-}
-
-impl Default for TorqueHandModel {
-    fn default() -> Self {
-        TorqueHandModel {
-            open_width_m: 0.12,
-            stroke_m: 0.06,
-            lever_m: 0.05,
-            finger_mass_kg: 0.03,
-            damping_n_s_per_m: 3.0,
-            max_torque_nm: 0.5,
-            pad_modulus_pa: 3.0e5,
-            pad_poisson_ratio: 0.48,
-            pad_radius_m: 0.008,
-            max_command_rate_hz: 500.0,
-        }
+gentlegrip_core::params! {
+    /// Parameters of the simulated torque-controlled 3-finger hand (paper 004: thumb
+    /// opposing first and middle finger). Each joint torque τ drives its fingertip
+    /// through a lever: m_f p̈ = τ / L − F − b ṗ. Values are assumptions of the order
+    /// of a Shadow-hand finger.
+    pub struct TorqueHandModel {
+        /// Pad distance between thumb and fingers when open, m.
+        pub open_width_m: f64 = 0.12 => float("m", 0.01, 1.0),
+        /// Fingertip travel, m.
+        pub stroke_m: f64 = 0.06 => float("m", 0.001, 0.5),
+        /// Lever from joint to fingertip, m.
+        pub lever_m: f64 = 0.05 => float("m", 0.001, 1.0),
+        /// Effective fingertip mass, kg.
+        pub finger_mass_kg: f64 = 0.03 => float("kg", 1e-4, 10.0),
+        /// Damping at the fingertip, N·s/m.
+        pub damping_n_s_per_m: f64 = 3.0 => float("N·s/m", 0.0, 1e4),
+        /// Largest joint torque magnitude, N·m.
+        pub max_torque_nm: f64 = 0.5 => float("N·m", 0.0, 100.0),
+        /// Pad modulus (BioTac skin over fluid), Pa.
+        pub pad_modulus_pa: f64 = 3.0e5 => float("Pa", 1e3, 1e12),
+        /// Pad Poisson ratio.
+        pub pad_poisson_ratio: f64 = 0.48 => float("1", 0.0, 0.4999),
+        /// Pad radius of curvature (a BioTac tip), m.
+        pub pad_radius_m: f64 = 0.008 => float("m", 1e-4, f64::INFINITY),
+        /// Largest command rate, Hz.
+        pub max_command_rate_hz: f64 = 500.0 => float("Hz", 1.0, 10_000.0),
     }
 }
 
 impl TorqueHandModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "open_width_m",
-            "m",
-            0.12,
-            0.01,
-            1.0,
-            "pad distance fully open",
-        ),
-        ParamSpec::float("stroke_m", "m", 0.06, 0.001, 0.5, "fingertip travel"),
-        ParamSpec::float("lever_m", "m", 0.05, 0.001, 1.0, "joint-to-fingertip lever"),
-        ParamSpec::float(
-            "finger_mass_kg",
-            "kg",
-            0.03,
-            1e-4,
-            10.0,
-            "effective fingertip mass",
-        ),
-        ParamSpec::float(
-            "damping_n_s_per_m",
-            "N·s/m",
-            3.0,
-            0.0,
-            1e4,
-            "fingertip damping",
-        ),
-        ParamSpec::float(
-            "max_torque_nm",
-            "N·m",
-            0.5,
-            0.0,
-            100.0,
-            "joint torque limit",
-        ),
-        ParamSpec::float(
-            "pad_modulus_pa",
-            "Pa",
-            3.0e5,
-            1e3,
-            1e12,
-            "pad elastic modulus",
-        ),
-        ParamSpec::float(
-            "pad_poisson_ratio",
-            "1",
-            0.48,
-            0.0,
-            0.4999,
-            "pad Poisson ratio",
-        ),
-        ParamSpec::float(
-            "pad_radius_m",
-            "m",
-            0.008,
-            1e-4,
-            f64::INFINITY,
-            "pad radius of curvature",
-        ),
-        ParamSpec::float(
-            "max_command_rate_hz",
-            "Hz",
-            500.0,
-            1.0,
-            10_000.0,
-            "command rate limit",
-        ),
-    ];
-
     /// The world's model of this hand.
     pub fn model(&self) -> HandModel {
         HandModel {
@@ -680,9 +437,9 @@ impl TorqueHandModel {
     }
 }
 
-hand_plugin!(SimTorqueHand, TorqueHandModel, "sim_torque_hand");
+hand_params!(TorqueHandModel, "sim_torque_hand");
 
-gentlegrip_core::register_plugin!(SimTorqueHand, kind: Actuator, name: "sim_torque_hand",
+gentlegrip_core::register_plugin!(TorqueHandModel, kind: Actuator, name: "sim_torque_hand",
     paper: "simulator (multi-finger-biotac-force-control: thumb, first and middle finger)",
     equation: "m_f p'' = tau / L - F - b p'",
     summary: "simulated torque-controlled 3-finger hand",

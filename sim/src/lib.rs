@@ -6,8 +6,8 @@
 //! - [`World`]: grip-and-lift physics of one object in a 2- or 3-finger hand, at 1 kHz,
 //!   with stick, gross slip, drops and breakage, and full ground truth ([`Truth`]).
 //! - The rig: [`SimForceSensor`] (`sim_force_sensor`) and the hands
-//!   [`SimParallelJaw`] (`sim_parallel_jaw`), [`SimRobotiq3f`] (`sim_robotiq_3f`)
-//!   and [`SimTorqueHand`] (`sim_torque_hand`), the pipeline plugins that read and
+//!   [`JawModel`] (`sim_parallel_jaw`), [`RobotiqModel`] (`sim_robotiq_3f`)
+//!   and [`TorqueHandModel`] (`sim_torque_hand`) building a [`SimHand`], the pipeline plugins that read and
 //!   drive the world through wait-free hand-offs.
 //! - [`Scenario`]: timed phases (grasp, lift, hold, release) with arm motion.
 //! - [`SimRun`]: a world, a pipeline and a scenario stepped together, scored
@@ -37,10 +37,9 @@ pub use catalog::Catalog;
 pub use check::{StartCheck, start_check};
 pub use classes::{ClassCatalog, ObjectClass, Spread};
 pub use error::SimError;
-pub use force_sensor::SimForceSensor;
+pub use force_sensor::{SimForceSensor, SimForceSensorParams};
 pub use hand::{
-    FingerDrive, HandLink, HandModel, JawModel, MAX_FINGERS, RobotiqModel, Side, SimParallelJaw,
-    SimRobotiq3f, SimTorqueHand, TorqueHandModel,
+    FingerDrive, HandLink, HandModel, JawModel, RobotiqModel, Side, SimHand, TorqueHandModel,
 };
 pub use object::{DEFAULT_THERMAL_EFFUSIVITY, ObjectSpec, PhysicalRange};
 pub use run::{

@@ -11,8 +11,8 @@ use crate::world::{GRAVITY_M_PER_S2, Truth, World, WorldPorts};
 pub const SIMULATED_HANDS: [&str; 3] = ["sim_parallel_jaw", "sim_robotiq_3f", "sim_torque_hand"];
 use gentlegrip_core::handoff::handoff;
 use gentlegrip_core::{
-    ActuatorCommand, ContactFeed, ContactState, FingerSetpoint, GripperState, Interventions,
-    Pipeline, PipelineBuilder, PipelineConfig, Resources, Time,
+    ActuatorCommand, BuildContext, ContactFeed, ContactState, FingerSetpoint, GripperState,
+    Interventions, Pipeline, PipelineBuilder, PipelineConfig, Resources, Time,
 };
 use std::sync::{Arc, OnceLock};
 
@@ -172,18 +172,20 @@ pub struct SimRun {
 impl SimRun {
     /// Attach the pipeline in `config` to a new world holding `object`, to play `scenario`.
     /// The pipeline must use the rig's simulated sensor and gripper (`sim_*` types).
+    /// Each call builds fresh stages from `config` (files it names come from the
+    /// process's shared cache).
     pub fn new(
-        config: PipelineConfig,
+        config: &PipelineConfig,
         object: ObjectSpec,
         scenario: Scenario,
         seed: u64,
     ) -> Result<Self, SimError> {
-        let actuator = config.actuator.typetag_name();
-        let spec = config.actuator.spec();
+        let builder = config.into_builder(&BuildContext::new(&config.files))?;
+        let (actuator, spec) = builder.actuator();
         Self::attach(
             actuator,
             &spec,
-            |r| Ok(config.build(r)?),
+            |r| builder.build(r).map_err(|e| config.locate(e).into()),
             object,
             scenario,
             seed,

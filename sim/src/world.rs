@@ -36,9 +36,10 @@
 //! world-vertical.
 
 use crate::error::SimError;
-use crate::hand::{FingerDrive, HandModel, MAX_FINGERS, Side};
+use crate::hand::{FingerDrive, HandModel, Side};
 use crate::hertz::{HertzContact, tangential_capacity_n};
 use crate::object::ObjectSpec;
+use gentlegrip_core::MAX_FINGERS;
 use gentlegrip_core::handoff::{Publisher, Subscriber, handoff};
 use gentlegrip_core::{ActuatorCommand, ContactState, GripperState, Time};
 use nalgebra::Vector2;

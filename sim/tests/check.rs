@@ -4,9 +4,10 @@
 
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, GripperActuator, GripperSpec, GripperState, Lifecycle,
-    PipelineConfig, ReadStatus, SensorSpec, StageError, StageRole, StartContext, TactileFrame,
-    TactileSensor, TaxelQuantity, Time,
+    ActuatorCommand, ActuatorParams, BuildContext, CommandMode, ErrorKind, GripperActuator,
+    GripperSpec, GripperState, Lifecycle, ParamsError, PipelineConfig, ReadStatus, SensorParams,
+    SensorSpec, StageError, StageRole, StartContext, TactileFrame, TactileSensor, TaxelQuantity,
+    Time,
 };
 use gentlegrip_sim::{StartCheck, start_check};
 use serde::{Deserialize, Serialize};
@@ -26,7 +27,13 @@ impl Lifecycle for BenchGripper {
     }
 }
 
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_bench_gripper")]
+impl ActuatorParams for BenchGripper {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripperActuator>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl GripperActuator for BenchGripper {
     fn spec(&self) -> GripperSpec {
         GripperSpec {
@@ -73,7 +80,13 @@ impl Lifecycle for DeviceSensor {
     }
 }
 
+// Test stages are their own parameters: building clones them.
 #[typetag::serde(name = "test_device_sensor")]
+impl SensorParams for DeviceSensor {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
 impl TactileSensor for DeviceSensor {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new("device pad", 2, 100.0).with_taxels(1, TaxelQuantity::ForceN)
@@ -94,7 +107,7 @@ fn pipeline(sensor: &str, actuator: &str) -> String {
 
 fn check(text: &str) -> Result<StartCheck, String> {
     let config = PipelineConfig::from_toml(text, "c.toml").map_err(|e| e.to_string())?;
-    start_check(config).map_err(|e| e.to_string())
+    start_check(&config).map_err(|e| e.to_string())
 }
 
 #[test]

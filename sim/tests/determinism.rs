@@ -31,7 +31,7 @@ fn trace(seed: u64, scenario: &str) -> Vec<TraceRow> {
         .get("apple")
         .unwrap()
         .clone();
-    let run = SimRun::new(config, apple, Scenario::builtin(scenario).unwrap(), seed).unwrap();
+    let run = SimRun::new(&config, apple, Scenario::builtin(scenario).unwrap(), seed).unwrap();
     run.run().1
 }
 

@@ -31,7 +31,7 @@ fn run(rows: Option<usize>) -> (gentlegrip_sim::TrialOutcome, Vec<gentlegrip_sim
         .get("apple")
         .unwrap()
         .clone();
-    let run = SimRun::new(config, apple, Scenario::grasp_lift_hold(), 3).unwrap();
+    let run = SimRun::new(&config, apple, Scenario::grasp_lift_hold(), 3).unwrap();
     match rows {
         Some(r) => run.with_trace_rows(r).run(),
         None => run.run(),

@@ -1,14 +1,16 @@
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceTarget, Lifecycle, Setpoints, SlipEstimate, StageError,
-    TaskPhase, TickContext,
+    BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, Setpoints,
+    SlipEstimate, StageError, TargetParams, TaskPhase, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
 /// The gripper's built-in adaptive grasp: command every finger fully closed while
 /// grasping, lifting and holding, and let the gripper's own force limit stop each
 /// finger on the object (the simulated Robotiq stops at about 15 N, paper 001's
-/// first baseline). Opens on release; holds while idle. No parameters.
+/// first baseline). Opens on release; holds while idle.
+///
+/// A stage without parameters or runtime state: it is its own (empty) parameters.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CloseFully {}
@@ -18,9 +20,15 @@ impl CloseFully {
     pub const PARAMS: &'static [ParamSpec] = &[];
 }
 
+#[typetag::serde(name = "close_fully")]
+impl TargetParams for CloseFully {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ForceTarget>, ParamsError> {
+        Ok(Box::new(self.clone()))
+    }
+}
+
 impl Lifecycle for CloseFully {}
 
-#[typetag::serde(name = "close_fully")]
 impl ForceTarget for CloseFully {
     fn process(
         &mut self,

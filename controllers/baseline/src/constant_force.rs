@@ -1,55 +1,35 @@
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceTarget, Lifecycle, Setpoints, SlipEstimate, StageError,
-    TaskPhase, TickContext,
+    BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, Setpoints,
+    SlipEstimate, StageError, TargetParams, TaskPhase, TickContext,
 };
-use serde::{Deserialize, Serialize};
 
-/// Ask every finger for `force_n` while grasping, lifting and holding; open on release;
-/// hold while idle.
-///
-/// | parameter | unit | default | range |
-/// |---|---|---|---|
-/// | `force_n` | N | 1.0 | [0, 200] |
-/// | `opposed_first_finger` | – | false | |
-///
-/// With `opposed_first_finger`, finger 0 faces all the others (finger A of a
-/// Robotiq-like gripper, a thumb) and is asked for the sum of their forces: the
-/// static balance F₀ = Σ Fᵢ that any grasp of a free object obeys, so the
-/// per-finger loops do not fight each other.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ConstantForce {
-    /// Normal force per finger, newtons (default 1 N, paper 000's G1).
-    pub force_n: f64,
-    /// Finger 0 opposes all others and gets their sum (default false).
-    pub opposed_first_finger: bool,
-}
-
-impl Default for ConstantForce {
-    fn default() -> Self {
-        ConstantForce {
-            force_n: 1.0,
-            opposed_first_finger: false,
-        }
+gentlegrip_core::params! {
+    /// Ask every finger for `force_n` while grasping, lifting and holding; open on
+    /// release; hold while idle. A stage without runtime state: its parameters are
+    /// the stage.
+    ///
+    /// With `opposed_first_finger`, finger 0 faces all the others (finger A of a
+    /// Robotiq-like gripper, a thumb) and is asked for the sum of their forces: the
+    /// static balance F₀ = Σ Fᵢ that any grasp of a free object obeys, so the
+    /// per-finger loops do not fight each other.
+    pub struct ConstantForce {
+        /// Normal force per finger (paper 000's G1: 1 N).
+        pub force_n: f64 = 1.0 => float("N", 0.0, 200.0),
+        /// Finger 0 opposes the others and gets the sum of their forces.
+        pub opposed_first_finger: bool = false => flag,
     }
 }
 
-impl ConstantForce {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("force_n", "N", 1.0, 0.0, 200.0, "normal force per finger"),
-        ParamSpec::flag(
-            "opposed_first_finger",
-            false,
-            "finger 0 opposes the others and gets the sum of their forces",
-        ),
-    ];
+#[typetag::serde(name = "constant_force")]
+impl TargetParams for ConstantForce {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ForceTarget>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(self.clone()))
+    }
 }
 
 impl Lifecycle for ConstantForce {}
 
-#[typetag::serde(name = "constant_force")]
 impl ForceTarget for ConstantForce {
     fn process(
         &mut self,

@@ -1,97 +1,51 @@
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, GripController, Lifecycle, Provision,
-    Requirement, Setpoints, StageError, TickContext,
+    ActuatorCommand, BuildContext, CommandMode, ControllerParams, Estimates, FingerSetpoint,
+    GripController, Lifecycle, ParamsError, Provision, Requirement, Setpoints, StageError,
+    TickContext,
 };
-use serde::{Deserialize, Serialize};
 
-/// Integral force control on a position-commanded gripper, in metres or counts.
-///
-/// For a finger with a force setpoint f_d:
-/// - not touching: p ← p + v_approach Δt (close at a fixed speed);
-/// - touching: p ← p + k (f_d − f) Δt, with f the estimated normal force.
-///
-/// Fingers without a sensor (a gripper with one sensorised finger, as in
-/// paper 000) use the mean force of the sensed fingers: a symmetric grasp.
-/// Position setpoints pass through; `Open` goes to the open end; `Hold` keeps
-/// the last command. A wrist angle the target asks for passes through. Stable while k · (contact stiffness) · Δt < 2; with the
-/// defaults and a 50 Hz loop that holds up to a contact stiffness of 50 kN/m.
-///
-/// | parameter | unit | default | range |
-/// |---|---|---|---|
-/// | `gain_m_per_n_s` | m/(N·s) | 0.002 | [0, 1] |
-/// | `approach_speed_m_per_s` | m/s | 0.02 | [0, 1] |
-/// | `gain_counts_per_n_s` | counts/(N·s) | 5 | [0, 1e4] |
-/// | `approach_speed_counts_per_s` | counts/s | 100 | [0, 1e5] |
-///
-/// The `_m` pair applies to grippers commanded in metres, the `_counts` pair to
-/// grippers commanded in counts (a Robotiq-like 0–255 finger: with 75 mm of travel,
-/// 5 counts/(N·s) ≈ 1.5 mm/(N·s) and 100 counts/s ≈ 29 mm/s).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ForceToPosition {
-    /// Position rate per newton of force error, m/(N·s) (default 0.002).
-    pub gain_m_per_n_s: f64,
-    /// Closing speed before contact, m/s (default 0.02 m/s).
-    pub approach_speed_m_per_s: f64,
-    /// Position rate per newton of force error for count grippers, counts/(N·s) (default 5).
-    pub gain_counts_per_n_s: f64,
-    /// Closing speed before contact for count grippers, counts/s (default 100).
-    pub approach_speed_counts_per_s: f64,
-}
-
-impl Default for ForceToPosition {
-    fn default() -> Self {
-        ForceToPosition {
-            gain_m_per_n_s: 0.002,
-            approach_speed_m_per_s: 0.02,
-            gain_counts_per_n_s: 5.0,
-            approach_speed_counts_per_s: 100.0,
-        }
+gentlegrip_core::params! {
+    /// Integral force control on a position-commanded gripper, in metres or counts.
+    ///
+    /// For a finger with a force setpoint f_d:
+    /// - not touching: p ← p + v_approach Δt (close at a fixed speed);
+    /// - touching: p ← p + k (f_d − f) Δt, with f the estimated normal force.
+    ///
+    /// Fingers without a sensor (a gripper with one sensorised finger, as in
+    /// paper 000) use the mean force of the sensed fingers: a symmetric grasp.
+    /// Position setpoints pass through; `Open` goes to the open end; `Hold` keeps
+    /// the last command. A wrist angle the target asks for passes through. Stable while k · (contact stiffness) · Δt < 2; with the
+    /// defaults and a 50 Hz loop that holds up to a contact stiffness of 50 kN/m.
+    ///
+    /// |---|---|---|---|
+    ///
+    /// The `_m` pair applies to grippers commanded in metres, the `_counts` pair to
+    /// grippers commanded in counts (a Robotiq-like 0–255 finger: with 75 mm of travel,
+    /// 5 counts/(N·s) ≈ 1.5 mm/(N·s) and 100 counts/s ≈ 29 mm/s).
+    ///
+    /// A stage without runtime state: its parameters are the stage.
+    pub struct ForceToPosition {
+        /// Position rate per newton of force error (integral gain).
+        pub gain_m_per_n_s: f64 = 0.002 => float("m/(N·s)", 0.0, 1.0),
+        /// Closing speed before contact.
+        pub approach_speed_m_per_s: f64 = 0.02 => float("m/s", 0.0, 1.0),
+        /// Position rate per newton of force error for count grippers.
+        pub gain_counts_per_n_s: f64 = 5.0 => float("counts/(N·s)", 0.0, 1.0e4),
+        /// Closing speed before contact for count grippers.
+        pub approach_speed_counts_per_s: f64 = 100.0 => float("counts/s", 0.0, 1.0e5),
     }
 }
 
-impl ForceToPosition {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "gain_m_per_n_s",
-            "m/(N·s)",
-            0.002,
-            0.0,
-            1.0,
-            "integral gain",
-        ),
-        ParamSpec::float(
-            "approach_speed_m_per_s",
-            "m/s",
-            0.02,
-            0.0,
-            1.0,
-            "closing speed before contact",
-        ),
-        ParamSpec::float(
-            "gain_counts_per_n_s",
-            "counts/(N·s)",
-            5.0,
-            0.0,
-            1.0e4,
-            "integral gain (count grippers)",
-        ),
-        ParamSpec::float(
-            "approach_speed_counts_per_s",
-            "counts/s",
-            100.0,
-            0.0,
-            1.0e5,
-            "closing speed before contact (count grippers)",
-        ),
-    ];
+#[typetag::serde(name = "force_to_position")]
+impl ControllerParams for ForceToPosition {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripController>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(self.clone()))
+    }
 }
 
 impl Lifecycle for ForceToPosition {}
 
-#[typetag::serde(name = "force_to_position")]
 impl GripController for ForceToPosition {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]

@@ -3,9 +3,10 @@ use crate::msg::{ActuatorCommand, Estimates, GripperState, Setpoints, SlipEstima
 use crate::pipeline::check::unmet;
 use crate::pipeline::start::StartOrder;
 use crate::pipeline::tick::Pipeline;
-use crate::registry::PluginKind;
 use crate::resources::Resources;
-use crate::spec::{CommandMode, ForceLimit, GripperSpec, Provision, Requirement, SensorSpec};
+use crate::spec::{
+    CommandMode, ForceLimit, GripperSpec, MAX_FINGERS, Provision, Requirement, SensorSpec,
+};
 use crate::stage::{
     ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, StartContext,
     TactileSensor,
@@ -80,6 +81,31 @@ pub enum BuildError {
         /// Fingers the gripper has.
         gripper_fingers: usize,
     },
+    /// A sensor or gripper has more fingers than any stage is built for
+    /// ([`crate::MAX_FINGERS`]), or a gripper has none.
+    #[error(
+        "{role} `{model}` has {fingers} finger(s); gentlegrip stages handle 1 to {} fingers",
+        crate::MAX_FINGERS
+    )]
+    TooManyFingers {
+        /// The sensor or the actuator.
+        role: StageRole,
+        /// Its model name.
+        model: String,
+        /// Its finger count.
+        fingers: usize,
+    },
+    /// A stage's parameters could not become the stage (out of range, a file it
+    /// names is missing or invalid).
+    #[error("{role} `{stage}`: {source}")]
+    Params {
+        /// Where the stage sits.
+        role: StageRole,
+        /// The stage's type name.
+        stage: String,
+        /// What went wrong.
+        source: crate::build::ParamsError,
+    },
     /// A stage needs something the sensor, gripper or earlier estimators do not give.
     #[error("{role} `{stage}` needs {requirement}, but {have}")]
     Unmet {
@@ -136,7 +162,10 @@ impl BuildError {
     /// The stage the error is about, if one.
     pub fn role(&self) -> Option<StageRole> {
         match self {
-            BuildError::Unmet { role, .. } | BuildError::Start { role, .. } => Some(*role),
+            BuildError::Unmet { role, .. }
+            | BuildError::Start { role, .. }
+            | BuildError::Params { role, .. }
+            | BuildError::TooManyFingers { role, .. } => Some(*role),
             BuildError::CommandMode { .. } => Some(StageRole::Controller),
             BuildError::FingerMismatch { .. } => Some(StageRole::Sensor),
             BuildError::OutOfRange { role, .. } => *role,
@@ -156,6 +185,55 @@ pub struct PipelineBuilder {
     pub(crate) controller: Box<dyn GripController>,
     pub(crate) actuator: Box<dyn GripperActuator>,
     pub(crate) supervisor: SupervisorConfig,
+    pub(crate) names: StageNames,
+}
+
+/// The name of each stage of a pipeline, for messages and records: the `type` of a
+/// stage read from a pipeline file, [`crate::Lifecycle::type_name`] of one added in code.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StageNames {
+    /// The sensor.
+    pub sensor: &'static str,
+    /// The estimators, in chain order.
+    pub estimators: Vec<&'static str>,
+    /// The slip detector, if any.
+    pub detector: Option<&'static str>,
+    /// The force target.
+    pub target: &'static str,
+    /// The controller.
+    pub controller: &'static str,
+    /// The gripper actuator.
+    pub actuator: &'static str,
+}
+
+impl StageNames {
+    /// The name of the stage at `role` (`"?"` for an estimator index past the chain).
+    pub fn of(&self, role: StageRole) -> &'static str {
+        match role {
+            StageRole::Sensor => self.sensor,
+            StageRole::Estimator(i) => self.estimators.get(i).copied().unwrap_or("?"),
+            StageRole::Detector => self.detector.unwrap_or("(none)"),
+            StageRole::Target => self.target,
+            StageRole::Controller => self.controller,
+            StageRole::Actuator => self.actuator,
+        }
+    }
+
+    /// Every stage in tick order with its role.
+    pub fn in_tick_order(&self) -> Vec<(StageRole, &'static str)> {
+        let mut v = vec![(StageRole::Sensor, self.sensor)];
+        v.extend(
+            self.estimators
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (StageRole::Estimator(i), *n)),
+        );
+        v.extend(self.detector.map(|d| (StageRole::Detector, d)));
+        v.push((StageRole::Target, self.target));
+        v.push((StageRole::Controller, self.controller));
+        v.push((StageRole::Actuator, self.actuator));
+        v
+    }
 }
 
 impl PipelineBuilder {
@@ -166,6 +244,14 @@ impl PipelineBuilder {
         controller: Box<dyn GripController>,
         actuator: Box<dyn GripperActuator>,
     ) -> Self {
+        let names = StageNames {
+            sensor: sensor.type_name(),
+            estimators: Vec::new(),
+            detector: None,
+            target: target.type_name(),
+            controller: controller.type_name(),
+            actuator: actuator.type_name(),
+        };
         PipelineBuilder {
             name: "pipeline".into(),
             control_rate_hz: 50.0,
@@ -176,6 +262,7 @@ impl PipelineBuilder {
             controller,
             actuator,
             supervisor: SupervisorConfig::default(),
+            names,
         }
     }
     /// Name for messages and records.
@@ -190,11 +277,13 @@ impl PipelineBuilder {
     }
     /// Append an estimator to the chain.
     pub fn estimator(mut self, estimator: Box<dyn ContactEstimator>) -> Self {
+        self.names.estimators.push(estimator.type_name());
         self.estimators.push(estimator);
         self
     }
     /// Set the slip detector (without one, every finger's slip state stays `Unknown`).
     pub fn detector(mut self, detector: Box<dyn SlipDetector>) -> Self {
+        self.names.detector = Some(detector.type_name());
         self.detector = Some(detector);
         self
     }
@@ -206,7 +295,31 @@ impl PipelineBuilder {
 
     /// The actuator's type name and spec (what a host needs to wire it before building).
     pub fn actuator(&self) -> (&'static str, GripperSpec) {
-        (self.actuator.typetag_name(), self.actuator.spec())
+        (self.names.actuator, self.actuator.spec())
+    }
+
+    /// The sensor's and the gripper's specs.
+    pub fn specs(&self) -> (SensorSpec, GripperSpec) {
+        (self.sensor.spec(), self.actuator.spec())
+    }
+
+    /// The control period of the rate asked for.
+    pub fn control_period(&self) -> Time {
+        Time::period_of_hz(self.control_rate_hz)
+    }
+
+    /// The stages in start order, for a host that starts them itself (a start-time
+    /// check); `with_actuator: false` leaves the gripper out.
+    pub fn start_order(&mut self, with_actuator: bool) -> StartOrder<'_> {
+        StartOrder::new(
+            &self.names,
+            &mut *self.sensor,
+            with_actuator.then_some(&mut *self.actuator),
+            &mut self.estimators,
+            self.detector.as_deref_mut(),
+            &mut *self.target,
+            &mut *self.controller,
+        )
     }
 
     /// Check rates, finger counts, every requirement and the command mode, without
@@ -215,6 +328,7 @@ impl PipelineBuilder {
         supervisor_ranges(&self.supervisor)?;
         let specs = validate_parts(
             self.control_rate_hz,
+            &self.names,
             self.sensor.as_ref(),
             &self.estimators,
             self.detector.as_deref(),
@@ -238,6 +352,7 @@ impl PipelineBuilder {
             resources,
         };
         let mut order = StartOrder::new(
+            &self.names,
             &mut *self.sensor,
             Some(&mut *self.actuator),
             &mut self.estimators,
@@ -256,7 +371,7 @@ impl PipelineBuilder {
             .read_state(Time::ZERO, &mut gripper_state)
             .map_err(|source| BuildError::Start {
                 role: StageRole::Actuator,
-                stage: self.actuator.typetag_name().to_string(),
+                stage: self.names.actuator.to_string(),
                 source,
             })?;
         let mode = gripper_spec.command_mode;
@@ -300,6 +415,7 @@ impl PipelineBuilder {
             target: self.target,
             controller: self.controller,
             actuator: self.actuator,
+            names: self.names,
             stopped: false,
         })
     }
@@ -352,6 +468,7 @@ pub(crate) fn safe_rate(
 /// [`safe_rate`] against their supervisor.
 pub(crate) fn validate_parts(
     rate: f64,
+    names: &StageNames,
     sensor: &dyn TactileSensor,
     estimators: &[Box<dyn ContactEstimator>],
     detector: Option<&dyn SlipDetector>,
@@ -376,6 +493,20 @@ pub(crate) fn validate_parts(
             ),
         });
     }
+    if gripper.fingers == 0 || gripper.fingers > MAX_FINGERS {
+        return Err(BuildError::TooManyFingers {
+            role: StageRole::Actuator,
+            model: gripper.model.clone(),
+            fingers: gripper.fingers,
+        });
+    }
+    if sensor_spec.fingers > MAX_FINGERS {
+        return Err(BuildError::TooManyFingers {
+            role: StageRole::Sensor,
+            model: sensor_spec.model.clone(),
+            fingers: sensor_spec.fingers,
+        });
+    }
     if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
         return Err(BuildError::FingerMismatch {
             sensor: sensor_spec.model.clone(),
@@ -384,52 +515,12 @@ pub(crate) fn validate_parts(
             gripper_fingers: gripper.fingers,
         });
     }
-    ranges(
-        StageRole::Sensor,
-        PluginKind::Sensor,
-        sensor.typetag_name(),
-        sensor,
-    )?;
-    for (i, e) in estimators.iter().enumerate() {
-        ranges(
-            StageRole::Estimator(i),
-            PluginKind::Estimator,
-            e.typetag_name(),
-            e.as_ref(),
-        )?;
-    }
-    if let Some(d) = detector {
-        ranges(
-            StageRole::Detector,
-            PluginKind::Detector,
-            d.typetag_name(),
-            d,
-        )?;
-    }
-    ranges(
-        StageRole::Target,
-        PluginKind::Target,
-        target.typetag_name(),
-        target,
-    )?;
-    ranges(
-        StageRole::Controller,
-        PluginKind::Controller,
-        controller.typetag_name(),
-        controller,
-    )?;
-    ranges(
-        StageRole::Actuator,
-        PluginKind::Actuator,
-        actuator.typetag_name(),
-        actuator,
-    )?;
-    let check = |role: StageRole, stage: &str, reqs: Vec<Requirement>, provided: &[Provision]| {
+    let check = |role: StageRole, reqs: Vec<Requirement>, provided: &[Provision]| {
         for req in &reqs {
             if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
                 return Err(BuildError::Unmet {
                     role,
-                    stage: stage.to_string(),
+                    stage: names.of(role).to_string(),
                     requirement: req.to_string(),
                     have,
                 });
@@ -439,38 +530,18 @@ pub(crate) fn validate_parts(
     };
     let mut provided: Vec<Provision> = Vec::new();
     for (i, e) in estimators.iter().enumerate() {
-        check(
-            StageRole::Estimator(i),
-            e.typetag_name(),
-            e.requirements(),
-            &provided,
-        )?;
+        check(StageRole::Estimator(i), e.requirements(), &provided)?;
         provided.extend(e.provides());
     }
     if let Some(d) = detector {
-        check(
-            StageRole::Detector,
-            d.typetag_name(),
-            d.requirements(),
-            &provided,
-        )?;
+        check(StageRole::Detector, d.requirements(), &provided)?;
     }
-    check(
-        StageRole::Target,
-        target.typetag_name(),
-        target.requirements(),
-        &provided,
-    )?;
-    check(
-        StageRole::Controller,
-        controller.typetag_name(),
-        controller.requirements(),
-        &provided,
-    )?;
+    check(StageRole::Target, target.requirements(), &provided)?;
+    check(StageRole::Controller, controller.requirements(), &provided)?;
     let modes = controller.command_modes();
     if !modes.contains(&gripper.command_mode) {
         return Err(BuildError::CommandMode {
-            controller: controller.typetag_name().to_string(),
+            controller: names.controller.to_string(),
             modes: modes
                 .iter()
                 .map(|m| m.to_string())
@@ -481,32 +552,6 @@ pub(crate) fn validate_parts(
         });
     }
     Ok((sensor_spec, gripper))
-}
-
-/// A stage's parameters against its registered ranges (stages built in code skip the
-/// file loader's checks, so the builder repeats them). Unregistered stages pass.
-fn ranges<T: serde::Serialize + ?Sized>(
-    role: StageRole,
-    kind: PluginKind,
-    name: &str,
-    stage: &T,
-) -> Result<(), BuildError> {
-    let Some(desc) = crate::registry::find(kind, name) else {
-        return Ok(());
-    };
-    let Ok(toml::Value::Table(values)) = toml::Value::try_from(stage) else {
-        return Ok(());
-    };
-    match crate::registry::out_of_range(desc.params, &values) {
-        Some((p, value)) => Err(BuildError::OutOfRange {
-            role: Some(role),
-            stage: name.to_string(),
-            key: p.name.to_string(),
-            value,
-            range: p.range_text(),
-        }),
-        None => Ok(()),
-    }
 }
 
 /// The supervisor's limits against their ranges.

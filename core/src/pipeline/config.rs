@@ -1,10 +1,11 @@
-use crate::pipeline::builder::{BuildError, PipelineBuilder, StageRole, safe_rate, validate_parts};
+use crate::build::{
+    ActuatorParams, BuildContext, ControllerParams, DetectorParams, EstimatorParams, FileBase,
+    ParamsError, SensorParams, TargetParams,
+};
+use crate::pipeline::builder::{BuildError, PipelineBuilder, StageNames, StageRole};
 use crate::pipeline::tick::Pipeline;
 use crate::registry::{self, ParamSpec, ParamValue, PluginKind};
 use crate::resources::Resources;
-use crate::stage::{
-    ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, TactileSensor,
-};
 use crate::supervisor::SupervisorConfig;
 use crate::toml_file::{
     KeySegment as Seg, line_col, parse_document, path_text, serde_path, span_at,
@@ -12,6 +13,7 @@ use crate::toml_file::{
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
+use std::sync::Arc;
 use toml::de::DeValue;
 
 fn default_rate() -> f64 {
@@ -39,9 +41,11 @@ fn default_rate() -> f64 {
 /// max_force_n = 10.0
 /// ```
 ///
-/// Each stage table is a typetag-tagged plugin: `type` picks the registered
-/// type, the other keys are its parameters.
-#[derive(Serialize, Deserialize)]
+/// Each stage table is a typetag-tagged plugin's parameters: `type` picks the
+/// registered type, the other keys are its parameters. The config is plain data
+/// (`Clone`, no I/O while read); [`PipelineConfig::build`] turns it into a running
+/// [`Pipeline`], resolving the files stages name against [`PipelineConfig::files`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PipelineConfig {
     /// Name for messages and records.
@@ -53,30 +57,36 @@ pub struct PipelineConfig {
     #[serde(default = "default_rate")]
     pub control_rate_hz: f64,
     /// The tactile sensor.
-    pub sensor: Box<dyn TactileSensor>,
+    pub sensor: Box<dyn SensorParams>,
     /// Estimators, in order.
     #[serde(default)]
-    pub estimators: Vec<Box<dyn ContactEstimator>>,
+    pub estimators: Vec<Box<dyn EstimatorParams>>,
     /// The slip detector, if any.
     #[serde(default)]
-    pub detector: Option<Box<dyn SlipDetector>>,
+    pub detector: Option<Box<dyn DetectorParams>>,
     /// The force target.
-    pub target: Box<dyn ForceTarget>,
+    pub target: Box<dyn TargetParams>,
     /// The controller.
-    pub controller: Box<dyn GripController>,
+    pub controller: Box<dyn ControllerParams>,
     /// The gripper.
-    pub actuator: Box<dyn GripperActuator>,
+    pub actuator: Box<dyn ActuatorParams>,
     /// Supervisor limits.
     #[serde(default)]
     pub supervisor: SupervisorConfig,
+    /// Where the files that stages name (calibrations, weights) resolve: the pipeline
+    /// file's folder for [`PipelineConfig::load`].
+    #[serde(skip)]
+    pub files: FileBase,
     #[serde(skip)]
     source: Option<Source>,
 }
 
-#[derive(Clone)]
+/// The text a config was read from, for locating later build errors (shared, so
+/// cloning a config does not copy it).
+#[derive(Debug, Clone)]
 struct Source {
-    origin: String,
-    text: String,
+    origin: Arc<str>,
+    text: Arc<str>,
 }
 
 /// What is wrong with a pipeline file.
@@ -138,6 +148,8 @@ impl fmt::Display for ConfigError {
     }
 }
 
+type Located = Box<(usize, Vec<Seg>, ConfigErrorKind)>;
+
 /// Every key of a stage table must be a described parameter of a matching scalar type,
 /// so a typo or a wrong type is reported at its own line (serde would only name the table).
 fn check_keys(
@@ -145,7 +157,7 @@ fn check_keys(
     type_name: &str,
     params: &[ParamSpec],
     path: &[Seg],
-) -> Result<(), Box<(usize, Vec<Seg>, ConfigErrorKind)>> {
+) -> Result<(), Located> {
     let Some(entries) = table.get_ref().as_table() else {
         return Ok(());
     };
@@ -214,8 +226,8 @@ fn role_of(path: &[Seg]) -> Option<PluginKind> {
 
 impl PipelineConfig {
     /// Read and check a pipeline file (at most
-    /// [`crate::read_capped::CONFIG_FILE_MAX_BYTES`]). Every error names the file,
-    /// line:column and key.
+    /// [`crate::read_capped::CONFIG_FILE_MAX_BYTES`]); the files its stages name
+    /// resolve against the file's folder. Every error names the file, line:column and key.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ConfigError> {
         let path = path.as_ref();
         let origin = path.display().to_string();
@@ -227,236 +239,219 @@ impl PipelineConfig {
             key: String::new(),
             kind: Box::new(ConfigErrorKind::Io(e)),
         })?;
-        crate::toml_file::with_base_dir(path.parent(), || Self::from_toml(&text, &origin))
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::parse(&text, &origin, FileBase::Dir(dir))
     }
 
-    /// Parse and check pipeline text; `origin` names it in messages (a path, `"<inline>"`).
+    /// Parse and check pipeline text; `origin` names it in messages (a path,
+    /// `"<inline>"`); files its stages name resolve against the working directory.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ConfigError> {
-        let err = |offset: Option<usize>, path: &[Seg], kind: ConfigErrorKind| {
-            let (line, column) = offset.map_or((0, 0), |o| line_col(text, o));
-            ConfigError {
-                origin: origin.to_string(),
-                line,
-                column,
-                key: path_text(path),
-                kind: Box::new(kind),
-            }
-        };
-        let root = parse_document(text).map_err(|e| {
-            err(
+        Self::parse(text, origin, FileBase::WorkingDir)
+    }
+
+    /// Parse and check pipeline text whose stages name files in `files` (a folder, or
+    /// the files a built-in preset embeds). The text is parsed once; then stage types
+    /// and keys are checked, the stages' parameters deserialised and range-checked,
+    /// and the stages built once to check that they fit together.
+    pub fn parse(text: &str, origin: &str, files: FileBase) -> Result<Self, ConfigError> {
+        let at = Locator { text, origin };
+        let root = toml::de::DeTable::parse(text).map_err(|e| {
+            at.error(
                 e.span().map(|s| s.start),
                 &[],
                 ConfigErrorKind::Syntax(e.message().to_string()),
             )
         })?;
-        if !root.get_ref().is_table() {
-            return Err(err(
-                Some(0),
-                &[],
-                ConfigErrorKind::Syntax("expected a table".into()),
+        let spanned = toml::Spanned::new(root.span(), DeValue::Table(root.get_ref().clone()));
+        check_types(&spanned).map_err(|b| at.located(*b))?;
+        let mut config = deserialize(root, &spanned, &at)?;
+        config.files = files;
+        config.source = Some(Source {
+            origin: origin.into(),
+            text: text.into(),
+        });
+        // Building checks compatibility now, so `gentlegrip check` reports it without
+        // starting anything; files the stages load stay in the shared cache for the run.
+        config
+            .into_builder(&BuildContext::new(&config.files))?
+            .validate()
+            .map_err(|e| config.locate(e))?;
+        Ok(config)
+    }
+
+    /// Every numeric parameter against its registered range (the supervisor's and the
+    /// control rate too); the error gives the key path and what is wrong.
+    fn check_ranges(&self) -> Result<(), (Vec<Seg>, ConfigErrorKind)> {
+        let key = |k: &str| Seg::Key(k.to_string());
+        let rate = ParamSpec::float("control_rate_hz", "Hz", 50.0, 0.1, 10_000.0, "control rate");
+        if !rate.allows(self.control_rate_hz) {
+            return Err((
+                vec![key("control_rate_hz")],
+                ConfigErrorKind::OutOfRange {
+                    value: self.control_rate_hz,
+                    range: rate.range_text(),
+                },
             ));
         }
-
-        // Unknown types first: the message lists the registered names for the role.
-        for role in PluginKind::ALL {
-            let key = role.config_key();
-            let Some(section) = root.get_ref().get(key) else {
+        let mut tables: Vec<(Vec<Seg>, Option<&[ParamSpec]>, toml::Value)> = vec![(
+            vec![key("supervisor")],
+            Some(SupervisorConfig::PARAMS),
+            toml::Value::try_from(&self.supervisor).unwrap_or(toml::Value::Boolean(false)),
+        )];
+        let mut stage =
+            |path: Vec<Seg>, kind: PluginKind, name: &str, value: Option<toml::Value>| {
+                tables.push((
+                    path,
+                    registry::find(kind, name).map(|d| d.params),
+                    value.unwrap_or(toml::Value::Boolean(false)),
+                ));
+            };
+        stage(
+            vec![key("sensor")],
+            PluginKind::Sensor,
+            self.sensor.typetag_name(),
+            toml::Value::try_from(&self.sensor).ok(),
+        );
+        for (i, e) in self.estimators.iter().enumerate() {
+            stage(
+                vec![key("estimators"), Seg::Index(i)],
+                PluginKind::Estimator,
+                e.typetag_name(),
+                toml::Value::try_from(e).ok(),
+            );
+        }
+        if let Some(d) = &self.detector {
+            stage(
+                vec![key("detector")],
+                PluginKind::Detector,
+                d.typetag_name(),
+                toml::Value::try_from(d).ok(),
+            );
+        }
+        stage(
+            vec![key("target")],
+            PluginKind::Target,
+            self.target.typetag_name(),
+            toml::Value::try_from(&self.target).ok(),
+        );
+        stage(
+            vec![key("controller")],
+            PluginKind::Controller,
+            self.controller.typetag_name(),
+            toml::Value::try_from(&self.controller).ok(),
+        );
+        stage(
+            vec![key("actuator")],
+            PluginKind::Actuator,
+            self.actuator.typetag_name(),
+            toml::Value::try_from(&self.actuator).ok(),
+        );
+        for (mut path, params, value) in tables {
+            let (Some(params), toml::Value::Table(values)) = (params, value) else {
                 continue;
             };
-            let tables: Vec<(Vec<Seg>, &toml::Spanned<DeValue<'_>>)> = match section.get_ref() {
-                DeValue::Array(items) => items
-                    .iter()
-                    .enumerate()
-                    .map(|(i, t)| (vec![Seg::Key(key.into()), Seg::Index(i)], t))
-                    .collect(),
-                _ => vec![(vec![Seg::Key(key.into())], section)],
-            };
-            for (mut path, table) in tables {
-                let Some(ty) = table.get_ref().get("type") else {
-                    continue;
-                };
-                path.push(Seg::Key("type".into()));
-                let Some(name) = ty.get_ref().as_str() else {
-                    return Err(err(
-                        Some(ty.span().start),
-                        &path,
-                        ConfigErrorKind::Invalid("`type` must be a string".into()),
-                    ));
-                };
-                let Some(desc) = registry::find(role, name) else {
-                    return Err(err(
-                        Some(ty.span().start),
-                        &path,
-                        ConfigErrorKind::UnknownType {
-                            role,
-                            found: name.to_string(),
-                            known: registry::type_names(role),
-                        },
-                    ));
-                };
-                path.pop();
-                check_keys(table, desc.type_name, desc.params, &path).map_err(|b| {
-                    let (span, path, kind) = *b;
-                    err(Some(span), &path, kind)
-                })?;
-            }
-        }
-
-        if let Some(sup) = root.get_ref().get("supervisor") {
-            check_keys(
-                sup,
-                "supervisor",
-                SupervisorConfig::PARAMS,
-                &[Seg::Key("supervisor".into())],
-            )
-            .map_err(|b| {
-                let (span, path, kind) = *b;
-                err(Some(span), &path, kind)
-            })?;
-        }
-
-        let de = toml::Deserializer::parse(text).map_err(|e| {
-            err(
-                e.span().map(|s| s.start),
-                &[],
-                ConfigErrorKind::Syntax(e.message().to_string()),
-            )
-        })?;
-        let mut config: PipelineConfig = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = serde_path(e.path());
-            let inner = e.into_inner();
-            let offset = inner
-                .span()
-                .map(|s| s.start)
-                .unwrap_or_else(|| span_at(&root, &path).start);
-            let mut message = inner.message().to_string();
-            if let Some(role) = role_of(&path)
-                && message.contains("missing field `type`")
-            {
-                message = format!(
-                    "missing field `type`; known {role} types: {}",
-                    registry::type_names(role).join(", ")
-                );
-            }
-            err(Some(offset), &path, ConfigErrorKind::Invalid(message))
-        })?;
-
-        // Ranges come from the registry's descriptors, so files and docs agree.
-        let table: toml::Table = toml::from_str(text)
-            .map_err(|e| err(None, &[], ConfigErrorKind::Syntax(e.message().to_string())))?;
-        let check = |path: Vec<Seg>, values: &toml::Table, params: &[ParamSpec]| {
-            match registry::out_of_range(params, values) {
-                Some((p, value)) => {
-                    let mut path = path.clone();
-                    path.push(Seg::Key(p.name.into()));
-                    Err(err(
-                        Some(span_at(&root, &path).start),
-                        &path,
-                        ConfigErrorKind::OutOfRange {
-                            value,
-                            range: p.range_text(),
-                        },
-                    ))
-                }
-                None => Ok(()),
-            }
-        };
-        if let Some(toml::Value::Table(t)) = table.get("supervisor") {
-            check(
-                vec![Seg::Key("supervisor".into())],
-                t,
-                SupervisorConfig::PARAMS,
-            )?;
-        }
-        for role in PluginKind::ALL {
-            let key = role.config_key();
-            let sections: Vec<(Vec<Seg>, &toml::Table)> = match table.get(key) {
-                Some(toml::Value::Table(t)) => vec![(vec![Seg::Key(key.into())], t)],
-                Some(toml::Value::Array(a)) => a
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(i, v)| {
-                        v.as_table()
-                            .map(|t| (vec![Seg::Key(key.into()), Seg::Index(i)], t))
-                    })
-                    .collect(),
-                _ => Vec::new(),
-            };
-            for (path, t) in sections {
-                let Some(desc) = t
-                    .get("type")
-                    .and_then(|v| v.as_str())
-                    .and_then(|n| registry::find(role, n))
-                else {
-                    continue;
-                };
-                check(path, t, desc.params)?;
-            }
-        }
-        if let Some(v) = table.get("control_rate_hz") {
-            let rate = v
-                .as_float()
-                .or(v.as_integer().map(|i| i as f64))
-                .unwrap_or(f64::NAN);
-            let spec =
-                ParamSpec::float("control_rate_hz", "Hz", 50.0, 0.1, 10_000.0, "control rate");
-            if !spec.allows(rate) {
-                let path = [Seg::Key("control_rate_hz".into())];
-                return Err(err(
-                    Some(span_at(&root, &path).start),
-                    &path,
+            if let Some((p, value)) = registry::out_of_range(params, &values) {
+                path.push(key(p.name));
+                return Err((
+                    path,
                     ConfigErrorKind::OutOfRange {
-                        value: rate,
-                        range: spec.range_text(),
+                        value,
+                        range: p.range_text(),
                     },
                 ));
             }
         }
-
-        config.source = Some(Source {
-            origin: origin.to_string(),
-            text: text.to_string(),
-        });
-        // Compatibility is checked now, so `gentlegrip check` reports it without starting anything.
-        validate_parts(
-            config.control_rate_hz,
-            config.sensor.as_ref(),
-            &config.estimators,
-            config.detector.as_deref(),
-            config.target.as_ref(),
-            config.controller.as_ref(),
-            config.actuator.as_ref(),
-        )
-        .and_then(|(_, gripper)| safe_rate(config.control_rate_hz, &config.supervisor, &gripper))
-        .map_err(|e| locate(config.source.as_ref(), e))?;
-        Ok(config)
+        Ok(())
     }
 
-    /// A builder holding this file's stages.
-    pub fn into_builder(self) -> PipelineBuilder {
-        let PipelineConfig {
-            name,
-            control_rate_hz,
+    /// Build every stage from its parameters (nothing starts): a builder holding
+    /// this config's stages, named by their `type`. Errors are located in the file.
+    /// Parameters are range-checked first, so a config changed in code is held to the
+    /// same ranges as a file.
+    pub fn into_builder(&self, ctx: &BuildContext<'_>) -> Result<PipelineBuilder, ConfigError> {
+        self.check_ranges().map_err(|(path, kind)| {
+            let (origin, text) = match &self.source {
+                Some(s) => (&*s.origin, &*s.text),
+                None => ("<pipeline>", ""),
+            };
+            let at = Locator { text, origin };
+            let offset = parse_document(text)
+                .ok()
+                .map(|root| span_at(&root, &path).start);
+            at.error(offset, &path, kind)
+        })?;
+        let located = |role: StageRole, name: &str, e: ParamsError| {
+            self.locate(BuildError::Params {
+                role,
+                stage: name.to_string(),
+                source: e,
+            })
+        };
+        let names = StageNames {
+            sensor: registered_name(PluginKind::Sensor, self.sensor.typetag_name()),
+            estimators: self
+                .estimators
+                .iter()
+                .map(|e| registered_name(PluginKind::Estimator, e.typetag_name()))
+                .collect(),
+            detector: self
+                .detector
+                .as_ref()
+                .map(|d| registered_name(PluginKind::Detector, d.typetag_name())),
+            target: registered_name(PluginKind::Target, self.target.typetag_name()),
+            controller: registered_name(PluginKind::Controller, self.controller.typetag_name()),
+            actuator: registered_name(PluginKind::Actuator, self.actuator.typetag_name()),
+        };
+        let sensor = self
+            .sensor
+            .build(ctx)
+            .map_err(|e| located(StageRole::Sensor, names.sensor, e))?;
+        let actuator = self
+            .actuator
+            .build(ctx)
+            .map_err(|e| located(StageRole::Actuator, names.actuator, e))?;
+        let (sensor_spec, gripper_spec) = (sensor.spec(), actuator.spec());
+        let ctx = BuildContext {
+            sensor: Some(&sensor_spec),
+            gripper: Some(&gripper_spec),
+            ..*ctx
+        };
+        let estimators = self
+            .estimators
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                e.build(&ctx)
+                    .map_err(|err| located(StageRole::Estimator(i), names.estimators[i], err))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let detector = match &self.detector {
+            Some(d) => Some(
+                d.build(&ctx)
+                    .map_err(|e| located(StageRole::Detector, names.detector.unwrap_or("?"), e))?,
+            ),
+            None => None,
+        };
+        let target = self
+            .target
+            .build(&ctx)
+            .map_err(|e| located(StageRole::Target, names.target, e))?;
+        let controller = self
+            .controller
+            .build(&ctx)
+            .map_err(|e| located(StageRole::Controller, names.controller, e))?;
+        Ok(PipelineBuilder {
+            name: self.name.clone(),
+            control_rate_hz: self.control_rate_hz,
             sensor,
             estimators,
             detector,
             target,
             controller,
             actuator,
-            supervisor,
-            ..
-        } = self;
-        PipelineBuilder {
-            name,
-            control_rate_hz,
-            sensor,
-            estimators,
-            detector,
-            target,
-            controller,
-            actuator,
-            supervisor,
-        }
+            supervisor: self.supervisor.clone(),
+            names,
+        })
     }
 
     /// A build or start error of this file's stages as a located error pointing at
@@ -465,19 +460,144 @@ impl PipelineConfig {
         locate(self.source.as_ref(), e)
     }
 
-    /// Build and start the pipeline, with errors located in the file.
-    pub fn build(mut self, resources: &mut Resources) -> Result<Pipeline, ConfigError> {
-        let source = self.source.take();
-        self.into_builder()
-            .build(resources)
-            .map_err(|e| locate(source.as_ref(), e))
+    /// Build and start the pipeline (files through the process's shared cache), with
+    /// errors located in the file. Not real-time safe.
+    pub fn build(&self, resources: &mut Resources) -> Result<Pipeline, ConfigError> {
+        self.build_with(&BuildContext::new(&self.files), resources)
     }
+
+    /// [`Self::build`] with the host's own build context.
+    pub fn build_with(
+        &self,
+        ctx: &BuildContext<'_>,
+        resources: &mut Resources,
+    ) -> Result<Pipeline, ConfigError> {
+        self.into_builder(ctx)?
+            .build(resources)
+            .map_err(|e| self.locate(e))
+    }
+}
+
+/// The registry's `'static` copy of a stage's type name (`"?"` if unregistered,
+/// which cannot happen for a config that deserialised).
+fn registered_name(kind: PluginKind, name: &str) -> &'static str {
+    registry::find(kind, name).map_or("?", |d| d.type_name)
+}
+
+/// Where errors in one text point: its origin and the text for line:column.
+struct Locator<'a> {
+    text: &'a str,
+    origin: &'a str,
+}
+
+impl Locator<'_> {
+    fn error(&self, offset: Option<usize>, path: &[Seg], kind: ConfigErrorKind) -> ConfigError {
+        let (line, column) = offset.map_or((0, 0), |o| line_col(self.text, o));
+        ConfigError {
+            origin: self.origin.to_string(),
+            line,
+            column,
+            key: path_text(path),
+            kind: Box::new(kind),
+        }
+    }
+    fn located(&self, (offset, path, kind): (usize, Vec<Seg>, ConfigErrorKind)) -> ConfigError {
+        self.error(Some(offset), &path, kind)
+    }
+}
+
+/// Unknown stage types first (the message lists the registered names for the role),
+/// then every key of every stage table and of the supervisor.
+fn check_types(root: &toml::Spanned<DeValue<'_>>) -> Result<(), Located> {
+    if !root.get_ref().is_table() {
+        return Err(Box::new((
+            0,
+            Vec::new(),
+            ConfigErrorKind::Syntax("expected a table".into()),
+        )));
+    }
+    for role in PluginKind::ALL {
+        let key = role.config_key();
+        let Some(section) = root.get_ref().get(key) else {
+            continue;
+        };
+        let tables: Vec<(Vec<Seg>, &toml::Spanned<DeValue<'_>>)> = match section.get_ref() {
+            DeValue::Array(items) => items
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (vec![Seg::Key(key.into()), Seg::Index(i)], t))
+                .collect(),
+            _ => vec![(vec![Seg::Key(key.into())], section)],
+        };
+        for (mut path, table) in tables {
+            let Some(ty) = table.get_ref().get("type") else {
+                continue;
+            };
+            path.push(Seg::Key("type".into()));
+            let Some(name) = ty.get_ref().as_str() else {
+                return Err(Box::new((
+                    ty.span().start,
+                    path,
+                    ConfigErrorKind::Invalid("`type` must be a string".into()),
+                )));
+            };
+            let Some(desc) = registry::find(role, name) else {
+                return Err(Box::new((
+                    ty.span().start,
+                    path,
+                    ConfigErrorKind::UnknownType {
+                        role,
+                        found: name.to_string(),
+                        known: registry::type_names(role),
+                    },
+                )));
+            };
+            path.pop();
+            check_keys(table, desc.type_name, desc.params, &path)?;
+        }
+    }
+    if let Some(sup) = root.get_ref().get("supervisor") {
+        check_keys(
+            sup,
+            "supervisor",
+            SupervisorConfig::PARAMS,
+            &[Seg::Key("supervisor".into())],
+        )?;
+    }
+    Ok(())
+}
+
+/// The typed config from the parsed document, with serde's errors located.
+fn deserialize(
+    root: toml::Spanned<toml::de::DeTable<'_>>,
+    spanned: &toml::Spanned<DeValue<'_>>,
+    at: &Locator<'_>,
+) -> Result<PipelineConfig, ConfigError> {
+    let de = toml::Deserializer::from(root);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = serde_path(e.path());
+        let inner = e.into_inner();
+        let offset = inner
+            .span()
+            .map(|s| s.start)
+            .unwrap_or_else(|| span_at(spanned, &path).start);
+        let mut message = inner.message().to_string();
+        if let Some(role) = role_of(&path)
+            && message.contains("missing field `type`")
+        {
+            message = format!(
+                "missing field `type`; known {role} types: {}",
+                registry::type_names(role).join(", ")
+            );
+        }
+        at.error(Some(offset), &path, ConfigErrorKind::Invalid(message))
+    })
 }
 
 /// Turn a build error into a located config error, pointing at the stage's table.
 fn locate(source: Option<&Source>, e: BuildError) -> ConfigError {
     let (origin, text) = match source {
-        Some(s) => (s.origin.clone(), s.text.as_str()),
+        Some(s) => (s.origin.to_string(), &*s.text),
         None => ("<pipeline>".to_string(), ""),
     };
     let mut path = Vec::new();

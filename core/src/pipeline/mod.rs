@@ -8,7 +8,7 @@ mod runner;
 mod start;
 mod tick;
 
-pub use builder::{BuildError, PipelineBuilder, StageRole};
+pub use builder::{BuildError, PipelineBuilder, StageNames, StageRole};
 pub use config::{ConfigError, ConfigErrorKind, PipelineConfig};
 pub use record::{FrameStatus, StageFault, TickRecord};
 pub use runner::{FixedRateRunner, RunnerReport};

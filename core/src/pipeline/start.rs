@@ -29,6 +29,7 @@ pub struct StartOutcome {
 impl<'a> StartOrder<'a> {
     /// List the stages; an actuator of `None` is left out (a check opens no gripper).
     pub fn new(
+        names: &super::builder::StageNames,
         sensor: &'a mut (dyn TactileSensor + 'static),
         actuator: Option<&'a mut (dyn GripperActuator + 'static)>,
         estimators: &'a mut [Box<dyn ContactEstimator>],
@@ -37,18 +38,22 @@ impl<'a> StartOrder<'a> {
         controller: &'a mut (dyn GripController + 'static),
     ) -> Self {
         let mut stages: Vec<(StageRole, &'static str, &'a mut dyn Lifecycle)> =
-            vec![(StageRole::Sensor, sensor.typetag_name(), sensor)];
+            vec![(StageRole::Sensor, names.sensor, sensor)];
         if let Some(a) = actuator {
-            stages.push((StageRole::Actuator, a.typetag_name(), a));
+            stages.push((StageRole::Actuator, names.actuator, a));
         }
         for (i, e) in estimators.iter_mut().enumerate() {
-            stages.push((StageRole::Estimator(i), e.typetag_name(), &mut **e));
+            stages.push((
+                StageRole::Estimator(i),
+                names.of(StageRole::Estimator(i)),
+                &mut **e,
+            ));
         }
         if let Some(d) = detector {
-            stages.push((StageRole::Detector, d.typetag_name(), d));
+            stages.push((StageRole::Detector, names.of(StageRole::Detector), d));
         }
-        stages.push((StageRole::Target, target.typetag_name(), target));
-        stages.push((StageRole::Controller, controller.typetag_name(), controller));
+        stages.push((StageRole::Target, names.target, target));
+        stages.push((StageRole::Controller, names.controller, controller));
         StartOrder { stages }
     }
 

@@ -45,6 +45,7 @@ pub struct Pipeline {
     pub(crate) target: Box<dyn ForceTarget>,
     pub(crate) controller: Box<dyn GripController>,
     pub(crate) actuator: Box<dyn GripperActuator>,
+    pub(crate) names: crate::pipeline::builder::StageNames,
     pub(crate) stopped: bool,
 }
 
@@ -169,6 +170,10 @@ impl Pipeline {
             d.process(&ctx, &self.frame, &self.estimates, &mut self.slip)
                 .map_err(|e| fault(StageRole::Detector, e))?;
         }
+        for (i, e) in self.estimators.iter_mut().enumerate() {
+            e.after_slip(&ctx, &self.frame, &self.slip, &mut self.estimates)
+                .map_err(|e| fault(StageRole::Estimator(i), e))?;
+        }
         self.target
             .process(&ctx, &self.estimates, &self.slip, &mut self.target_out)
             .map_err(|e| fault(StageRole::Target, e))?;
@@ -243,17 +248,7 @@ impl Pipeline {
     }
     /// Type names of the stages in tick order, for printing the resolved pipeline.
     pub fn stage_names(&self) -> Vec<(StageRole, &'static str)> {
-        let mut v = vec![(StageRole::Sensor, self.sensor.typetag_name())];
-        for (i, e) in self.estimators.iter().enumerate() {
-            v.push((StageRole::Estimator(i), e.typetag_name()));
-        }
-        if let Some(d) = &self.detector {
-            v.push((StageRole::Detector, d.typetag_name()));
-        }
-        v.push((StageRole::Target, self.target.typetag_name()));
-        v.push((StageRole::Controller, self.controller.typetag_name()));
-        v.push((StageRole::Actuator, self.actuator.typetag_name()));
-        v
+        self.names.in_tick_order()
     }
 }
 

@@ -6,15 +6,11 @@
 //! (a pad whose taxels share the load). A finger is in contact when its normal
 //! force exceeds `contact_threshold_n`.
 //!
-//! | parameter | unit | default | meaning |
-//! |---|---|---|---|
-//! | `combine` | – | `"mean"` | `"mean"` or `"sum"` over a finger's taxels |
-//! | `contact_threshold_n` | N | 0.05 | normal force above which the finger touches |
+//! Parameters, with units and defaults: [`TaxelForceEstimator`].
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactEstimator, Estimates, Lifecycle, Provision, Requirement, StageError, TactileFrame,
-    TaxelQuantity, TickContext,
+    BuildContext, ContactEstimator, Estimates, EstimatorParams, Lifecycle, ParamsError, Provision,
+    Requirement, StageError, TactileFrame, TaxelQuantity, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -28,47 +24,27 @@ pub enum Combine {
     Sum,
 }
 
-/// Contact force per finger from its force taxels.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct TaxelForceEstimator {
-    /// How taxels combine (default mean).
-    pub combine: Combine,
-    /// Normal force above which the finger is in contact, newtons (default 0.05 N).
-    pub contact_threshold_n: f64,
-}
-
-impl Default for TaxelForceEstimator {
-    fn default() -> Self {
-        TaxelForceEstimator {
-            combine: Combine::Mean,
-            contact_threshold_n: 0.05,
-        }
+gentlegrip_core::params! {
+    /// Contact force per finger from its force taxels. A stage without runtime
+    /// state: its parameters are the stage.
+    pub struct TaxelForceEstimator {
+        /// How a finger's taxels combine: `"mean"` (paper 000 §II-D) or `"sum"`.
+        pub combine: Combine = Combine::Mean => text("mean"),
+        /// Normal force above which the finger is in contact.
+        pub contact_threshold_n: f64 = 0.05 => float("N", 0.0, 100.0),
     }
 }
 
-impl TaxelForceEstimator {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::text(
-            "combine",
-            "mean",
-            "\"mean\" or \"sum\" over a finger's taxels",
-        ),
-        ParamSpec::float(
-            "contact_threshold_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "contact threshold on the normal force",
-        ),
-    ];
+#[typetag::serde(name = "taxel_force")]
+impl EstimatorParams for TaxelForceEstimator {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(self.clone()))
+    }
 }
 
 impl Lifecycle for TaxelForceEstimator {}
 
-#[typetag::serde(name = "taxel_force")]
 impl ContactEstimator for TaxelForceEstimator {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Taxels {
