@@ -1,66 +1,58 @@
-//! A force target written in a downstream crate, registered, loaded from TOML and
-//! run in the simulator — the shape every user plugin takes.
+//! A force target written in a downstream crate: parameters declared once, a build
+//! step to the runtime stage, registered, loaded from TOML and run in the simulator —
+//! the shape every user plugin takes.
 //!
 //! Run it with `cargo run -p gentlegrip-examples --example custom_plugin`.
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, FingerSetpoint, ForceTarget, Lifecycle, PipelineConfig, Setpoints, SlipEstimate,
-    StageError, TaskPhase, TickContext, Time,
+    BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, PipelineConfig,
+    Setpoints, SlipEstimate, StageError, TargetParams, TaskPhase, TickContext, Time,
 };
 use gentlegrip_sim::{ObjectSpec, Scenario, SimRun, TrialOutcome};
-use serde::{Deserialize, Serialize};
 
 // The plugin crates the pipeline below uses: naming them keeps their registrations.
 use gentlegrip_baseline as _;
 use gentlegrip_taxel_force as _;
 
-/// Ramp the grip force linearly from `start_n` to `end_n` over `ramp_s` seconds
-/// after the grasp begins, then hold `end_n`.
-///
-/// 1. Derive `Serialize`, `Deserialize` and `Default`; `#[serde(default, deny_unknown_fields)]`
-///    makes every parameter optional and catches typos.
-/// 2. Implement `Lifecycle` (all methods have defaults) and the stage trait, with
-///    `#[typetag::serde(name = "...")]` naming the type used in pipeline files.
-/// 3. Register a descriptor so `gentlegrip plugins` lists it and files are range-checked.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RampForce {
-    /// Force at the start of the grasp, newtons (default 0.5 N).
-    pub start_n: f64,
-    /// Force after the ramp, newtons (default 2.5 N).
-    pub end_n: f64,
-    /// Ramp duration, seconds (default 1 s).
-    pub ramp_s: f64,
-    #[serde(skip)]
-    grasp_started: Option<Time>,
-}
-
-impl Default for RampForce {
-    fn default() -> Self {
-        RampForce {
-            start_n: 0.5,
-            end_n: 2.5,
-            ramp_s: 1.0,
-            grasp_started: None,
-        }
+gentlegrip_core::params! {
+    /// Parameters of [`RampForce`] (`example_ramp_force`): ramp the grip force linearly
+    /// from `start_n` to `end_n` over `ramp_s` seconds after the grasp begins, then
+    /// hold `end_n`.
+    ///
+    /// 1. Declare the parameters once with `params!`: the struct, its `Default`, the
+    ///    unit, default and range of each (listed by `gentlegrip plugins`, checked in
+    ///    files) come from this one declaration.
+    /// 2. Implement the role's params trait, with `#[typetag::serde(name = "...")]`
+    ///    naming the type used in pipeline files: `build` turns parameters into the
+    ///    runtime stage (and may load files through the context, once per process).
+    /// 3. Implement `Lifecycle` and the stage trait on the runtime type, which holds
+    ///    the parameters and the state of one grasp.
+    /// 4. Register the params type so `gentlegrip plugins` lists it.
+    pub struct RampParams {
+        /// Force at the start of the grasp.
+        pub start_n: f64 = 0.5 => float("N", 0.0, 50.0),
+        /// Force after the ramp.
+        pub end_n: f64 = 2.5 => float("N", 0.0, 50.0),
+        /// Ramp duration.
+        pub ramp_s: f64 = 1.0 => float("s", 0.001, 60.0),
     }
 }
 
-impl RampForce {
-    /// Parameters with units and allowed ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "start_n",
-            "N",
-            0.5,
-            0.0,
-            50.0,
-            "force at the start of the grasp",
-        ),
-        ParamSpec::float("end_n", "N", 2.5, 0.0, 50.0, "force after the ramp"),
-        ParamSpec::float("ramp_s", "s", 1.0, 0.001, 60.0, "ramp duration"),
-    ];
+/// The runtime stage: the parameters and the state of the current grasp.
+pub struct RampForce {
+    params: RampParams,
+    grasp_started: Option<Time>,
+}
+
+#[typetag::serde(name = "example_ramp_force")]
+impl TargetParams for RampParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ForceTarget>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(RampForce {
+            params: self.clone(),
+            grasp_started: None,
+        }))
+    }
 }
 
 impl Lifecycle for RampForce {
@@ -69,7 +61,6 @@ impl Lifecycle for RampForce {
     }
 }
 
-#[typetag::serde(name = "example_ramp_force")]
 impl ForceTarget for RampForce {
     fn process(
         &mut self,
@@ -87,17 +78,18 @@ impl ForceTarget for RampForce {
             return Ok(());
         }
         let started = *self.grasp_started.get_or_insert(ctx.now);
-        let s = (ctx.now - started).as_secs_f64() / self.ramp_s;
-        let f = self.start_n + (self.end_n - self.start_n) * s.clamp(0.0, 1.0);
+        let p = &self.params;
+        let s = (ctx.now - started).as_secs_f64() / p.ramp_s;
+        let f = p.start_n + (p.end_n - p.start_n) * s.clamp(0.0, 1.0);
         out.set_all(FingerSetpoint::Force(f));
         Ok(())
     }
 }
 
-gentlegrip_core::register_plugin!(RampForce, kind: Target, name: "example_ramp_force",
+gentlegrip_core::register_plugin!(RampParams, kind: Target, name: "example_ramp_force",
     paper: "example", equation: "f_d(t) = f_0 + (f_1 − f_0) · min(1, t / T)",
     summary: "linear force ramp (a downstream plugin example)",
-    params: RampForce::PARAMS);
+    params: RampParams::PARAMS);
 
 /// The pipeline, as a user would write it in a file.
 pub const PIPELINE: &str = r#"
@@ -127,7 +119,7 @@ type = "sim_parallel_jaw"
 pub fn run_example(seed: u64) -> anyhow::Result<TrialOutcome> {
     let config = PipelineConfig::from_toml(PIPELINE, "example-ramp.toml")?;
     let run = SimRun::new(
-        config,
+        &config,
         ObjectSpec::default_apple(),
         Scenario::grasp_lift_hold(),
         seed,

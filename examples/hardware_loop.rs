@@ -13,7 +13,6 @@ use gentlegrip_core::{
     StageError, StartContext, TactileFrame, TactileSensor, TaskContext, TaskPhase, TaxelQuantity,
     Time,
 };
-use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
@@ -21,12 +20,12 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use gentlegrip_baseline::{ConstantForce, ForceToPosition};
 use gentlegrip_taxel_force::TaxelForceEstimator;
 
-/// A sensor that reads the newest sample a driver thread published.
-#[derive(Default, Serialize, Deserialize)]
+/// A sensor that reads the newest sample a driver thread published. Built in code,
+/// so it needs no parameters type (a driver loaded from pipeline files gets one, as
+/// `examples/custom_plugin.rs` shows).
+#[derive(Default)]
 struct LoopbackSensor {
-    #[serde(skip)]
     samples: Option<Subscriber<f64>>,
-    #[serde(skip)]
     last_stamp: Option<Time>,
 }
 
@@ -40,7 +39,6 @@ impl Lifecycle for LoopbackSensor {
     }
 }
 
-#[typetag::serde(name = "example_loopback_sensor")]
 impl TactileSensor for LoopbackSensor {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new("loopback force pad", 1, 500.0).with_taxels(1, TaxelQuantity::ForceN)
@@ -62,11 +60,9 @@ impl TactileSensor for LoopbackSensor {
 }
 
 /// A gripper that hands each checked command to the driver thread.
-#[derive(Default, Serialize, Deserialize)]
+#[derive(Default)]
 struct LoopbackGripper {
-    #[serde(skip)]
     commands: Option<Publisher<f64>>,
-    #[serde(skip)]
     position_m: f64,
 }
 
@@ -80,7 +76,6 @@ impl Lifecycle for LoopbackGripper {
     }
 }
 
-#[typetag::serde(name = "example_loopback_gripper")]
 impl GripperActuator for LoopbackGripper {
     fn spec(&self) -> GripperSpec {
         GripperSpec {
