@@ -1,10 +1,10 @@
-"""Reference fits for helpers/logistic.
+"""Reference fits for libs/logistic.
 
 Fits scikit-learn's LogisticRegression (L2, lbfgs driven to a tight tolerance) on
 features standardised with StandardScaler, for a few small synthetic data sets
 and values of C, and writes the rows, labels, weights (on the standardised
 features), intercepts and probabilities to
-helpers/logistic/tests/fixtures/logistic_sklearn.json.
+libs/logistic/tests/fixtures/logistic_sklearn.json.
 
     pip install scikit-learn==1.9.1 numpy
     python3 scripts/logistic_fixtures.py
@@ -18,7 +18,7 @@ import sklearn
 from sklearn.linear_model import LogisticRegression
 from sklearn.preprocessing import StandardScaler
 
-OUT = pathlib.Path(__file__).resolve().parent.parent / "helpers/logistic/tests/fixtures/logistic_sklearn.json"
+OUT = pathlib.Path(__file__).resolve().parent.parent / "libs/logistic/tests/fixtures/logistic_sklearn.json"
 
 
 def case(seed, n, p, c, offset):

@@ -1,6 +1,6 @@
 //! The plugin registry: one [`PluginDescriptor`] per plugin, collected with `inventory`.
 //!
-//! A plugin crate registers each of its types with [`crate::register_plugin!`].
+//! A plugin crate registers each of its parameter types with [`crate::register_plugin!`].
 //! The linker drops the registrations of a crate nothing references, so every
 //! binary and test that needs the full list names each plugin crate
 //! (`use some_plugin as _;`); the CLI's registry test asserts the full list.
@@ -300,11 +300,13 @@ pub fn check_descriptor(d: &PluginDescriptor) -> Result<(), String> {
     Ok(())
 }
 
-/// Register a plugin: `register_plugin!(Type, kind: Target, name: "...", paper: "...",
-/// equation: "...", summary: "...", params: Type::PARAMS)`.
+/// Register a plugin: `register_plugin!(ParamsType, kind: Target, name: "...", paper: "...",
+/// equation: "...", summary: "...", params: ParamsType::PARAMS)`.
 ///
-/// `name` must equal the type's `#[typetag::serde(name = "...")]`; the registry
-/// test checks it. Expands to an `inventory::submit!` in the calling crate.
+/// `ParamsType` is the plugin's parameter type (see [`crate::params!`]), whose
+/// `Default` gives the registry's default configuration; `name` must equal the
+/// `#[typetag::serde(name = "...")]` of its params-trait impl (the registry test
+/// checks it). Expands to an `inventory::submit!` in the calling crate.
 #[macro_export]
 macro_rules! register_plugin {
     ($ty:ty, kind: $kind:ident, name: $name:expr, paper: $paper:expr, equation: $eq:expr,
