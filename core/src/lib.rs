@@ -19,8 +19,13 @@
 //!
 //! Units are SI and named in every field (`_n` newtons, `_m` metres, `_s`
 //! seconds, `_pa` pascals, `_rad` radians); time is [`Time`], integer nanoseconds.
-//! No burn, no I/O and no threads here except [`handoff`] and the
-//! [`FixedRateRunner`].
+//! No burn and no threads here except [`handoff`] and the [`FixedRateRunner`]; the
+//! only I/O is reading pipeline files and the files their stages name, at build
+//! time ([`build`], [`read_capped`]), never in the tick.
+//!
+//! Plugins are two types each: plain parameters declared once with [`params!`]
+//! (what a pipeline file holds, `Clone` data) and the runtime stage their params
+//! trait's `build` makes (see [`build`]).
 
 pub mod build;
 pub mod electrode_grid;
