@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 fn new_run(path: &std::path::Path, hold_s: f64) -> SimRun {
     let config = PipelineConfig::load(path).expect("preset loads");
     SimRun::new(
-        config,
+        &config,
         ObjectSpec::default_apple(),
         Scenario::grasp_lift_hold().with_hold_s(hold_s),
         1,
@@ -128,7 +128,9 @@ fn world_real_time_magnetic(c: &mut Criterion) {
                         ..ConstantForce::default()
                     }),
                     Box::new(ForceToPosition::default()),
-                    Box::new(gentlegrip_sim::SimParallelJaw::default()),
+                    Box::new(gentlegrip_sim::SimHand::from(
+                gentlegrip_sim::JawModel::default(),
+            )),
                 )
                 .estimator(Box::new(LinearFieldForce::default()));
                 let run = SimRun::from_builder(
@@ -166,7 +168,9 @@ fn tick_latency_paper000(c: &mut Criterion) {
                 Box::new(gentlegrip_magnetic::SimMagnetic2x2::default()),
                 Box::new(ForceSearch::new(Method::G3)),
                 Box::new(Admittance::default()),
-                Box::new(gentlegrip_sim::SimParallelJaw::default()),
+                Box::new(gentlegrip_sim::SimHand::from(
+                gentlegrip_sim::JawModel::default(),
+            )),
             )
             .estimator(Box::new(PolynomialCalibration::with_calibration(
                 cal.clone(),

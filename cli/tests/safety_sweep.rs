@@ -14,7 +14,7 @@
 //! within a bisection, and a finger pressed past it by the load yields within a step.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use gentlegrip_core::{PipelineConfig, toml_file};
+use gentlegrip_core::{FileBase, PipelineConfig};
 use gentlegrip_sim::{ObjectSpec, Scenario, SimRun};
 use rand::{RngExt, SeedableRng};
 use std::path::{Path, PathBuf};
@@ -91,17 +91,15 @@ fn variant(p: &Preset, rate_hz: f64, cap_n: f64, target_n: Option<f64>) -> Pipel
         t.insert("target".into(), target.into());
     }
     let text = toml::to_string(&t).unwrap();
-    let dir = p.path.parent().map(Path::to_path_buf);
-    toml_file::with_base_dir(dir.as_deref(), || {
-        PipelineConfig::from_toml(&text, &p.path.display().to_string())
-    })
-    .unwrap_or_else(|e| panic!("{}: {e}", p.path.display()))
+    let dir = p.path.parent().map(Path::to_path_buf).unwrap_or_default();
+    PipelineConfig::parse(&text, &p.path.display().to_string(), FileBase::Dir(dir))
+        .unwrap_or_else(|e| panic!("{}: {e}", p.path.display()))
 }
 
 /// The largest true contact force of any finger over a close–lift–hold trial, newtons.
 fn max_true_force_n(config: PipelineConfig, object: ObjectSpec, seed: u64) -> f64 {
     let scenario = Scenario::grasp_lift_hold().with_hold_s(1.0);
-    let run = SimRun::new(config, object, scenario, seed)
+    let run = SimRun::new(&config, object, scenario, seed)
         .unwrap()
         .without_trace();
     let (outcome, _) = run.run();
@@ -290,17 +288,15 @@ enum Sweep {
 
 fn sweep_one(p: &Preset, table: toml::Table) -> Sweep {
     let text = toml::to_string(&table).unwrap();
-    let dir = p.path.parent().map(Path::to_path_buf);
+    let dir = p.path.parent().map(Path::to_path_buf).unwrap_or_default();
     let origin = p.path.display().to_string();
-    let config = match toml_file::with_base_dir(dir.as_deref(), || {
-        PipelineConfig::from_toml(&text, &origin)
-    }) {
+    let config = match PipelineConfig::parse(&text, &origin, FileBase::Dir(dir)) {
         Ok(c) => c,
         Err(e) => return Sweep::Refused(e.to_string()),
     };
     let cap_n = config.supervisor.max_force_n;
     let scenario = Scenario::grasp_lift_hold().with_hold_s(0.5);
-    let run = match SimRun::new(config, ObjectSpec::default_apple(), scenario, 5) {
+    let run = match SimRun::new(&config, ObjectSpec::default_apple(), scenario, 5) {
         Ok(r) => r,
         Err(e) => return Sweep::Refused(e.to_string()),
     };

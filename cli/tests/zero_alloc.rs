@@ -89,7 +89,7 @@ fn every_preset_ticks_without_allocating() {
         // Long enough for warm-up plus the measured ticks at any control rate ≤ 1 kHz.
         let hold_s = (WARMUP_TICKS + MEASURED_TICKS) as f64 / config.control_rate_hz + 1.0;
         let scenario = Scenario::grasp_lift_hold().with_hold_s(hold_s);
-        let mut run = SimRun::new(config, ObjectSpec::default_apple(), scenario, 7)
+        let mut run = SimRun::new(&config, ObjectSpec::default_apple(), scenario, 7)
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
             .without_trace();
         let mut ticks = 0;
@@ -176,7 +176,9 @@ fn paper_000_stages_tick_without_allocating() {
             Box::new(SimMagnetic2x2::default()),
             Box::new(ForceSearch::new(method)),
             Box::new(Admittance::default()),
-            Box::new(gentlegrip_sim::SimParallelJaw::default()),
+            Box::new(gentlegrip_sim::SimHand::from(
+                gentlegrip_sim::JawModel::default(),
+            )),
         )
         .estimator(Box::new(PolynomialCalibration::with_calibration(
             cal.clone(),

@@ -13,8 +13,9 @@ pub fn check(path: &Path) -> Result<String, SimError> {
     let config = PipelineConfig::load(path)?;
     let resolved = toml::to_string(&config);
     let mut out = String::new();
-    let sensor = config.sensor.spec();
-    let gripper = config.actuator.spec();
+    let (sensor, gripper) = config
+        .into_builder(&gentlegrip_core::BuildContext::new(&config.files))?
+        .specs();
     let _ = writeln!(out, "{}: ok — pipeline `{}`", path.display(), config.name);
     let _ = writeln!(out, "  control rate  {} Hz", config.control_rate_hz);
     let _ = writeln!(
@@ -58,7 +59,7 @@ pub fn check(path: &Path) -> Result<String, SimError> {
         gripper.command_max,
         if gripper.has_wrist { ", wrist" } else { "" }
     );
-    match start_check(config)? {
+    match start_check(&config)? {
         StartCheck::InWorld { object } => {
             let _ = writeln!(
                 out,

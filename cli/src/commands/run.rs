@@ -32,7 +32,7 @@ pub fn run(
 ) -> Result<RunReport> {
     let config = PipelineConfig::load(path)?;
     let pipeline_name = config.name.clone();
-    let mut sim = SimRun::new(config, object.clone(), scenario.clone(), seed)
+    let mut sim = SimRun::new(&config, object.clone(), scenario.clone(), seed)
         .with_context(|| format!("cannot attach {} to the simulator", path.display()))?;
     let total_ms = scenario.duration().as_nanos() / 1_000_000;
     let bar = if progress {
