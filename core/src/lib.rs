@@ -28,7 +28,6 @@ pub mod error;
 pub mod feed;
 pub mod handoff;
 pub mod msg;
-pub mod noise_floor;
 pub mod params;
 pub mod pipeline;
 pub mod read_capped;
@@ -48,7 +47,6 @@ pub use electrode_grid::{ElectrodeGrid, ImageFill};
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;
-pub use noise_floor::ReleasedNoise;
 pub use pipeline::{
     BuildError, ConfigError, ConfigErrorKind, FixedRateRunner, FrameStatus, Pipeline,
     PipelineBuilder, PipelineConfig, RunnerReport, StageFault, StageNames, StageRole, StartOrder,

@@ -1,12 +1,19 @@
+//! # gentlegrip-noise-floor
+//!
 //! The released-state noise floor of a force signal.
 //!
-//! Paper 000 (Algorithm 1, §III-A) sets its initial force and its slip-change
-//! threshold from the same measurement: the largest |f| the tactile sensor reports
-//! over the first seconds with the gripper open, plus a small margin
-//! (f_0 = n_i + 0.05 N, and α_s = f_0). Every stage that needs that number keeps a
-//! [`ReleasedNoise`] and feeds it the same ticks, so they agree on it.
+//! Paper 000 (*gentle-grasping-magnetic-sensors*, Algorithm 1, §III-A) sets its
+//! initial force and its slip-change threshold from the same measurement: the
+//! largest |f| the tactile sensor reports over the first seconds with the gripper
+//! open, n_i, plus a small margin (f_0 = n_i + 0.05 N, and α_s = f_0). The force
+//! search (`force_search`, f_0) and the force-ratio detector (`force_ratio`, α_s)
+//! each keep a [`ReleasedNoise`] fed with finger 0's normal force over the idle ticks;
+//! [`ReleasedNoise::floor_or`] is the value both use, with their own fallback for a
+//! pipeline that never sees a released phase.
+//!
+//! Plain numbers in (newtons, a tick length), a number out; no plugin here.
 
-use crate::Time;
+use gentlegrip_core::Time;
 
 /// The largest absolute value of a signal over its first `window` of released ticks.
 /// Real-time safe: no allocation.
@@ -40,6 +47,12 @@ impl ReleasedNoise {
         (self.seen > Time::ZERO).then_some(self.max_abs + margin)
     }
 
+    /// n_i + `margin_n` once any released tick was seen, else `fallback_n` (newtons):
+    /// f_0 of Algorithm 1, and α_s = f_0 of §III-A.
+    pub fn floor_or(&self, margin_n: f64, fallback_n: f64) -> f64 {
+        self.floor(margin_n).unwrap_or(fallback_n)
+    }
+
     /// Forget what was seen (a new trial).
     pub fn reset(&mut self) {
         self.seen = Time::ZERO;
@@ -66,5 +79,13 @@ mod tests {
         assert_eq!(n.floor(0.05), None);
         n.observe(0.5, tick);
         assert!((n.floor(0.0).unwrap_or(0.0) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn before_any_released_tick_the_fallback_is_used() {
+        let mut n = ReleasedNoise::new(1.0);
+        assert_eq!(n.floor_or(0.05, 0.1), 0.1);
+        n.observe(0.02, Time::from_millis(20));
+        assert!((n.floor_or(0.05, 0.1) - 0.07).abs() < 1e-12);
     }
 }
