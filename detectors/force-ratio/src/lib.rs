@@ -14,100 +14,85 @@
 //! Sign convention: f_y here is the load the object hangs on the pad, which is
 //! −y in gentlegrip's pad frame (the object pulls the pad down).
 //!
-//! | parameter | unit | default | meaning |
-//! |---|---|---|---|
-//! | `threshold` | 1 | 0.0 | o_s, "approaching zero" in the paper |
-//! | `noise_window_s` | s | 4.0 | released period that measures the noise n_i (§III-A) |
-//! | `noise_margin_n` | N | 0.05 | α_s = f_0 = n_i + 0.05 N (§III-A) |
-//! | `min_delta_n` | N | 0.01 | the change floor when no released period was seen (ours) |
+//! Parameters, with units and defaults: [`ForceRatioParams`].
 //!
 //! **The change floor α_s.** The paper sets α_s = f_0 and reads it as "a change in
 //! grasping force between t and t + 1 larger than f_0 indicates slip" (§III-A). So a
 //! tick whose |Δf_y| and |Δf_z| are both below α_s is no decision (stable): without
 //! this, sensor noise alone makes Δf_y/Δf_z negative on about half the ticks. The
-//! detector measures n_i itself, exactly as the force search measures f_0: the largest
-//! |f_z| over the first `noise_window_s` of the released (idle) phase. |Δf_z| below
-//! the floor is floored at it (keeping its sign), so the ratio never divides by zero.
+//! detector measures n_i itself with the force search's floor
+//! ([`gentlegrip_noise_floor::ReleasedNoise`]): the largest |f_z| of finger 0 over the
+//! first `noise_window_s` of the released (idle) phase. |Δf_z| below the floor is
+//! floored at it (keeping its sign), so the ratio never divides by zero.
 //!
 //! Deviation, stated: the paper does not say how Δf_z ≈ 0 is handled; flooring the
 //! denominator is ours, as is `min_delta_n` for pipelines that never see a released
 //! phase (about 2.5 σ of the simulated fingertip's calibrated tick-to-tick noise).
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    Estimates, Lifecycle, Provision, ReleasedNoise, Requirement, SlipDetector, SlipEstimate,
-    SlipState, StageError, StartContext, TactileFrame, TaskPhase, TickContext,
+    BuildContext, DetectorParams, Estimates, Lifecycle, MAX_FINGERS, ParamsError, Provision,
+    Requirement, SlipDetector, SlipEstimate, SlipState, StageError, StartContext, TactileFrame,
+    TaskPhase, TickContext,
 };
-use serde::{Deserialize, Serialize};
+use gentlegrip_noise_floor::ReleasedNoise;
 
-const MAX_FINGERS: usize = 5;
+gentlegrip_core::params! {
+    /// Parameters of [`ForceRatioDetector`] (`force_ratio`), paper 000 §II-C and §III-A.
+    pub struct ForceRatioParams {
+        /// o_s: slip when Δf_y/Δf_z falls below it ("approaching zero" in the paper).
+        pub threshold: f64 = 0.0 => float("1", -100.0, 100.0),
+        /// Released period that measures the noise n_i (§III-A).
+        pub noise_window_s: f64 = 4.0 => float("s", 0.0, 60.0),
+        /// α_s = n_i + this margin (§III-A: f_0 = n_i + 0.05 N).
+        pub noise_margin_n: f64 = 0.05 => float("N", 0.0, 10.0),
+        /// The change floor when no released period was seen (ours).
+        pub min_delta_n: f64 = 0.01 => float("N", 0.0, 10.0),
+    }
+}
 
-/// The Δf_y/Δf_z slip detector (`force_ratio`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// The Δf_y/Δf_z slip detector (`force_ratio`): its parameters plus each finger's
+/// last (f_y, f_z) and the released-noise floor it measures.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ForceRatioDetector {
-    /// o_s: slip when Δf_y/Δf_z falls below it (default 0).
-    pub threshold: f64,
-    /// Released period that measures the noise n_i, s (default 4 s).
-    pub noise_window_s: f64,
-    /// α_s = n_i + this margin, N (default 0.05 N).
-    pub noise_margin_n: f64,
-    /// The change floor when no released period was seen, N (default 0.01 N).
-    pub min_delta_n: f64,
-    #[serde(skip)]
+    params: ForceRatioParams,
     last: [Option<(f64, f64)>; MAX_FINGERS],
-    #[serde(skip)]
     noise: ReleasedNoise,
 }
 
 impl Default for ForceRatioDetector {
+    /// The detector with the paper's parameters.
     fn default() -> Self {
-        ForceRatioDetector {
-            threshold: 0.0,
-            noise_window_s: 4.0,
-            noise_margin_n: 0.05,
-            min_delta_n: 0.01,
-            last: [None; MAX_FINGERS],
-            noise: ReleasedNoise::new(4.0),
-        }
+        ForceRatioDetector::new(ForceRatioParams::default())
+    }
+}
+
+#[typetag::serde(name = "force_ratio")]
+impl DetectorParams for ForceRatioParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn SlipDetector>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(ForceRatioDetector::new(self.clone())))
     }
 }
 
 impl ForceRatioDetector {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "threshold",
-            "1",
-            0.0,
-            -100.0,
-            100.0,
-            "o_s: slip when Δf_y/Δf_z < o_s",
-        ),
-        ParamSpec::float(
-            "noise_window_s",
-            "s",
-            4.0,
-            0.0,
-            60.0,
-            "released period measuring the noise n_i",
-        ),
-        ParamSpec::float("noise_margin_n", "N", 0.05, 0.0, 10.0, "α_s = n_i + margin"),
-        ParamSpec::float(
-            "min_delta_n",
-            "N",
-            0.01,
-            0.0,
-            10.0,
-            "change floor without a released period",
-        ),
-    ];
+    /// A detector with these parameters (what `build` makes).
+    pub fn new(params: ForceRatioParams) -> Self {
+        ForceRatioDetector {
+            noise: ReleasedNoise::new(params.noise_window_s),
+            last: [None; MAX_FINGERS],
+            params,
+        }
+    }
+
+    /// The parameters it was built with.
+    pub fn params(&self) -> &ForceRatioParams {
+        &self.params
+    }
 
     /// α_s: the change floor in use, N (n_i + margin once a released period was seen).
     pub fn change_floor_n(&self) -> f64 {
         self.noise
-            .floor(self.noise_margin_n)
-            .unwrap_or(self.min_delta_n)
+            .floor_or(self.params.noise_margin_n, self.params.min_delta_n)
     }
 
     /// The ratio and the slip decision for one finger's change (Δf_y, Δf_z).
@@ -123,13 +108,13 @@ impl ForceRatioDetector {
             d_fz
         };
         let ratio = d_fy / denominator;
-        Some((ratio, ratio < self.threshold))
+        Some((ratio, ratio < self.params.threshold))
     }
 }
 
 impl Lifecycle for ForceRatioDetector {
     fn start(&mut self, _ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        self.noise = ReleasedNoise::new(self.noise_window_s);
+        self.noise.reset();
         Ok(())
     }
 
@@ -139,7 +124,6 @@ impl Lifecycle for ForceRatioDetector {
     }
 }
 
-#[typetag::serde(name = "force_ratio")]
 impl SlipDetector for ForceRatioDetector {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
@@ -210,11 +194,11 @@ impl SlipDetector for ForceRatioDetector {
     }
 }
 
-gentlegrip_core::register_plugin!(ForceRatioDetector, kind: Detector, name: "force_ratio",
+gentlegrip_core::register_plugin!(ForceRatioParams, kind: Detector, name: "force_ratio",
     paper: "gentle-grasping-magnetic-sensors (§II-C, eq 2)",
     equation: "s_c = 1 if Δf_y/Δf_z < o_s (changes below α_s = f_0 ignored); α_d = |Δf_y/Δf_z|",
     summary: "slip from the ratio of tangential to normal force changes",
-    params: ForceRatioDetector::PARAMS);
+    params: ForceRatioParams::PARAMS);
 
 #[cfg(test)]
 mod tests {
@@ -230,6 +214,18 @@ mod tests {
         );
         let (r, s) = d.judge(-0.05, 0.01).unwrap();
         assert!(s && r < 0.0, "slipping: the load falls");
+    }
+
+    #[test]
+    fn build_checks_the_ranges() {
+        let files = gentlegrip_core::FileBase::WorkingDir;
+        let ctx = BuildContext::new(&files);
+        assert!(ForceRatioParams::default().build(&ctx).is_ok());
+        let far = ForceRatioParams {
+            threshold: 500.0,
+            ..ForceRatioParams::default()
+        };
+        assert!(matches!(far.build(&ctx), Err(ParamsError::OutOfRange(_))));
     }
 
     #[test]
