@@ -37,68 +37,29 @@
 //! object in a grasp it closes at `approach_speed_m_per_s` (ours), and eq 1 takes
 //! over from the first contact.
 //!
-//! | parameter | unit | default |
-//! |---|---|---|
-//! | `inertia` | N·s²/mm | 1 (M_d) |
-//! | `damping` | N·s/mm | 5 (D_d) |
-//! | `stiffness` | N/mm | 5 (K_d) |
+//! Parameters, with units and defaults: [`AdmittanceParams`].
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, Estimates, FingerSetpoint, GripController, Lifecycle, Provision,
-    Requirement, Setpoints, StageError, TickContext,
+    ActuatorCommand, BuildContext, CommandMode, ControllerParams, Estimates, FingerSetpoint,
+    GripController, Lifecycle, MAX_FINGERS, ParamsError, Provision, Requirement, Setpoints,
+    StageError, TickContext,
 };
-use serde::{Deserialize, Serialize};
 
-const MAX_FINGERS: usize = 5;
-
-/// The admittance controller (`admittance`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Admittance {
-    /// M_d, N·s²/mm (default 1).
-    pub inertia: f64,
-    /// D_d, N·s/mm (default 5).
-    pub damping: f64,
-    /// K_d, N/mm (default 5).
-    pub stiffness: f64,
-    /// Closing speed before the first contact of a grasp, m/s (default 0.02 m/s).
-    pub approach_speed_m_per_s: f64,
-    #[serde(skip)]
-    state: [(f64, f64); MAX_FINGERS],
-    #[serde(skip)]
-    touched: bool,
-}
-
-impl Default for Admittance {
-    fn default() -> Self {
-        Admittance {
-            inertia: 1.0,
-            damping: 5.0,
-            stiffness: 5.0,
-            approach_speed_m_per_s: 0.02,
-            state: [(0.0, 0.0); MAX_FINGERS],
-            touched: false,
-        }
+gentlegrip_core::params! {
+    /// Parameters of [`Admittance`] (`admittance`), paper 000 §II-B, eq 1.
+    pub struct AdmittanceParams {
+        /// M_d (1 in the paper).
+        pub inertia: f64 = 1.0 => float("N·s²/mm", 1e-6, 1e6),
+        /// D_d (5 in the paper).
+        pub damping: f64 = 5.0 => float("N·s/mm", 0.0, 1e6),
+        /// K_d (5 in the paper).
+        pub stiffness: f64 = 5.0 => float("N/mm", 0.0, 1e6),
+        /// Closing speed before the first contact of a grasp (ours).
+        pub approach_speed_m_per_s: f64 = 0.02 => float("m/s", 0.0, 1.0),
     }
 }
 
-impl Admittance {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("inertia", "N·s²/mm", 1.0, 1e-6, 1e6, "M_d"),
-        ParamSpec::float("damping", "N·s/mm", 5.0, 0.0, 1e6, "D_d"),
-        ParamSpec::float("stiffness", "N/mm", 5.0, 0.0, 1e6, "K_d"),
-        ParamSpec::float(
-            "approach_speed_m_per_s",
-            "m/s",
-            0.02,
-            0.0,
-            1.0,
-            "closing speed before first contact",
-        ),
-    ];
-
+impl AdmittanceParams {
     /// The discrete transition matrix at period `h_s` (rows: e, ė).
     pub fn transition(&self, h_s: f64) -> [[f64; 2]; 2] {
         let (m, d, k, h) = (self.inertia, self.damping, self.stiffness, h_s);
@@ -107,11 +68,52 @@ impl Admittance {
             [-h * k / m, 1.0 - h * d / m],
         ]
     }
+}
+
+#[typetag::serde(name = "admittance")]
+impl ControllerParams for AdmittanceParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripController>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(Admittance::new(self.clone())))
+    }
+}
+
+/// The admittance controller (`admittance`): its parameters plus each finger's
+/// offset state (e in mm, ė in mm/s) and whether the grasp has touched yet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Admittance {
+    params: AdmittanceParams,
+    state: [(f64, f64); MAX_FINGERS],
+    touched: bool,
+}
+
+impl Default for Admittance {
+    /// The controller with the paper's gains.
+    fn default() -> Self {
+        Admittance::new(AdmittanceParams::default())
+    }
+}
+
+impl Admittance {
+    /// A controller with these parameters (what `build` makes).
+    pub fn new(params: AdmittanceParams) -> Self {
+        Admittance {
+            params,
+            state: [(0.0, 0.0); MAX_FINGERS],
+            touched: false,
+        }
+    }
+
+    /// The parameters it was built with.
+    pub fn params(&self) -> &AdmittanceParams {
+        &self.params
+    }
 
     /// Advance one finger's offset by a period under force error `u` (N); returns e in mm.
     fn step(&mut self, i: usize, u: f64, h: f64) -> f64 {
+        let p = &self.params;
         let (e, v) = &mut self.state[i];
-        *v += h * (u - self.damping * *v - self.stiffness * *e) / self.inertia;
+        *v += h * (u - p.damping * *v - p.stiffness * *e) / p.inertia;
         *e += h * *v;
         *e
     }
@@ -124,7 +126,6 @@ impl Lifecycle for Admittance {
     }
 }
 
-#[typetag::serde(name = "admittance")]
 impl GripController for Admittance {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
@@ -159,7 +160,7 @@ impl GripController for Admittance {
                     *value = ctx.gripper_spec.command_min;
                 }
                 FingerSetpoint::Force(_) if !self.touched => {
-                    *value += self.approach_speed_m_per_s * h;
+                    *value += self.params.approach_speed_m_per_s * h;
                 }
                 FingerSetpoint::Position(p) => *value = p,
                 FingerSetpoint::Force(f_d) => {
@@ -187,11 +188,11 @@ impl GripController for Admittance {
     }
 }
 
-gentlegrip_core::register_plugin!(Admittance, kind: Controller, name: "admittance",
+gentlegrip_core::register_plugin!(AdmittanceParams, kind: Controller, name: "admittance",
     paper: "gentle-grasping-magnetic-sensors (§II-B, eq 1; M_d = 1, D_d = 5, K_d = 5 at 50 Hz)",
     equation: "M (ẍ_d − ẍ_0) + D (ẋ_d − ẋ_0) + K (x_d − x_0) = f_d − f_tac (closing positive)",
     summary: "admittance control of finger position from tactile force",
-    params: Admittance::PARAMS);
+    params: AdmittanceParams::PARAMS);
 
 #[cfg(test)]
 mod tests {
@@ -211,12 +212,27 @@ mod tests {
 
     #[test]
     fn the_papers_gains_are_stable_at_50_hz() {
-        let (a, b) = eigen_moduli(Admittance::default().transition(0.02));
+        let (a, b) = eigen_moduli(AdmittanceParams::default().transition(0.02));
         assert!(a < 1.0 && b < 1.0, "{a} {b}");
         assert!(
             (a - 0.974).abs() < 1e-3 && (b - 0.924).abs() < 1e-3,
             "{a} {b}"
         );
+    }
+
+    #[test]
+    fn build_refuses_a_zero_inertia() {
+        let files = gentlegrip_core::FileBase::WorkingDir;
+        let ctx = BuildContext::new(&files);
+        assert!(AdmittanceParams::default().build(&ctx).is_ok());
+        let massless = AdmittanceParams {
+            inertia: 0.0,
+            ..AdmittanceParams::default()
+        };
+        assert!(matches!(
+            massless.build(&ctx),
+            Err(ParamsError::OutOfRange(_))
+        ));
     }
 
     #[test]
