@@ -14,7 +14,9 @@
 //!   domes does not see, slow relaxation of the silicone on unloading, Gaussian
 //!   noise and the sensor's quantisation;
 //! - [`SimMagnetic2x2`] (`sim_magnetic_2x2`), the [`gentlegrip_core::TactileSensor`]
-//!   that reads the simulator's contact state through this model at 100 Hz;
+//!   that reads the simulator's contact state through this model at 100 Hz; the
+//!   model is its parameters (with units and defaults: [`MagneticModel`]), and
+//!   building it adds the runtime state;
 //! - [`calibration_session`], which presses and shears bare domes against a reference
 //!   force sensor (paper 000 §II-A's UR3e procedure) to produce calibration data.
 //!

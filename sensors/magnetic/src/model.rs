@@ -1,75 +1,55 @@
-use gentlegrip_core::registry::ParamSpec;
 use nalgebra::{Vector2, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// Taxels per fingertip (2×2).
 pub const TAXELS: usize = 4;
 
-/// The force-to-field map of one fingertip. All defaults are assumptions of
-/// plausible magnitude (paper 000 gives no transduction constants).
-///
-/// For taxel k with dome force f = (fx, fy, fz) in newtons:
-/// - normal response saturates: s = fz / (1 + fz / `saturation_force_n`);
-/// - through the silicone skin (in use, not during calibration) the dome also sees a
-///   shear f_y − `skin_coupling` · f_z — the normal/shear coupling paper 000 §II-A notes.
-///   The sign follows the paper's account (§II-D, §III-B): the coupled reading moves
-///   with the load the object hangs on the pad (−y in gentlegrip's pad frame), so
-///   squeezing alone makes Δf_y/Δf_z small and positive, not a slip;
-/// - B = B_rest,k + (`shear_gain_ut_per_n` · fx, `shear_gain_ut_per_n` · fy,
-///   −`normal_gain_ut_per_n` · s) + `cross_gain_ut_per_n2` · (fx·s, fy·s, fx² + fy²)
-///   (a weak nonlinear mixing, so a cubic fit is needed and not exact);
-/// - the silicone relaxes slowly: on unloading a share `relaxation_fraction` of the
-///   force removed lingers and decays with time constant `relaxation_s` (a standard
-///   linear solid's slow branch); loading is immediate;
-/// - each axis gets Gaussian noise `noise_ut` and is quantised to `lsb_ut`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct MagneticModel {
-    /// Sample rate, Hz (default 100 Hz, paper 000 §III).
-    pub rate_hz: f64,
-    /// Taxel pitch of the 2×2 grid, m (default 6 mm).
-    pub taxel_pitch_m: f64,
-    /// Spread of a contact's load over the taxels (Gaussian σ), m (default 4 mm).
-    pub load_spread_m: f64,
-    /// Field change per newton of normal force, µT/N (default 250).
-    pub normal_gain_ut_per_n: f64,
-    /// Field change per newton of shear force, µT/N (default 150).
-    pub shear_gain_ut_per_n: f64,
-    /// Weak quadratic mixing of shear and normal, µT/N² (default 8).
-    pub cross_gain_ut_per_n2: f64,
-    /// Normal force at which the dome's response halves its slope, N (default 6 N).
-    pub saturation_force_n: f64,
-    /// Shear the skin adds per newton of normal force (default 0.12).
-    pub skin_coupling: f64,
-    /// Silicone relaxation time constant on unloading, s (default 0.6 s).
-    pub relaxation_s: f64,
-    /// Share of a removed load that lingers while the silicone relaxes (default 0.15).
-    pub relaxation_fraction: f64,
-    /// Noise per axis, µT (default 1.0 µT).
-    pub noise_ut: f64,
-    /// Quantisation step, µT (default 0.161 µT, an MLX90393 XY LSB at gain 7).
-    pub lsb_ut: f64,
-    /// Rest field of the magnets along z, µT (default −4000 µT; each taxel is offset a little).
-    pub rest_field_ut: f64,
-}
-
-impl Default for MagneticModel {
-    fn default() -> Self {
-        MagneticModel {
-            rate_hz: 100.0,
-            taxel_pitch_m: 0.006,
-            load_spread_m: 0.004,
-            normal_gain_ut_per_n: 250.0,
-            shear_gain_ut_per_n: 150.0,
-            cross_gain_ut_per_n2: 8.0,
-            saturation_force_n: 6.0,
-            skin_coupling: 0.12,
-            relaxation_s: 0.6,
-            relaxation_fraction: 0.15,
-            noise_ut: 1.0,
-            lsb_ut: 0.161,
-            rest_field_ut: -4000.0,
-        }
+gentlegrip_core::params! {
+    /// The force-to-field map of one fingertip, and the parameters of the
+    /// simulated sensor [`SimMagnetic2x2`](crate::SimMagnetic2x2) (`sim_magnetic_2x2`).
+    /// All defaults are assumptions of plausible magnitude (paper 000 gives no
+    /// transduction constants).
+    ///
+    /// For taxel k with dome force f = (fx, fy, fz) in newtons:
+    /// - normal response saturates: s = fz / (1 + fz / `saturation_force_n`);
+    /// - through the silicone skin (in use, not during calibration) the dome also sees a
+    ///   shear f_y − `skin_coupling` · f_z — the normal/shear coupling paper 000 §II-A notes.
+    ///   The sign follows the paper's account (§II-D, §III-B): the coupled reading moves
+    ///   with the load the object hangs on the pad (−y in gentlegrip's pad frame), so
+    ///   squeezing alone makes Δf_y/Δf_z small and positive, not a slip;
+    /// - B = B_rest,k + (`shear_gain_ut_per_n` · fx, `shear_gain_ut_per_n` · fy,
+    ///   −`normal_gain_ut_per_n` · s) + `cross_gain_ut_per_n2` · (fx·s, fy·s, fx² + fy²)
+    ///   (a weak nonlinear mixing, so a cubic fit is needed and not exact);
+    /// - the silicone relaxes slowly: on unloading a share `relaxation_fraction` of the
+    ///   force removed lingers and decays with time constant `relaxation_s` (a standard
+    ///   linear solid's slow branch); loading is immediate;
+    /// - each axis gets Gaussian noise `noise_ut` and is quantised to `lsb_ut`.
+    pub struct MagneticModel {
+        /// Sample rate (100 Hz in paper 000 §III).
+        pub rate_hz: f64 = 100.0 => float("Hz", 1.0, 1000.0),
+        /// Taxel pitch of the 2×2 grid.
+        pub taxel_pitch_m: f64 = 0.006 => float("m", 1e-4, 0.05),
+        /// Spread of a contact's load over the taxels (Gaussian σ).
+        pub load_spread_m: f64 = 0.004 => float("m", 1e-4, 0.05),
+        /// Field change per newton of normal force.
+        pub normal_gain_ut_per_n: f64 = 250.0 => float("µT/N", 1.0, 1e5),
+        /// Field change per newton of shear force.
+        pub shear_gain_ut_per_n: f64 = 150.0 => float("µT/N", 1.0, 1e5),
+        /// Weak quadratic mixing of shear and normal.
+        pub cross_gain_ut_per_n2: f64 = 8.0 => float("µT/N²", 0.0, 1e4),
+        /// Normal force at which the dome's response halves its slope.
+        pub saturation_force_n: f64 = 6.0 => float("N", 0.1, 1000.0),
+        /// Shear the skin adds per newton of normal force.
+        pub skin_coupling: f64 = 0.12 => float("1", 0.0, 1.0),
+        /// Silicone relaxation time constant on unloading.
+        pub relaxation_s: f64 = 0.6 => float("s", 0.0, 60.0),
+        /// Share of a removed load that lingers while the silicone relaxes.
+        pub relaxation_fraction: f64 = 0.15 => float("1", 0.0, 1.0),
+        /// Noise per axis.
+        pub noise_ut: f64 = 1.0 => float("µT", 0.0, 1000.0),
+        /// Quantisation step (0.161 µT: an MLX90393 XY LSB at gain 7).
+        pub lsb_ut: f64 = 0.161 => float("µT", 0.0, 100.0),
+        /// Rest field of the magnets along z (each taxel is offset a little).
+        pub rest_field_ut: f64 = -4000.0 => float("µT", -50_000.0, 50_000.0),
     }
 }
 
@@ -83,86 +63,6 @@ pub struct TaxelState {
 }
 
 impl MagneticModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("rate_hz", "Hz", 100.0, 1.0, 1000.0, "sample rate"),
-        ParamSpec::float("taxel_pitch_m", "m", 0.006, 1e-4, 0.05, "2×2 grid pitch"),
-        ParamSpec::float(
-            "load_spread_m",
-            "m",
-            0.004,
-            1e-4,
-            0.05,
-            "spread of a contact over the taxels",
-        ),
-        ParamSpec::float(
-            "normal_gain_ut_per_n",
-            "µT/N",
-            250.0,
-            1.0,
-            1e5,
-            "normal field gain",
-        ),
-        ParamSpec::float(
-            "shear_gain_ut_per_n",
-            "µT/N",
-            150.0,
-            1.0,
-            1e5,
-            "shear field gain",
-        ),
-        ParamSpec::float(
-            "cross_gain_ut_per_n2",
-            "µT/N²",
-            8.0,
-            0.0,
-            1e4,
-            "quadratic shear-normal mixing",
-        ),
-        ParamSpec::float(
-            "saturation_force_n",
-            "N",
-            6.0,
-            0.1,
-            1000.0,
-            "normal response half-slope force",
-        ),
-        ParamSpec::float(
-            "skin_coupling",
-            "1",
-            0.12,
-            0.0,
-            1.0,
-            "shear added by the skin per unit normal force",
-        ),
-        ParamSpec::float(
-            "relaxation_s",
-            "s",
-            0.6,
-            0.0,
-            60.0,
-            "silicone relaxation on unloading",
-        ),
-        ParamSpec::float(
-            "relaxation_fraction",
-            "1",
-            0.15,
-            0.0,
-            1.0,
-            "share of a removed load that lingers",
-        ),
-        ParamSpec::float("noise_ut", "µT", 1.0, 0.0, 1000.0, "noise per axis"),
-        ParamSpec::float("lsb_ut", "µT", 0.161, 0.0, 100.0, "quantisation step"),
-        ParamSpec::float(
-            "rest_field_ut",
-            "µT",
-            -4000.0,
-            -50_000.0,
-            50_000.0,
-            "rest field along z",
-        ),
-    ];
-
     /// Position of taxel `k` on the pad, m (row-major 2×2 grid, centred).
     pub fn taxel_position_m(&self, k: usize) -> Vector2<f64> {
         let h = 0.5 * self.taxel_pitch_m;

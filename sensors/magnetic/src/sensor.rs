@@ -1,17 +1,19 @@
 use crate::model::{MagneticModel, TAXELS, TaxelState};
 use gentlegrip_core::{
-    ContactFeed, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec, StageError,
-    StartContext, TactileFrame, TactileSensor, TaxelQuantity, Time,
+    BuildContext, ContactFeed, ErrorKind, FeedSampler, Lifecycle, ParamsError, ReadStatus,
+    SensorParams, SensorSpec, StageError, StartContext, TactileFrame, TactileSensor, TaxelQuantity,
+    Time,
 };
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
 
 /// The simulated 2×2 magnetic fingertip (`sim_magnetic_2x2`): reads the world's
 /// contact on finger `finger` (paper 000 sensorises one finger of the jaw) through
-/// [`MagneticModel`] and reports 4 taxels of raw field in µT.
+/// [`MagneticModel`] (its parameters) and reports 4 taxels of raw field in µT. The
+/// runtime stage: the model plus, once started, the world feed, the noise generator
+/// and each taxel's relaxation state.
 #[derive(Default)]
 pub struct SimMagnetic2x2 {
     model: MagneticModel,
@@ -25,21 +27,29 @@ struct Live {
     last_stamp: Option<Time>,
 }
 
-impl From<MagneticModel> for SimMagnetic2x2 {
-    fn from(model: MagneticModel) -> Self {
+impl SimMagnetic2x2 {
+    /// A sensor reading through `model` (what `build` makes; not yet attached to a world).
+    pub fn new(model: MagneticModel) -> Self {
         SimMagnetic2x2 { model, live: None }
     }
-}
 
-impl<'de> Deserialize<'de> for SimMagnetic2x2 {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        MagneticModel::deserialize(d).map(Self::from)
+    /// The model it reads through.
+    pub fn model(&self) -> &MagneticModel {
+        &self.model
     }
 }
 
-impl Serialize for SimMagnetic2x2 {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        self.model.serialize(s)
+impl From<MagneticModel> for SimMagnetic2x2 {
+    fn from(model: MagneticModel) -> Self {
+        SimMagnetic2x2::new(model)
+    }
+}
+
+#[typetag::serde(name = "sim_magnetic_2x2")]
+impl SensorParams for MagneticModel {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(SimMagnetic2x2::new(self.clone())))
     }
 }
 
@@ -56,7 +66,6 @@ impl Lifecycle for SimMagnetic2x2 {
     }
 }
 
-#[typetag::serde(name = "sim_magnetic_2x2")]
 impl TactileSensor for SimMagnetic2x2 {
     fn spec(&self) -> SensorSpec {
         SensorSpec::new(
@@ -104,8 +113,32 @@ impl TactileSensor for SimMagnetic2x2 {
     }
 }
 
-gentlegrip_core::register_plugin!(SimMagnetic2x2, kind: Sensor, name: "sim_magnetic_2x2",
+gentlegrip_core::register_plugin!(MagneticModel, kind: Sensor, name: "sim_magnetic_2x2",
     paper: "gentle-grasping-magnetic-sensors (§II-A: 2×2 MLX90393 fingertip, 100 Hz)",
     equation: "B = B_rest + G·[fx, fy − c·fz, fz/(1 + fz/f_sat)] + mixing + noise, quantised; slow skin relaxation",
     summary: "simulated magnetic 2x2 fingertip: raw 3-axis field per taxel in µT",
     params: MagneticModel::PARAMS);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn build_checks_the_ranges_and_makes_the_2x2_sensor() {
+        let files = gentlegrip_core::FileBase::WorkingDir;
+        let ctx = BuildContext::new(&files);
+        let sensor = MagneticModel::default()
+            .build(&ctx)
+            .expect("defaults build");
+        let spec = sensor.spec();
+        assert_eq!((spec.fingers, spec.taxels_per_finger), (1, TAXELS));
+        let stalled = MagneticModel {
+            rate_hz: 0.0,
+            ..MagneticModel::default()
+        };
+        assert!(matches!(
+            stalled.build(&ctx),
+            Err(ParamsError::OutOfRange(_))
+        ));
+    }
+}
