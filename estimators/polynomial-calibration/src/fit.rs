@@ -98,6 +98,34 @@ pub enum CalibrationError {
     },
 }
 
+impl CalibrationError {
+    /// The file or other origin the error names.
+    pub fn origin(&self) -> &str {
+        match self {
+            CalibrationError::TooFewSamples { origin, .. }
+            | CalibrationError::NonFinite { origin, .. }
+            | CalibrationError::Singular { origin, .. }
+            | CalibrationError::Malformed { origin, .. }
+            | CalibrationError::NonFiniteCoefficient { origin, .. }
+            | CalibrationError::NonFiniteForce { origin, .. } => origin,
+            CalibrationError::Io { path, .. } => path,
+        }
+    }
+
+    /// What is wrong, without the leading origin: for a host that names the file
+    /// itself (the pipeline build step names the resolved path).
+    pub fn reason(&self) -> String {
+        let full = self.to_string();
+        match full
+            .strip_prefix(self.origin())
+            .and_then(|rest| rest.strip_prefix(": "))
+        {
+            Some(rest) => rest.to_string(),
+            None => full,
+        }
+    }
+}
+
 /// One taxel's fitted model: standardisation and 3 × 20 coefficients.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TaxelModel {
@@ -148,7 +176,7 @@ pub struct Calibration {
     pub test: AxisScores,
 }
 
-const FORMAT: &str = "gentlegrip-polynomial-calibration/1";
+pub(crate) const FORMAT: &str = "gentlegrip-polynomial-calibration/1";
 
 /// How far out a loaded calibration is tried, in standard deviations of its
 /// training fields per axis: every corner, edge and face centre of the box
@@ -515,6 +543,8 @@ mod tests {
             e.contains("cal.json") && e.contains("not a calibration file"),
             "{e}"
         );
+        let e = Calibration::from_json("{\"format\": 3", "cal.json").unwrap_err();
+        assert!(e.reason().starts_with("not a calibration file"), "{e}");
         let e = Calibration::load(&dir.join("missing.json"))
             .unwrap_err()
             .to_string();

@@ -9,6 +9,10 @@
 //!   R² on the test split; [`Calibration::save`] / [`Calibration::load`] use JSON.
 //! - [`PolynomialCalibration`] (`polynomial_calibration`) is the
 //!   [`gentlegrip_core::ContactEstimator`] that applies a saved calibration in the tick.
+//!   Its parameters, with units and defaults: [`PolynomialCalibrationParams`]; building
+//!   them reads the calibration file once per process (through the build context's
+//!   cache), so every trial's pipeline shares one parsed calibration and a missing or
+//!   corrupt file is reported at the estimator's table, with the file's path.
 //!
 //! Deviation from the paper, stated: inputs are standardised (train mean and
 //! standard deviation per axis) before the cubic features, so the least-squares
@@ -19,7 +23,7 @@ mod estimator;
 mod features;
 mod fit;
 
-pub use estimator::PolynomialCalibration;
+pub use estimator::{PolynomialCalibration, PolynomialCalibrationParams};
 pub use features::{FEATURES, cubic_features};
 pub use fit::{
     AxisScores, Calibration, CalibrationError, Sample, TaxelModel, fit, read_session_csv,
