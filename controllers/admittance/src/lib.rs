@@ -150,6 +150,8 @@ impl GripController for Admittance {
             .map(|c| c.normal_n());
         self.touched |= estimates.contacts.iter().any(|c| c.valid && c.in_contact);
         let mut lead = None;
+        // The builder refuses more than MAX_FINGERS fingers: `take` keeps the
+        // indexing into `state` in bounds without ever dropping a finger.
         for (i, value) in out.fingers.iter_mut().enumerate().take(MAX_FINGERS) {
             let x0 = ctx.gripper.positions.get(i).copied().unwrap_or(*value);
             match target.fingers[i] {

@@ -143,6 +143,8 @@ impl SlipDetector for ForceRatioDetector {
         {
             self.noise.observe(c.normal_n(), ctx.period);
         }
+        // The builder refuses more than MAX_FINGERS fingers: `take` keeps the
+        // indexing into `last` in bounds without ever dropping a finger.
         for (i, (c, out)) in estimates
             .contacts
             .iter()
