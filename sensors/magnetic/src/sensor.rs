@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 /// The simulated 2×2 magnetic fingertip (`sim_magnetic_2x2`): reads the world's
-/// contact on finger `finger` (paper 000 sensorises one finger of the jaw) through
+/// contact on finger 0 (paper 000 sensorises one finger of the jaw) through
 /// [`MagneticModel`] (its parameters) and reports 4 taxels of raw field in µT. The
 /// runtime stage: the model plus, once started, the world feed, the noise generator
 /// and each taxel's relaxation state.
