@@ -93,10 +93,11 @@ impl fmt::Display for FileRef {
 /// and parsed once and handed out as an `Arc`. Safe to share across threads.
 #[derive(Default)]
 pub struct Assets {
-    loaded: Mutex<
-        HashMap<(FileRef, Option<std::time::SystemTime>, TypeId), Arc<dyn Any + Send + Sync>>,
-    >,
+    loaded: Mutex<HashMap<AssetKey, Arc<dyn Any + Send + Sync>>>,
 }
+
+/// A loaded file's key: the file, its modification time on disk, the parsed type.
+type AssetKey = (FileRef, Option<std::time::SystemTime>, TypeId);
 
 impl fmt::Debug for Assets {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

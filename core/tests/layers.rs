@@ -116,11 +116,19 @@ fn violations(members: &BTreeMap<String, Member>) -> Vec<String> {
 fn every_crate_depends_only_on_lower_layers() {
     let members = members();
     assert!(
-        members.values().filter(|m| m.layer == Layer::Plugin).count() >= 10,
+        members
+            .values()
+            .filter(|m| m.layer == Layer::Plugin)
+            .count()
+            >= 10,
         "the plugin folders were not found"
     );
     let bad = violations(&members);
-    assert!(bad.is_empty(), "dependency rule broken:\n{}", bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "dependency rule broken:\n{}",
+        bad.join("\n")
+    );
 }
 
 #[test]
@@ -140,7 +148,8 @@ fn a_plugin_depending_on_another_plugin_is_caught() {
         .push(("dependencies".into(), other.clone()));
     let bad = violations(&members);
     assert!(
-        bad.iter().any(|b| b.contains(&plugin) && b.contains(&other)),
+        bad.iter()
+            .any(|b| b.contains(&plugin) && b.contains(&other)),
         "{bad:?}"
     );
 }

@@ -326,16 +326,7 @@ impl PipelineBuilder {
     /// starting anything. Returns the sensor's and gripper's specs.
     pub fn validate(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {
         supervisor_ranges(&self.supervisor)?;
-        let specs = validate_parts(
-            self.control_rate_hz,
-            &self.names,
-            self.sensor.as_ref(),
-            &self.estimators,
-            self.detector.as_deref(),
-            self.target.as_ref(),
-            self.controller.as_ref(),
-            self.actuator.as_ref(),
-        )?;
+        let specs = self.check_parts()?;
         safe_rate(self.control_rate_hz, &self.supervisor, &specs.1)?;
         Ok(specs)
     }
@@ -463,95 +454,99 @@ pub(crate) fn safe_rate(
     Ok(())
 }
 
-/// The builder's checks over borrowed stages; shared by [`PipelineBuilder::validate`]
-/// and the config loader (which validates before it owns a builder). Both then check
-/// [`safe_rate`] against their supervisor.
-pub(crate) fn validate_parts(
-    rate: f64,
-    names: &StageNames,
-    sensor: &dyn TactileSensor,
-    estimators: &[Box<dyn ContactEstimator>],
-    detector: Option<&dyn SlipDetector>,
-    target: &dyn ForceTarget,
-    controller: &dyn GripController,
-    actuator: &dyn GripperActuator,
-) -> Result<(SensorSpec, GripperSpec), BuildError> {
-    let sensor_spec = sensor.spec();
-    let gripper = actuator.spec();
-    if !(rate.is_finite() && rate > 0.0) {
-        return Err(BuildError::InvalidRate {
-            rate_hz: rate,
-            why: "it must be a positive number".into(),
-        });
-    }
-    if rate > gripper.max_command_rate_hz {
-        return Err(BuildError::InvalidRate {
-            rate_hz: rate,
-            why: format!(
-                "gripper `{}` accepts at most {} Hz",
-                gripper.model, gripper.max_command_rate_hz
-            ),
-        });
-    }
-    if gripper.fingers == 0 || gripper.fingers > MAX_FINGERS {
-        return Err(BuildError::TooManyFingers {
-            role: StageRole::Actuator,
-            model: gripper.model.clone(),
-            fingers: gripper.fingers,
-        });
-    }
-    if sensor_spec.fingers > MAX_FINGERS {
-        return Err(BuildError::TooManyFingers {
-            role: StageRole::Sensor,
-            model: sensor_spec.model.clone(),
-            fingers: sensor_spec.fingers,
-        });
-    }
-    if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
-        return Err(BuildError::FingerMismatch {
-            sensor: sensor_spec.model.clone(),
-            sensor_fingers: sensor_spec.fingers,
-            gripper: gripper.model.clone(),
-            gripper_fingers: gripper.fingers,
-        });
-    }
-    let check = |role: StageRole, reqs: Vec<Requirement>, provided: &[Provision]| {
-        for req in &reqs {
-            if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
-                return Err(BuildError::Unmet {
-                    role,
-                    stage: names.of(role).to_string(),
-                    requirement: req.to_string(),
-                    have,
-                });
-            }
+impl PipelineBuilder {
+    /// Rates, finger counts, every requirement and the command mode (what
+    /// [`PipelineBuilder::validate`] checks besides the supervisor).
+    fn check_parts(&self) -> Result<(SensorSpec, GripperSpec), BuildError> {
+        let PipelineBuilder {
+            control_rate_hz: rate,
+            names,
+            sensor,
+            estimators,
+            detector,
+            target,
+            controller,
+            actuator,
+            ..
+        } = self;
+        let rate = *rate;
+        let sensor_spec = sensor.spec();
+        let gripper = actuator.spec();
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(BuildError::InvalidRate {
+                rate_hz: rate,
+                why: "it must be a positive number".into(),
+            });
         }
-        Ok(())
-    };
-    let mut provided: Vec<Provision> = Vec::new();
-    for (i, e) in estimators.iter().enumerate() {
-        check(StageRole::Estimator(i), e.requirements(), &provided)?;
-        provided.extend(e.provides());
+        if rate > gripper.max_command_rate_hz {
+            return Err(BuildError::InvalidRate {
+                rate_hz: rate,
+                why: format!(
+                    "gripper `{}` accepts at most {} Hz",
+                    gripper.model, gripper.max_command_rate_hz
+                ),
+            });
+        }
+        if gripper.fingers == 0 || gripper.fingers > MAX_FINGERS {
+            return Err(BuildError::TooManyFingers {
+                role: StageRole::Actuator,
+                model: gripper.model.clone(),
+                fingers: gripper.fingers,
+            });
+        }
+        if sensor_spec.fingers > MAX_FINGERS {
+            return Err(BuildError::TooManyFingers {
+                role: StageRole::Sensor,
+                model: sensor_spec.model.clone(),
+                fingers: sensor_spec.fingers,
+            });
+        }
+        if sensor_spec.fingers == 0 || sensor_spec.fingers > gripper.fingers {
+            return Err(BuildError::FingerMismatch {
+                sensor: sensor_spec.model.clone(),
+                sensor_fingers: sensor_spec.fingers,
+                gripper: gripper.model.clone(),
+                gripper_fingers: gripper.fingers,
+            });
+        }
+        let check = |role: StageRole, reqs: Vec<Requirement>, provided: &[Provision]| {
+            for req in &reqs {
+                if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
+                    return Err(BuildError::Unmet {
+                        role,
+                        stage: names.of(role).to_string(),
+                        requirement: req.to_string(),
+                        have,
+                    });
+                }
+            }
+            Ok(())
+        };
+        let mut provided: Vec<Provision> = Vec::new();
+        for (i, e) in estimators.iter().enumerate() {
+            check(StageRole::Estimator(i), e.requirements(), &provided)?;
+            provided.extend(e.provides());
+        }
+        if let Some(d) = detector {
+            check(StageRole::Detector, d.requirements(), &provided)?;
+        }
+        check(StageRole::Target, target.requirements(), &provided)?;
+        check(StageRole::Controller, controller.requirements(), &provided)?;
+        let modes = controller.command_modes();
+        if !modes.contains(&gripper.command_mode) {
+            return Err(BuildError::CommandMode {
+                controller: names.controller.to_string(),
+                modes: modes
+                    .iter()
+                    .map(|m| m.to_string())
+                    .collect::<Vec<_>>()
+                    .join(" or "),
+                gripper: gripper.model.clone(),
+                mode: gripper.command_mode,
+            });
+        }
+        Ok((sensor_spec, gripper))
     }
-    if let Some(d) = detector {
-        check(StageRole::Detector, d.requirements(), &provided)?;
-    }
-    check(StageRole::Target, target.requirements(), &provided)?;
-    check(StageRole::Controller, controller.requirements(), &provided)?;
-    let modes = controller.command_modes();
-    if !modes.contains(&gripper.command_mode) {
-        return Err(BuildError::CommandMode {
-            controller: names.controller.to_string(),
-            modes: modes
-                .iter()
-                .map(|m| m.to_string())
-                .collect::<Vec<_>>()
-                .join(" or "),
-            gripper: gripper.model.clone(),
-            mode: gripper.command_mode,
-        });
-    }
-    Ok((sensor_spec, gripper))
 }
 
 /// The supervisor's limits against their ranges.

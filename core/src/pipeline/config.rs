@@ -293,7 +293,9 @@ impl PipelineConfig {
                 },
             ));
         }
-        let mut tables: Vec<(Vec<Seg>, Option<&[ParamSpec]>, toml::Value)> = vec![(
+        // (key path, the declared parameters if registered, the values as serialized)
+        type Values<'a> = (Vec<Seg>, Option<&'a [ParamSpec]>, toml::Value);
+        let mut tables: Vec<Values<'_>> = vec![(
             vec![key("supervisor")],
             Some(SupervisorConfig::PARAMS),
             toml::Value::try_from(&self.supervisor).unwrap_or(toml::Value::Boolean(false)),
