@@ -156,7 +156,7 @@ fn world_real_time_magnetic(c: &mut Criterion) {
 fn tick_latency_paper000(c: &mut Criterion) {
     use gentlegrip_admittance::Admittance;
     use gentlegrip_force_ratio::ForceRatioDetector;
-    use gentlegrip_force_search::{ForceSearch, Method};
+    use gentlegrip_force_search::{ForceSearch, ForceSearchParams, Method};
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
     let cal =
         Calibration::load(&gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"))
@@ -166,7 +166,7 @@ fn tick_latency_paper000(c: &mut Criterion) {
         b.iter_custom(|iters| {
             let builder = gentlegrip_core::PipelineBuilder::new(
                 Box::new(gentlegrip_magnetic::SimMagnetic2x2::default()),
-                Box::new(ForceSearch::new(Method::G3)),
+                Box::new(ForceSearch::new(ForceSearchParams::new(Method::G3))),
                 Box::new(Admittance::default()),
                 Box::new(gentlegrip_sim::SimHand::from(
                 gentlegrip_sim::JawModel::default(),

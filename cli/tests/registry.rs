@@ -4,7 +4,7 @@
 
 use gentlegrip_core::registry::{self, PluginKind};
 use gentlegrip_core::{
-    ContactEstimator, ForceTarget, GripController, GripperActuator, SlipDetector, TactileSensor,
+    ActuatorParams, ControllerParams, DetectorParams, EstimatorParams, SensorParams, TargetParams,
 };
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -91,17 +91,18 @@ fn type_names_are_unique_per_kind() {
 fn descriptors_agree_with_their_types() {
     for d in registry::plugins() {
         registry::check_descriptor(d).unwrap_or_else(|e| panic!("{e}"));
-        // The descriptor's name is the typetag name: the defaults deserialize through the trait.
+        // The descriptor's name is the typetag name: the defaults deserialize through the
+        // role's params trait.
         let mut table: toml::Table = toml::from_str(&(d.default_config)().unwrap()).unwrap();
         table.insert("type".into(), toml::Value::String(d.type_name.into()));
         let text = toml::to_string(&table).unwrap();
         let ok = match d.kind {
-            PluginKind::Sensor => toml::from_str::<Box<dyn TactileSensor>>(&text).map(|_| ()),
-            PluginKind::Estimator => toml::from_str::<Box<dyn ContactEstimator>>(&text).map(|_| ()),
-            PluginKind::Detector => toml::from_str::<Box<dyn SlipDetector>>(&text).map(|_| ()),
-            PluginKind::Target => toml::from_str::<Box<dyn ForceTarget>>(&text).map(|_| ()),
-            PluginKind::Controller => toml::from_str::<Box<dyn GripController>>(&text).map(|_| ()),
-            PluginKind::Actuator => toml::from_str::<Box<dyn GripperActuator>>(&text).map(|_| ()),
+            PluginKind::Sensor => toml::from_str::<Box<dyn SensorParams>>(&text).map(|_| ()),
+            PluginKind::Estimator => toml::from_str::<Box<dyn EstimatorParams>>(&text).map(|_| ()),
+            PluginKind::Detector => toml::from_str::<Box<dyn DetectorParams>>(&text).map(|_| ()),
+            PluginKind::Target => toml::from_str::<Box<dyn TargetParams>>(&text).map(|_| ()),
+            PluginKind::Controller => toml::from_str::<Box<dyn ControllerParams>>(&text).map(|_| ()),
+            PluginKind::Actuator => toml::from_str::<Box<dyn ActuatorParams>>(&text).map(|_| ()),
         };
         ok.unwrap_or_else(|e| {
             panic!(

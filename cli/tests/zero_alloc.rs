@@ -115,7 +115,9 @@ fn every_preset_ticks_without_allocating() {
 #[test]
 fn every_simulated_sensor_model_reads_without_allocating() {
     use gentlegrip_core::registry::{self, PluginKind};
-    use gentlegrip_core::{TactileFrame, TactileSensor, Time, attach_feed};
+    use gentlegrip_core::{
+        BuildContext, FileBase, SensorParams, TactileFrame, TactileSensor, Time, attach_feed,
+    };
     let sensors: Vec<_> = registry::plugins()
         .into_iter()
         .filter(|d| d.kind == PluginKind::Sensor && d.type_name.starts_with("sim_"))
@@ -124,8 +126,11 @@ fn every_simulated_sensor_model_reads_without_allocating() {
     for d in sensors {
         let mut table: toml::Table = toml::from_str(&(d.default_config)().unwrap()).unwrap();
         table.insert("type".into(), toml::Value::String(d.type_name.into()));
-        let mut sensor: Box<dyn TactileSensor> =
+        let params: Box<dyn SensorParams> =
             toml::from_str(&toml::to_string(&table).unwrap()).unwrap();
+        let mut sensor = params
+            .build(&BuildContext::new(&FileBase::WorkingDir))
+            .unwrap();
         let mut feed = attach_feed(sensor.as_mut(), 5, 3).unwrap();
         let mut frame = TactileFrame::for_spec(&sensor.spec());
         let mut step = |ms: u64, sensor: &mut Box<dyn TactileSensor>, frame: &mut TactileFrame| {
@@ -165,7 +170,7 @@ fn paper_000_stages_tick_without_allocating() {
     // fingertip until their presets land (issue 4).
     use gentlegrip_admittance::Admittance;
     use gentlegrip_force_ratio::ForceRatioDetector;
-    use gentlegrip_force_search::{ForceSearch, Method};
+    use gentlegrip_force_search::{ForceSearch, ForceSearchParams, Method};
     use gentlegrip_magnetic::SimMagnetic2x2;
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
     let cal =
@@ -174,7 +179,7 @@ fn paper_000_stages_tick_without_allocating() {
     for method in [Method::G1, Method::G2, Method::G3] {
         let builder = gentlegrip_core::PipelineBuilder::new(
             Box::new(SimMagnetic2x2::default()),
-            Box::new(ForceSearch::new(method)),
+            Box::new(ForceSearch::new(ForceSearchParams::new(method))),
             Box::new(Admittance::default()),
             Box::new(gentlegrip_sim::SimHand::from(
                 gentlegrip_sim::JawModel::default(),
