@@ -248,6 +248,8 @@ pub enum Requirement {
     Wrist,
     /// An earlier estimator that provides this.
     Estimate(Provision),
+    /// A slip detector in the pipeline (an estimator whose after-slip phase reads its decision).
+    SlipDetector,
 }
 
 /// Something an estimator writes for later stages.
@@ -304,6 +306,7 @@ impl fmt::Display for Requirement {
             Requirement::CommandMode(m) => write!(f, "a gripper commanded by {m}"),
             Requirement::Wrist => f.write_str("a wrist rotation axis"),
             Requirement::Estimate(p) => write!(f, "an earlier estimator providing {p}"),
+            Requirement::SlipDetector => f.write_str("a slip detector"),
         }
     }
 }

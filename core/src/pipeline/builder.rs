@@ -517,7 +517,7 @@ pub(crate) fn validate_parts(
     }
     let check = |role: StageRole, reqs: Vec<Requirement>, provided: &[Provision]| {
         for req in &reqs {
-            if let Some(have) = unmet(req, &sensor_spec, &gripper, provided) {
+            if let Some(have) = unmet(req, &sensor_spec, &gripper, provided, detector.is_some()) {
                 return Err(BuildError::Unmet {
                     role,
                     stage: names.of(role).to_string(),

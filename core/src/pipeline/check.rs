@@ -1,13 +1,15 @@
-//! Compatibility of a stage's requirements with the sensor, the gripper and earlier estimators.
+//! Compatibility of a stage's requirements with the sensor, the gripper, earlier
+//! estimators and the slip detector.
 
 use crate::spec::{GripperSpec, Provision, Requirement, SensorSpec};
 
-/// Why `req` is not met, or `None` if it is.
+/// Why `req` is not met, or `None` if it is. `has_detector`: the pipeline has a slip detector.
 pub(crate) fn unmet(
     req: &Requirement,
     sensor: &SensorSpec,
     gripper: &GripperSpec,
     provided: &[Provision],
+    has_detector: bool,
 ) -> Option<String> {
     let ok = match req {
         Requirement::Taxels {
@@ -29,6 +31,7 @@ pub(crate) fn unmet(
         Requirement::CommandMode(m) => gripper.command_mode == *m,
         Requirement::Wrist => gripper.has_wrist,
         Requirement::Estimate(p) => provided.contains(p),
+        Requirement::SlipDetector => has_detector,
     };
     if ok {
         return None;
@@ -61,6 +64,34 @@ pub(crate) fn unmet(
         ),
         Requirement::Wrist => format!("gripper `{}` has no wrist axis", gripper.model),
         Requirement::Estimate(_) => "no earlier estimator provides it".to_string(),
+        Requirement::SlipDetector => "the pipeline has no [detector]".to_string(),
     };
     Some(have)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spec::{CommandMode, ForceLimit};
+
+    #[test]
+    fn an_after_slip_estimator_needs_a_detector() {
+        let sensor = SensorSpec::new("s", 3, 333.0);
+        let gripper = GripperSpec {
+            model: "g".into(),
+            fingers: 3,
+            command_mode: CommandMode::PositionCounts,
+            command_min: 0.0,
+            command_max: 255.0,
+            max_command_rate_hz: 100.0,
+            has_wrist: false,
+            wrist_limit_rad: 0.0,
+            force_limit: ForceLimit::Device { rate_hz: 1000.0 },
+        };
+        let req = Requirement::SlipDetector;
+        assert_eq!(unmet(&req, &sensor, &gripper, &[], true), None);
+        let why = unmet(&req, &sensor, &gripper, &[], false);
+        assert_eq!(why.as_deref(), Some("the pipeline has no [detector]"));
+        assert_eq!(req.to_string(), "a slip detector");
+    }
 }
