@@ -75,6 +75,10 @@ impl BeliefValue {
 pub struct ObjectBelief {
     /// Object weight |W| in newtons.
     pub weight_n: BeliefValue,
+    /// The resultant vertical force |Σ_i f_z,i| above which the grip squeezes more
+    /// than holding the object needs, newtons: (1 + ε_W)|W| in paper 001. Written
+    /// with `weight_n` by the weight estimator, which owns the margin ε_W.
+    pub resultant_bound_n: BeliefValue,
     /// Friction coefficient μ per finger (dimensionless).
     pub friction: Vec<BeliefValue>,
     /// Elastic modulus E in pascals.
@@ -94,6 +98,7 @@ impl ObjectBelief {
     pub fn new(fingers: usize) -> Self {
         ObjectBelief {
             weight_n: BeliefValue::default(),
+            resultant_bound_n: BeliefValue::default(),
             friction: vec![BeliefValue::default(); fingers],
             elastic_modulus_pa: BeliefValue::default(),
             shear_strength_pa: BeliefValue::default(),
@@ -105,6 +110,7 @@ impl ObjectBelief {
     /// Forget every estimate (labels stay). Real-time safe.
     pub fn reset(&mut self) {
         self.weight_n = BeliefValue::default();
+        self.resultant_bound_n = BeliefValue::default();
         self.friction.fill(BeliefValue::default());
         self.elastic_modulus_pa = BeliefValue::default();
         self.shear_strength_pa = BeliefValue::default();
