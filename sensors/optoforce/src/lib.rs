@@ -10,14 +10,9 @@
 //! quantised to whole counts at `sensitivity_counts_per_n`, reported as counts or
 //! (default) converted back to newtons as the DAQ does.
 //!
-//! | parameter | unit | default |
-//! |---|---|---|
-//! | `fingers` | – | 3 |
-//! | `rate_hz` | Hz | 333 (paper 001) |
-//! | `noise_n` | N | 0.02 per axis (assumption) |
-//! | `sensitivity_counts_per_n` | counts/N | 100 (assumption of the order of an OMD-20 sheet) |
-//! | `report` | – | `"newtons"` or `"counts"` |
-//! | `lowpass_hz` | Hz | 15 (paper 001 §IV); 0 turns the filter off |
+//! Parameters, with units and defaults: [`OptoForceModel`]. The rate (333 Hz) and the
+//! 15 Hz low-pass are paper 001's; the noise (0.02 N per axis) and the sensitivity
+//! (100 counts/N, of the order of an OMD-20 calibration sheet) are our assumptions.
 //!
 //! Each axis of each finger then passes the paper's 15 Hz low-pass stage,
 //! [`filter::Butterworth2`] (second-order Butterworth; type and order are ours, the
@@ -31,10 +26,10 @@
 //! finger's orientation and the grasp rotation; the `friction_weight` estimator
 //! (crate `gentlegrip-friction-weight`) writes them.
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactFeed, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec, StageError,
-    StartContext, TactileFrame, TactileSensor, TaxelQuantity, Time,
+    BuildContext, ContactFeed, ErrorKind, FeedSampler, Lifecycle, MAX_FINGERS, ParamsError,
+    ReadStatus, SensorParams, SensorSpec, StageError, StartContext, TactileFrame, TactileSensor,
+    TaxelQuantity, Time,
 };
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -45,7 +40,6 @@ use serde::{Deserialize, Serialize};
 pub mod filter;
 use filter::LowPass3;
 
-const MAX_FINGERS: usize = 5;
 /// Most sensor instants one read filters (a 1 s gap at 333 Hz is cut to this).
 const MAX_INSTANTS_PER_READ: u64 = 64;
 
@@ -59,80 +53,36 @@ pub enum Report {
     Counts,
 }
 
-/// Parameters of the simulated OptoForce sensors.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct OptoForceModel {
-    /// Fingers with a sensor, from finger 0 (default 3).
-    pub fingers: usize,
-    /// Sample rate, Hz (default 333 Hz, paper 001 §IV).
-    pub rate_hz: f64,
-    /// Noise per axis, N (default 0.02 N).
-    pub noise_n: f64,
-    /// Counts per newton (default 100).
-    pub sensitivity_counts_per_n: f64,
-    /// Newtons or counts (default newtons).
-    pub report: Report,
-    /// Cut-off of the low-pass stage, Hz (default 15 Hz, paper 001; 0: off).
-    pub lowpass_hz: f64,
-}
-
-impl Default for OptoForceModel {
-    fn default() -> Self {
-        OptoForceModel {
-            fingers: 3,
-            rate_hz: 333.0,
-            noise_n: 0.02,
-            sensitivity_counts_per_n: 100.0,
-            report: Report::Newtons,
-            lowpass_hz: 15.0,
-        }
+gentlegrip_core::params! {
+    /// Parameters of the simulated OptoForce sensors, [`SimOptoForce`]
+    /// (`sim_optoforce`), paper 001 §IV.
+    pub struct OptoForceModel {
+        /// Fingers with a sensor, from finger 0.
+        pub fingers: usize = 3 => int("1", 1, 5),
+        /// Sample rate (paper 001 §IV).
+        pub rate_hz: f64 = 333.0 => float("Hz", 1.0, 10_000.0),
+        /// Noise per axis (our assumption).
+        pub noise_n: f64 = 0.02 => float("N", 0.0, 10.0),
+        /// Counts per newton (our assumption, of the order of an OMD-20 sheet).
+        pub sensitivity_counts_per_n: f64 = 100.0 => float("counts/N", 0.01, 1e6),
+        /// What the sensor reports: `"newtons"` (what the DAQ hands out) or `"counts"`.
+        pub report: Report = Report::Newtons => text("newtons"),
+        /// Cut-off of the low-pass stage (paper 001 §IV; 0 turns the filter off).
+        pub lowpass_hz: f64 = 15.0 => float("Hz", 0.0, 5_000.0),
     }
 }
 
-impl OptoForceModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::int(
-            "fingers",
-            "1",
-            3,
-            1,
-            5,
-            "fingers with a sensor, from finger 0",
-        ),
-        ParamSpec::float("rate_hz", "Hz", 333.0, 1.0, 10_000.0, "sample rate"),
-        ParamSpec::float("noise_n", "N", 0.02, 0.0, 10.0, "noise per axis"),
-        ParamSpec::float(
-            "sensitivity_counts_per_n",
-            "counts/N",
-            100.0,
-            0.01,
-            1e6,
-            "counts per newton",
-        ),
-        ParamSpec::text("report", "newtons", "\"newtons\" or \"counts\""),
-        ParamSpec::float(
-            "lowpass_hz",
-            "Hz",
-            15.0,
-            0.0,
-            5_000.0,
-            "low-pass cut-off (0: off)",
-        ),
-    ];
-}
-
-/// The simulated OptoForce sensors (`sim_optoforce`).
-#[derive(Default)]
+/// The simulated OptoForce sensors (`sim_optoforce`): parameters, the contact feed
+/// once started, and one low-pass filter per finger.
 pub struct SimOptoForce {
     model: OptoForceModel,
     live: Option<(FeedSampler, ChaCha8Rng)>,
     filters: [Option<LowPass3>; MAX_FINGERS],
 }
 
-impl From<OptoForceModel> for SimOptoForce {
-    fn from(model: OptoForceModel) -> Self {
+impl SimOptoForce {
+    /// Sensors with these parameters (not yet attached to a world; what `build` makes).
+    pub fn new(model: OptoForceModel) -> Self {
         SimOptoForce {
             model,
             live: None,
@@ -141,26 +91,16 @@ impl From<OptoForceModel> for SimOptoForce {
     }
 }
 
-impl<'de> Deserialize<'de> for SimOptoForce {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        OptoForceModel::deserialize(d).map(Self::from)
-    }
-}
-
-impl Serialize for SimOptoForce {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        self.model.serialize(s)
+#[typetag::serde(name = "sim_optoforce")]
+impl SensorParams for OptoForceModel {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(SimOptoForce::new(self.clone())))
     }
 }
 
 impl Lifecycle for SimOptoForce {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        if self.model.fingers > MAX_FINGERS {
-            return Err(StageError::new(
-                ErrorKind::OutOfRange,
-                "at most 5 OptoForce fingers",
-            ));
-        }
         self.filters = [None; MAX_FINGERS];
         if self.model.lowpass_hz > 0.0 {
             let f =
@@ -168,7 +108,11 @@ impl Lifecycle for SimOptoForce {
                     ErrorKind::OutOfRange,
                     "lowpass_hz must lie below half of rate_hz",
                 ))?;
-            self.filters[..self.model.fingers].fill(Some(f));
+            // The builder refuses more than MAX_FINGERS fingers, so this covers them all.
+            self.filters
+                .iter_mut()
+                .take(self.model.fingers)
+                .for_each(|slot| *slot = Some(f));
         }
         let feed = ContactFeed::take_from(ctx)?;
         self.live = Some((
@@ -183,7 +127,6 @@ impl Lifecycle for SimOptoForce {
     }
 }
 
-#[typetag::serde(name = "sim_optoforce")]
 impl TactileSensor for SimOptoForce {
     fn spec(&self) -> SensorSpec {
         let quantity = match self.model.report {
@@ -221,7 +164,8 @@ impl TactileSensor for SimOptoForce {
         // would run at the tick rate and cut off near 2 Hz. The world's newest state
         // stands for the instants in between; the cap bounds the work after a gap.
         let instants = sample.instants.clamp(1, MAX_INSTANTS_PER_READ);
-        for (i, c) in sample.state.fingers.iter().take(m.fingers).enumerate() {
+        let fingers = sample.state.fingers.iter().take(m.fingers);
+        for (i, (c, filter)) in fingers.zip(&mut self.filters).enumerate() {
             let force = Vector3::new(c.shear_force_n.x, c.shear_force_n.y, c.normal_force_n);
             let mut out = Vector3::zeros();
             for _ in 0..instants {
@@ -232,7 +176,7 @@ impl TactileSensor for SimOptoForce {
                     Report::Counts => counts,
                     Report::Newtons => counts / m.sensitivity_counts_per_n,
                 };
-                out = match &mut self.filters[i] {
+                out = match filter {
                     // A non-finite sample (a DAQ glitch) must not poison the filter's
                     // state for good: it passes through as NaN, so the supervisor
                     // rejects and counts this frame, and the filter resumes on the
@@ -248,7 +192,7 @@ impl TactileSensor for SimOptoForce {
     }
 }
 
-gentlegrip_core::register_plugin!(SimOptoForce, kind: Sensor, name: "sim_optoforce",
+gentlegrip_core::register_plugin!(OptoForceModel, kind: Sensor, name: "sim_optoforce",
     paper: "kaboli-deformable-dynamic-com (§IV: OptoForce per finger, 333 Hz)",
     equation: "counts = round(s · (f + n)), n ~ N(0, σ²); f = counts / s; 2nd-order Butterworth low-pass at 15 Hz",
     summary: "simulated OptoForce 3-axis sensor per finger",

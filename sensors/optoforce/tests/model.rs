@@ -1,13 +1,15 @@
 //! The simulated OptoForce: rest within noise, linear in load, 333 Hz, counts.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
+use gentlegrip_core::registry::{self, PluginKind};
 use gentlegrip_core::{
-    ContactState, ReadStatus, TactileFrame, TactileSensor, TaxelQuantity, Time, attach_feed,
+    BuildContext, ContactState, FileBase, ReadStatus, SensorParams, TactileFrame, TactileSensor,
+    TaxelQuantity, Time, attach_feed,
 };
 use gentlegrip_optoforce::{OptoForceModel, Report, SimOptoForce};
 
 fn run(model: OptoForceModel, normal_n: f64) -> (Vec<nalgebra::Vector3<f64>>, usize) {
-    let mut s = SimOptoForce::from(model);
+    let mut s = SimOptoForce::new(model);
     let mut tx = attach_feed(&mut s, 3, 4).unwrap();
     let mut f = TactileFrame::for_spec(&s.spec());
     let mut out = Vec::new();
@@ -52,7 +54,7 @@ fn counts_are_whole_and_scaled() {
         ..OptoForceModel::default()
     };
     assert_eq!(
-        SimOptoForce::from(model.clone()).spec().taxel_quantity,
+        SimOptoForce::new(model.clone()).spec().taxel_quantity,
         TaxelQuantity::Counts
     );
     let (v, _) = run(model, 1.5);
@@ -86,7 +88,7 @@ fn read_at_the_control_rate_the_filter_keeps_its_15_hz_response() {
     // The pipeline reads at 50 Hz; the filter must still run at 333 Hz. A 15 Hz
     // second-order Butterworth passes 90 % of a step within about 30 ms; run once
     // per 20 ms read it would cut off near 2 Hz and need about 200 ms.
-    let mut s = SimOptoForce::from(OptoForceModel::default());
+    let mut s = SimOptoForce::new(OptoForceModel::default());
     let mut tx = attach_feed(&mut s, 3, 4).unwrap();
     let mut f = TactileFrame::for_spec(&s.spec());
     let step_ms = 500;
@@ -114,7 +116,7 @@ fn read_at_the_control_rate_the_filter_keeps_its_15_hz_response() {
 fn a_nan_sample_is_reported_once_and_does_not_poison_the_filter() {
     // The supervisor rejects (and counts) a frame with NaN; the sensor must report
     // the glitch as NaN and recover on the next finite sample.
-    let mut s = SimOptoForce::from(OptoForceModel::default());
+    let mut s = SimOptoForce::new(OptoForceModel::default());
     let mut tx = attach_feed(&mut s, 3, 4).unwrap();
     let mut f = TactileFrame::for_spec(&s.spec());
     let mut frames = Vec::new();
@@ -136,4 +138,27 @@ fn a_nan_sample_is_reported_once_and_does_not_poison_the_filter() {
     assert_eq!(bad, [100], "exactly the glitch frame is NaN");
     let (_, last) = frames.last().unwrap();
     assert!((last.z - 2.0).abs() < 0.05, "recovered to {}", last.z);
+}
+
+#[test]
+fn registered_as_sim_optoforce_and_built_from_a_file_table() {
+    let d = registry::find(PluginKind::Sensor, "sim_optoforce").unwrap();
+    registry::check_descriptor(d).unwrap();
+    let files = FileBase::default();
+    let ctx = BuildContext::new(&files);
+    let params: Box<dyn SensorParams> =
+        toml::from_str("type = \"sim_optoforce\"\nfingers = 2\nreport = \"counts\"").unwrap();
+    let spec = params.build(&ctx).unwrap().spec();
+    assert_eq!(
+        (spec.fingers, spec.taxel_quantity),
+        (2, TaxelQuantity::Counts)
+    );
+    let too_many = OptoForceModel {
+        fingers: 6,
+        ..OptoForceModel::default()
+    };
+    assert!(
+        too_many.build(&ctx).is_err(),
+        "more fingers than MAX_FINGERS"
+    );
 }
