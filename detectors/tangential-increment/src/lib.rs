@@ -1,24 +1,20 @@
 //! # gentlegrip-tangential-increment
 //!
 //! Slip detection of *kaboli-deformable-dynamic-com* (paper 001, §III-B, Algorithm 1
-//! lines 6–7 and 25):
+//! lines 6–7 and 25), as the `tangential_increment` detector:
 //!
 //! 1. **Tangential increment** (before the friction coefficient is known): finger i
 //!    slips when its tangential force grows by more than δ within Δt,
 //!    |f_T,i(t)| − |f_T,i(t − Δt)| ≥ δ · |f_T,i(t − Δt)|, with δ = 5 % and Δt = 300 ms.
 //! 2. **Friction cone** (once μ_i is known, from the object belief that the
-//!    `friction_weight` estimator fills at the first slip): finger i slips when
-//!    |f_T,i| / |f_N,i| ≥ μ_i.
+//!    `friction_weight` estimator fills at the first slip this detector reports):
+//!    finger i slips when |f_T,i| / |f_N,i| ≥ μ_i.
 //!
-//! The slip estimate's `metric` is the force ratio |f_T|/|f_N| (0 without contact)
-//! and its `severity` the relative increment over Δt.
+//! Both tests live in the library `gentlegrip-slip-tests`, shared with the estimator
+//! and the `kaboli_regulation` target. The slip estimate's `metric` is the force ratio
+//! |f_T|/|f_N| (0 without contact) and its `severity` the relative increment over Δt.
 //!
-//! | parameter | unit | default | source |
-//! |---|---|---|---|
-//! | `increment_fraction` | 1 | 0.05 | δ = 5 % (§IV-B) |
-//! | `window_s` | s | 0.3 | Δt = 300 ms (§IV-B) |
-//! | `min_increase_n` | N | 0.05 | ours: smallest increase that counts |
-//! | `contact_threshold_n` | N | 0.05 | ours: below it a finger has no contact and no ratio |
+//! Parameters, with units and defaults: [`TangentialIncrementParams`].
 //!
 //! Deviations, stated: a relative increment is undefined at zero load and noise makes
 //! it huge at tiny loads, so an increase must also exceed `min_increase_n` (about six
@@ -26,165 +22,58 @@
 //! below `contact_threshold_n` (including zero or negative readings) reports no
 //! contact: no ratio is formed, so nothing divides by zero.
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    BeliefValue, ContactEstimate, ErrorKind, Estimates, Lifecycle, Provision, Requirement,
+    BuildContext, DetectorParams, Estimates, Lifecycle, ParamsError, Provision, Requirement,
     SlipDetector, SlipEstimate, SlipState, StageError, StartContext, TactileFrame, TickContext,
 };
-use serde::{Deserialize, Serialize};
+use gentlegrip_slip_tests::{TangentialIncrement, contact_ratio, outside_cone};
 
-/// |f_T| / |f_N| when the finger presses (f_N above `threshold_n`); `None` otherwise.
-/// Never divides by zero or by a negative reading.
-pub fn force_ratio(tangential_n: f64, normal_n: f64, threshold_n: f64) -> Option<f64> {
-    (normal_n.is_finite() && tangential_n.is_finite() && normal_n > threshold_n.max(0.0))
-        .then(|| tangential_n.abs() / normal_n)
-}
-
-/// |f_T| / |f_N| of a contact estimate written this tick, when it presses (see
-/// [`force_ratio`]); `None` for an invalid estimate or no contact.
-pub fn contact_ratio(c: &ContactEstimate, threshold_n: f64) -> Option<f64> {
-    c.valid
-        .then(|| force_ratio(c.tangential_n(), c.normal_n(), threshold_n))
-        .flatten()
-}
-
-/// The friction-cone slip test (Algorithm 1 line 25): |f_T|/|f_N| ≥ μ_i, once μ_i is known.
-pub fn outside_cone(c: &ContactEstimate, mu: Option<&BeliefValue>, threshold_n: f64) -> bool {
-    matches!(
-        (contact_ratio(c, threshold_n), mu.and_then(BeliefValue::get)),
-        (Some(r), Some(m)) if r >= m
-    )
-}
-
-/// The Δt-window increment test for every finger: one ring of past |f_T| per finger.
-/// Built once (sized from the control period); real-time safe per tick.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct TangentialIncrement {
-    rings: Vec<Vec<f64>>,
-    next: usize,
-    filled: usize,
-}
-
-impl TangentialIncrement {
-    /// Rings for `fingers` fingers holding `window_s` of ticks at `period_s`.
-    pub fn new(fingers: usize, window_s: f64, period_s: f64) -> Result<Self, StageError> {
-        if !(period_s > 0.0 && window_s > 0.0) {
-            return Err(StageError::new(
-                ErrorKind::OutOfRange,
-                "the increment window and the control period must be positive",
-            ));
-        }
-        let n = ((window_s / period_s).round() as usize).max(1);
-        Ok(TangentialIncrement {
-            rings: vec![vec![0.0; n]; fingers],
-            next: 0,
-            filled: 0,
-        })
-    }
-
-    /// Push this tick's |f_T| per finger (missing fingers count as 0) and return, per
-    /// finger through `out`, the relative increment over the window and whether it
-    /// counts as slip: Δ ≥ max(δ · |f_T(t − Δt)|, `min_increase_n`). Before the window
-    /// has filled, nothing is slip.
-    pub fn update(
-        &mut self,
-        contacts: &[ContactEstimate],
-        fraction: f64,
-        min_increase_n: f64,
-        mut out: impl FnMut(usize, f64, bool),
-    ) {
-        let Some(len) = self.rings.first().map(Vec::len) else {
-            return;
-        };
-        let full = self.filled == len;
-        for (i, ring) in self.rings.iter_mut().enumerate() {
-            let now = contacts
-                .get(i)
-                .filter(|c| c.valid && c.in_contact)
-                .map_or(0.0, ContactEstimate::tangential_n);
-            let then = ring[self.next];
-            ring[self.next] = now;
-            let rise = now - then;
-            let relative = if then > 0.0 { rise / then } else { 0.0 };
-            let slip = full && rise >= (fraction * then).max(min_increase_n);
-            out(i, relative, slip);
-        }
-        self.next = (self.next + 1) % len;
-        self.filled = (self.filled + 1).min(len);
-    }
-
-    /// Forget the history.
-    pub fn reset(&mut self) {
-        self.rings.iter_mut().for_each(|r| r.fill(0.0));
-        self.next = 0;
-        self.filled = 0;
+gentlegrip_core::params! {
+    /// Parameters of [`TangentialIncrementDetector`] (`tangential_increment`), paper 001
+    /// §III-B and §IV-B.
+    pub struct TangentialIncrementParams {
+        /// δ: the relative increase of |f_T| within Δt that signals slip (5 %, §IV-B).
+        pub increment_fraction: f64 = 0.05 => float("1", 0.0, 10.0),
+        /// Δt of the increment (300 ms, §IV-B).
+        pub window_s: f64 = 0.3 => float("s", 0.001, 10.0),
+        /// Smallest absolute increase that counts (ours).
+        pub min_increase_n: f64 = 0.05 => float("N", 0.0, 100.0),
+        /// No contact, and no force ratio, at or below this normal force (ours).
+        pub contact_threshold_n: f64 = 0.05 => float("N", 0.0, 100.0),
     }
 }
 
-/// The detector (`tangential_increment`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// The detector (`tangential_increment`): parameters plus the window of past
+/// tangential forces, sized when the pipeline starts.
+#[derive(Debug, Clone, PartialEq)]
 pub struct TangentialIncrementDetector {
-    /// δ, the relative increase that signals slip (default 0.05).
-    pub increment_fraction: f64,
-    /// Δt, s (default 0.3 s).
-    pub window_s: f64,
-    /// Smallest absolute increase that counts, N (default 0.05 N).
-    pub min_increase_n: f64,
-    /// Normal force at or below which a finger has no contact, N (default 0.05 N).
-    pub contact_threshold_n: f64,
-    #[serde(skip)]
+    params: TangentialIncrementParams,
     increments: TangentialIncrement,
 }
 
-impl Default for TangentialIncrementDetector {
-    fn default() -> Self {
+impl TangentialIncrementDetector {
+    /// A detector with these parameters (what `build` makes).
+    pub fn new(params: TangentialIncrementParams) -> Self {
         TangentialIncrementDetector {
-            increment_fraction: 0.05,
-            window_s: 0.3,
-            min_increase_n: 0.05,
-            contact_threshold_n: 0.05,
+            params,
             increments: TangentialIncrement::default(),
         }
     }
 }
 
-impl TangentialIncrementDetector {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "increment_fraction",
-            "1",
-            0.05,
-            0.0,
-            10.0,
-            "δ: relative increase of |f_T| that signals slip",
-        ),
-        ParamSpec::float("window_s", "s", 0.3, 0.001, 10.0, "Δt of the increment"),
-        ParamSpec::float(
-            "min_increase_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "smallest increase that counts",
-        ),
-        ParamSpec::float(
-            "contact_threshold_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "no contact at or below this normal force",
-        ),
-    ];
+#[typetag::serde(name = "tangential_increment")]
+impl DetectorParams for TangentialIncrementParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn SlipDetector>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(TangentialIncrementDetector::new(self.clone())))
+    }
 }
 
 impl Lifecycle for TangentialIncrementDetector {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
         self.increments = TangentialIncrement::new(
             ctx.sensor.fingers,
-            self.window_s,
+            self.params.window_s,
             ctx.control_period.as_secs_f64(),
         )?;
         Ok(())
@@ -195,7 +84,6 @@ impl Lifecycle for TangentialIncrementDetector {
     }
 }
 
-#[typetag::serde(name = "tangential_increment")]
 impl SlipDetector for TangentialIncrementDetector {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
@@ -208,13 +96,14 @@ impl SlipDetector for TangentialIncrementDetector {
         estimates: &Estimates,
         slip: &mut [SlipEstimate],
     ) -> Result<(), StageError> {
-        let threshold = self.contact_threshold_n;
+        let p = &self.params;
+        let threshold = p.contact_threshold_n;
         let contacts = &estimates.contacts;
         let friction = &estimates.belief.friction;
         self.increments.update(
             contacts,
-            self.increment_fraction,
-            self.min_increase_n,
+            p.increment_fraction,
+            p.min_increase_n,
             |i, relative, increment_slip| {
                 let Some(out) = slip.get_mut(i) else {
                     return;
@@ -248,58 +137,128 @@ impl SlipDetector for TangentialIncrementDetector {
     }
 }
 
-gentlegrip_core::register_plugin!(TangentialIncrementDetector, kind: Detector,
+gentlegrip_core::register_plugin!(TangentialIncrementParams, kind: Detector,
     name: "tangential_increment",
     paper: "kaboli-deformable-dynamic-com (§III-B, Algorithm 1 lines 6-7, 25; δ = 5 %, Δt = 300 ms)",
     equation: "slip if |f_T(t)| − |f_T(t−Δt)| ≥ δ |f_T(t−Δt)|, or |f_T|/|f_N| ≥ μ_i once μ_i is known",
     summary: "slip from the growth of tangential force, then from the friction cone",
-    params: TangentialIncrementDetector::PARAMS);
+    params: TangentialIncrementParams::PARAMS);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gentlegrip_core::registry::{self, PluginKind};
+    use gentlegrip_core::{
+        CommandMode, FileBase, ForceLimit, GripperSpec, GripperState, Resources, SensorSpec,
+        TaskContext, TaskPhase, Time,
+    };
     use nalgebra::Vector3;
 
-    fn contact(ft: f64, fn_: f64) -> ContactEstimate {
-        let mut c = ContactEstimate::default();
-        c.set_force(Vector3::new(0.0, ft, fn_), 0.05);
-        c
+    /// A started detector for `fingers` fingers at 50 Hz with a two-tick window.
+    fn started(fingers: usize) -> (Box<dyn SlipDetector>, SensorSpec, GripperSpec) {
+        let toml = "type = \"tangential_increment\"\nwindow_s = 0.04";
+        let params: Box<dyn DetectorParams> = toml::from_str(toml).unwrap();
+        let mut d = params
+            .build(&BuildContext::new(&FileBase::default()))
+            .unwrap();
+        let sensor = SensorSpec::new("test", fingers, 333.0);
+        let gripper = GripperSpec {
+            model: "test".into(),
+            fingers,
+            command_mode: CommandMode::PositionCounts,
+            command_min: 0.0,
+            command_max: 255.0,
+            max_command_rate_hz: 100.0,
+            has_wrist: false,
+            wrist_limit_rad: 0.0,
+            force_limit: ForceLimit::Device { rate_hz: 1000.0 },
+        };
+        let mut resources = Resources::new();
+        let mut ctx = StartContext {
+            sensor: &sensor,
+            gripper: &gripper,
+            control_period: Time::from_millis(20),
+            resources: &mut resources,
+        };
+        d.start(&mut ctx).unwrap();
+        (d, sensor, gripper)
     }
 
-    #[test]
-    fn zero_or_negative_normal_force_forms_no_ratio() {
-        assert_eq!(force_ratio(1.0, 0.0, 0.05), None);
-        assert_eq!(force_ratio(1.0, -2.0, 0.05), None);
-        assert_eq!(force_ratio(1.0, f64::NAN, 0.05), None);
-        assert_eq!(force_ratio(1.0, 0.04, 0.05), None);
-        assert_eq!(force_ratio(1.0, 2.0, 0.05), Some(0.5));
-    }
-
-    #[test]
-    fn a_five_percent_rise_within_the_window_is_slip() {
-        let mut inc = TangentialIncrement::new(1, 0.3, 0.02).unwrap();
-        let mut seen = Vec::new();
-        // 15 ticks at 1.0 N fill the window; then 1.04 N (4 %) is not slip, 1.06 N is.
-        for k in 0..17 {
-            let ft = match k {
-                15 => 1.04,
-                16 => 1.06,
-                _ => 1.0,
-            };
-            inc.update(&[contact(ft, 3.0)], 0.05, 0.05, |_, _, s| seen.push(s));
+    /// One tick with per-finger (tangential, normal) forces in newtons.
+    fn tick(
+        d: &mut dyn SlipDetector,
+        specs: (&SensorSpec, &GripperSpec),
+        estimates: &mut Estimates,
+        forces: &[(f64, f64)],
+    ) -> Vec<SlipEstimate> {
+        for (c, &(t, n)) in estimates.contacts.iter_mut().zip(forces) {
+            c.set_force(Vector3::new(0.0, t, n), 0.05);
         }
-        assert!(!seen[..16].iter().any(|&s| s), "{seen:?}");
-        assert!(seen[16]);
+        let task = TaskContext::in_phase(TaskPhase::Hold);
+        let gripper = GripperState::new(forces.len());
+        let ctx = TickContext {
+            now: Time::ZERO,
+            period: Time::from_millis(20),
+            frame_fresh: true,
+            task: &task,
+            gripper: &gripper,
+            sensor: specs.0,
+            gripper_spec: specs.1,
+        };
+        let frame = TactileFrame::for_spec(specs.0);
+        let mut slip = vec![SlipEstimate::default(); forces.len()];
+        d.process(&ctx, &frame, estimates, &mut slip).unwrap();
+        slip
     }
 
     #[test]
-    fn tiny_loads_need_the_absolute_floor() {
-        let mut inc = TangentialIncrement::new(1, 0.1, 0.02).unwrap();
-        let mut last = false;
-        for k in 0..10 {
-            let ft = if k < 5 { 0.01 } else { 0.03 }; // +200 %, but only 20 mN
-            inc.update(&[contact(ft, 3.0)], 0.05, 0.05, |_, _, s| last = s);
+    fn registered_with_its_params() {
+        let d = registry::find(PluginKind::Detector, "tangential_increment").unwrap();
+        registry::check_descriptor(d).unwrap();
+        let bad = TangentialIncrementParams {
+            window_s: 0.0,
+            ..TangentialIncrementParams::default()
+        };
+        assert!(bad.build(&BuildContext::new(&FileBase::default())).is_err());
+    }
+
+    #[test]
+    fn a_rise_after_the_window_slips_and_a_finger_without_contact_reports_none() {
+        let (mut d, sensor, gripper) = started(2);
+        let mut e = Estimates::new(2);
+        let specs = (&sensor, &gripper);
+        for _ in 0..2 {
+            let s = tick(&mut *d, specs, &mut e, &[(1.0, 2.0), (1.0, 0.0)]);
+            assert_eq!(s[0].state, SlipState::Stable, "window filling");
+            assert_eq!(s[1].state, SlipState::NoContact);
         }
-        assert!(!last);
+        let s = tick(&mut *d, specs, &mut e, &[(1.5, 2.0), (1.0, 0.0)]);
+        assert_eq!(s[0].state, SlipState::Slipping, "+50 % within Δt");
+        assert_eq!((s[0].metric, s[0].severity), (0.75, 0.5));
+        assert_eq!((s[1].state, s[1].metric), (SlipState::NoContact, 0.0));
+    }
+
+    #[test]
+    fn once_mu_is_known_the_friction_cone_slips_without_an_increment() {
+        let (mut d, sensor, gripper) = started(1);
+        let mut e = Estimates::new(1);
+        let specs = (&sensor, &gripper);
+        e.belief.friction[0].set(0.5, 0.0, Time::ZERO);
+        let s = tick(&mut *d, specs, &mut e, &[(0.9, 2.0)]);
+        assert_eq!(s[0].state, SlipState::Stable, "0.45 < μ");
+        let s = tick(&mut *d, specs, &mut e, &[(1.0, 2.0)]);
+        assert_eq!(
+            s[0].state,
+            SlipState::Slipping,
+            "0.5 ≥ μ, window not yet full"
+        );
+        d.reset();
+        e.belief.friction[0] = Default::default();
+        let s = tick(&mut *d, specs, &mut e, &[(5.0, 2.0)]);
+        assert_eq!(
+            s[0].state,
+            SlipState::Stable,
+            "reset: window empty, μ unknown"
+        );
     }
 }
