@@ -3,45 +3,42 @@
 //! The object estimates of *kaboli-deformable-dynamic-com* (paper 001, §III-A,
 //! Algorithm 1 lines 15–16 and 31), as the `friction_weight` estimator:
 //!
-//! - **World-frame forces.** Each finger's pad-frame force (x lateral, y along the
-//!   pads, z = f_N normal) becomes a world-frame force (z up) from the finger's side
-//!   of the grasp and the grasp rotation θ the gripper reports
-//!   (`GripperState::grasp_rotation_rad`). With s_i = +1 for the finger that pushes
-//!   along the closing axis (finger A of the 3-finger gripper) and −1 for the
+//! - **World-frame forces** (each tick, before the detector). Each finger's pad-frame
+//!   force (x lateral, y along the pads, z = f_N normal) becomes a world-frame force
+//!   (z up) from the finger's side of the grasp and the grasp rotation θ the gripper
+//!   reports (`GripperState::grasp_rotation_rad`). With s_i = +1 for the finger that
+//!   pushes along the closing axis (finger A of the 3-finger gripper) and −1 for the
 //!   opposing ones, the force on the pad is
 //!   f_z = s_i f_N sin θ + f_y cos θ,  f_x = −s_i f_N cos θ + f_y sin θ,  f_y,world = f_x,pad,
 //!   so that |Σ_i f_z,i| is the object's weight in any stable grasp (paper 001 eqs 1, 3).
-//! - **Friction coefficient at the first slip**: μ_i ← |f_T,i| / |f_N,i| for every
-//!   finger in contact, when the tangential-increment test (the same
-//!   [`TangentialIncrement`] as the `tangential_increment` detector, δ = 5 %,
-//!   Δt = 300 ms) first fires; |W| ← |Σ f_z| at the same moment.
+//! - **Friction coefficient at the first slip** (after the detector, in the same tick):
+//!   μ_i ← |f_T,i| / |f_N,i| for every finger in contact, on the first tick the slip
+//!   detector reports a slip on any finger (with the `tangential_increment` detector:
+//!   δ = 5 % within Δt = 300 ms); |W| ← |Σ f_z| at the same moment.
 //! - **Weight in every stable state**: afterwards |W| ← |Σ f_z| on each tick where
-//!   every finger touches, no finger slips (increment or friction cone |f_T|/|f_N| ≥ μ_i)
-//!   and |Σ f_z| ≤ (1 + ε_W) |W|, with ε_W = 40 %.
+//!   every finger touches, the detector reports no slip (with `tangential_increment`:
+//!   neither the increment nor the friction cone |f_T|/|f_N| ≥ μ_i) and
+//!   |Σ f_z| ≤ (1 + ε_W) |W|, with ε_W = 40 % (§IV-C).
 //!
-//! Results go to the object belief: `friction[i]` (dimensionless) and `weight_n` (N).
+//! Results go to the object belief: `friction[i]` (dimensionless), `weight_n` (N) and
+//! `resultant_bound_n` = (1 + ε_W)|W| (N), the bound above which the grip is redundant.
+//! This estimator owns ε_W: the `kaboli_regulation` target relaxes the grip against
+//! `resultant_bound_n` instead of keeping a margin of its own. The slip decision comes
+//! from the pipeline's detector (required at build time), read in the estimator's
+//! after-slip phase, so the test runs once per tick, in the detector.
 //!
-//! | parameter | unit | default | source |
-//! |---|---|---|---|
-//! | `opposed_first_finger` | – | true | finger 0 opposes the others (Robotiq finger A) |
-//! | `increment_fraction` | 1 | 0.05 | δ (§IV-B) |
-//! | `window_s` | s | 0.3 | Δt (§IV-B) |
-//! | `min_increase_n` | N | 0.05 | ours, as in the detector |
-//! | `contact_threshold_n` | N | 0.05 | ours: no contact and no ratio at or below it |
-//! | `weight_margin` | 1 | 0.4 | ε_W = 40 % (§IV-C) |
+//! Parameters, with units and defaults: [`FrictionWeight`].
 //!
 //! Deviation, stated: Algorithm 1 also withholds the weight update while a finger is
 //! at the normal bound f̄_N; that bound belongs to the controller, so this estimator
 //! does not see it (at the bound the controller relaxes the finger within a tick).
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactEstimator, Estimates, Lifecycle, Provision, Requirement, StageError, StartContext,
-    TactileFrame, TickContext,
+    BuildContext, ContactEstimator, Estimates, EstimatorParams, Lifecycle, ObjectBelief,
+    ParamsError, Provision, Requirement, SlipEstimate, StageError, TactileFrame, TickContext, Time,
 };
-use gentlegrip_tangential_increment::{TangentialIncrement, contact_ratio, outside_cone};
+use gentlegrip_slip_tests::contact_ratio;
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
 /// The world-frame force on a pad from its pad-frame force, its side `s` (+1 or −1)
 /// and the grasp rotation `theta_rad`.
@@ -54,83 +51,21 @@ pub fn world_force(pad: Vector3<f64>, side: f64, theta_rad: f64) -> Vector3<f64>
     )
 }
 
-/// The estimator (`friction_weight`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct FrictionWeight {
-    /// Finger 0 pushes against all the others (default true).
-    pub opposed_first_finger: bool,
-    /// δ of the first-slip test (default 0.05).
-    pub increment_fraction: f64,
-    /// Δt of the first-slip test, s (default 0.3 s).
-    pub window_s: f64,
-    /// Smallest increase that counts, N (default 0.05 N).
-    pub min_increase_n: f64,
-    /// No contact (and no ratio) at or below this normal force, N (default 0.05 N).
-    pub contact_threshold_n: f64,
-    /// ε_W (default 0.4).
-    pub weight_margin: f64,
-    #[serde(skip)]
-    increments: TangentialIncrement,
-}
-
-impl Default for FrictionWeight {
-    fn default() -> Self {
-        FrictionWeight {
-            opposed_first_finger: true,
-            increment_fraction: 0.05,
-            window_s: 0.3,
-            min_increase_n: 0.05,
-            contact_threshold_n: 0.05,
-            weight_margin: 0.4,
-            increments: TangentialIncrement::default(),
-        }
+gentlegrip_core::params! {
+    /// The estimator (`friction_weight`), paper 001 §III-A. A stage without runtime
+    /// state: its parameters are the stage.
+    pub struct FrictionWeight {
+        /// Finger 0 pushes against all the others (finger A of the Robotiq 3-finger gripper).
+        pub opposed_first_finger: bool = true => flag,
+        /// No contact, and no friction ratio, at or below this normal force (ours).
+        pub contact_threshold_n: f64 = 0.05 => float("N", 0.0, 100.0),
+        /// ε_W: how far the resultant vertical force may exceed |W| and still count as
+        /// the weight (40 %, §IV-C); above (1 + ε_W)|W| the grip is redundant.
+        pub weight_margin: f64 = 0.4 => float("1", 0.0, 10.0),
     }
 }
 
 impl FrictionWeight {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::flag(
-            "opposed_first_finger",
-            true,
-            "finger 0 pushes against the others",
-        ),
-        ParamSpec::float(
-            "increment_fraction",
-            "1",
-            0.05,
-            0.0,
-            10.0,
-            "δ of the first-slip test",
-        ),
-        ParamSpec::float(
-            "window_s",
-            "s",
-            0.3,
-            0.001,
-            10.0,
-            "Δt of the first-slip test",
-        ),
-        ParamSpec::float(
-            "min_increase_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "smallest increase that counts",
-        ),
-        ParamSpec::float(
-            "contact_threshold_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "no contact at or below this normal force",
-        ),
-        ParamSpec::float("weight_margin", "1", 0.4, 0.0, 10.0, "ε_W"),
-    ];
-
     fn side(&self, finger: usize) -> f64 {
         if !self.opposed_first_finger || finger == 0 {
             1.0
@@ -138,33 +73,38 @@ impl FrictionWeight {
             -1.0
         }
     }
-}
 
-impl Lifecycle for FrictionWeight {
-    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        self.increments = TangentialIncrement::new(
-            ctx.sensor.fingers,
-            self.window_s,
-            ctx.control_period.as_secs_f64(),
-        )?;
-        Ok(())
-    }
-
-    fn reset(&mut self) {
-        self.increments.reset();
+    /// |W| ← `weight_n` (N), with the redundancy bound (1 + ε_W)|W| that goes with it.
+    fn set_weight(&self, belief: &mut ObjectBelief, weight_n: f64, now: Time) {
+        belief.weight_n.set(weight_n, 0.0, now);
+        let bound_n = (1.0 + self.weight_margin) * weight_n;
+        belief.resultant_bound_n.set(bound_n, 0.0, now);
     }
 }
 
 #[typetag::serde(name = "friction_weight")]
+impl EstimatorParams for FrictionWeight {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(self.clone()))
+    }
+}
+
+impl Lifecycle for FrictionWeight {}
+
 impl ContactEstimator for FrictionWeight {
     fn requirements(&self) -> Vec<Requirement> {
-        vec![Requirement::Estimate(Provision::ContactForce)]
+        vec![
+            Requirement::Estimate(Provision::ContactForce),
+            Requirement::SlipDetector,
+        ]
     }
 
     fn provides(&self) -> Vec<Provision> {
         vec![Provision::Friction, Provision::Weight]
     }
 
+    /// World-frame forces, for the detector and the target alike.
     fn process(
         &mut self,
         ctx: &TickContext<'_>,
@@ -172,50 +112,56 @@ impl ContactEstimator for FrictionWeight {
         estimates: &mut Estimates,
     ) -> Result<(), StageError> {
         let theta = ctx.gripper.grasp_rotation_rad;
-        let threshold = self.contact_threshold_n;
-        let mut sum_fz = 0.0;
-        let mut all_touch = !estimates.contacts.is_empty();
         for (i, c) in estimates.contacts.iter_mut().enumerate() {
+            if c.valid {
+                c.force_world_n = world_force(c.force_n, self.side(i), theta);
+            }
+        }
+        Ok(())
+    }
+
+    /// μ_i at the detector's first slip, |W| in every stable state after it.
+    fn after_slip(
+        &mut self,
+        ctx: &TickContext<'_>,
+        _frame: &TactileFrame,
+        slip: &[SlipEstimate],
+        estimates: &mut Estimates,
+    ) -> Result<(), StageError> {
+        let threshold = self.contact_threshold_n;
+        let contacts = &estimates.contacts;
+        let mut sum_fz = 0.0;
+        let mut all_touch = !contacts.is_empty();
+        for c in contacts {
             if !c.valid {
                 all_touch = false;
                 continue;
             }
-            c.force_world_n = world_force(c.force_n, self.side(i), theta);
             sum_fz += c.force_world_n.z;
             all_touch &= c.normal_n() > threshold;
         }
         let weight = sum_fz.abs();
-        let (fraction, floor) = (self.increment_fraction, self.min_increase_n);
-        let mut any_increment = false;
-        self.increments
-            .update(&estimates.contacts, fraction, floor, |_, _, slip| {
-                any_increment |= slip
-            });
+        let slipped = slip.iter().any(SlipEstimate::is_slipping);
         let now = ctx.now;
         let belief = &mut estimates.belief;
-        let contacts = &estimates.contacts;
         let known = belief.friction.iter().any(|mu| mu.known);
         if !known {
-            if any_increment {
+            if slipped {
                 for (mu, c) in belief.friction.iter_mut().zip(contacts) {
                     if let Some(r) = contact_ratio(c, threshold) {
                         mu.set(r, 0.0, now);
                     }
                 }
-                belief.weight_n.set(weight, 0.0, now);
+                self.set_weight(belief, weight, now);
             }
             return Ok(());
         }
-        let cone_slip = contacts
-            .iter()
-            .zip(&belief.friction)
-            .any(|(c, mu)| outside_cone(c, Some(mu), threshold));
         let within = belief
             .weight_n
             .get()
             .is_none_or(|w| weight <= (1.0 + self.weight_margin) * w);
-        if all_touch && !any_increment && !cone_slip && within {
-            belief.weight_n.set(weight, 0.0, now);
+        if all_touch && !slipped && within {
+            self.set_weight(belief, weight, now);
         }
         Ok(())
     }
@@ -223,13 +169,126 @@ impl ContactEstimator for FrictionWeight {
 
 gentlegrip_core::register_plugin!(FrictionWeight, kind: Estimator, name: "friction_weight",
     paper: "kaboli-deformable-dynamic-com (§III-A, Algorithm 1 lines 15-16, 31; ε_W = 40 %)",
-    equation: "μ_i ← |f_T,i|/|f_N,i| at the first slip; |W| ← |Σ_i f_z,i| when stable",
-    summary: "world-frame finger forces, friction coefficients and object weight",
+    equation: "μ_i ← |f_T,i|/|f_N,i| at the detector's first slip; |W| ← |Σ_i f_z,i| when stable and |Σ_i f_z,i| ≤ (1+ε_W)|W|",
+    summary: "world-frame finger forces, friction coefficients, object weight and its redundancy bound",
     params: FrictionWeight::PARAMS);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gentlegrip_core::registry::{self, PluginKind};
+    use gentlegrip_core::{
+        BeliefValue, CommandMode, ForceLimit, GripperSpec, GripperState, SensorSpec, SlipState,
+        TaskContext, TaskPhase,
+    };
+
+    const FINGERS: usize = 3;
+
+    /// One tick of both phases at `t_ms`, upright, with per-finger (pad y, normal)
+    /// forces in newtons and the detector's decision per finger.
+    fn tick(
+        fw: &mut FrictionWeight,
+        e: &mut Estimates,
+        t_ms: u64,
+        forces: [(f64, f64); 3],
+        slipping: [bool; 3],
+    ) {
+        let task = TaskContext::in_phase(TaskPhase::Hold);
+        let gripper = GripperState::new(FINGERS);
+        let sensor = SensorSpec::new("test", FINGERS, 333.0);
+        let spec = GripperSpec {
+            model: "test".into(),
+            fingers: FINGERS,
+            command_mode: CommandMode::PositionCounts,
+            command_min: 0.0,
+            command_max: 255.0,
+            max_command_rate_hz: 100.0,
+            has_wrist: false,
+            wrist_limit_rad: 0.0,
+            force_limit: ForceLimit::Device { rate_hz: 1000.0 },
+        };
+        let ctx = TickContext {
+            now: Time::from_millis(t_ms),
+            period: Time::from_millis(20),
+            frame_fresh: true,
+            task: &task,
+            gripper: &gripper,
+            sensor: &sensor,
+            gripper_spec: &spec,
+        };
+        let frame = TactileFrame::for_spec(&sensor);
+        for (c, (y, n)) in e.contacts.iter_mut().zip(forces) {
+            *c = Default::default();
+            c.set_force(Vector3::new(0.0, y, n), 0.05);
+        }
+        let slip = slipping.map(|s| SlipEstimate {
+            state: if s {
+                SlipState::Slipping
+            } else {
+                SlipState::Stable
+            },
+            ..SlipEstimate::default()
+        });
+        fw.process(&ctx, &frame, e).unwrap();
+        fw.after_slip(&ctx, &frame, &slip, e).unwrap();
+    }
+
+    #[test]
+    fn registered_and_needing_a_detector() {
+        let d = registry::find(PluginKind::Estimator, "friction_weight").unwrap();
+        registry::check_descriptor(d).unwrap();
+        assert!(
+            FrictionWeight::default()
+                .requirements()
+                .contains(&Requirement::SlipDetector)
+        );
+    }
+
+    #[test]
+    fn mu_and_the_weight_are_taken_at_the_detectors_first_slip() {
+        let mut fw = FrictionWeight::default();
+        let mut e = Estimates::new(FINGERS);
+        // Each pad carries 1 N downwards: |Σ f_z| = 3 N.
+        let hanging = [(-1.0, 2.0), (-1.0, 4.0), (-1.0, 0.0)];
+        tick(&mut fw, &mut e, 0, hanging, [false; 3]);
+        assert!(e.belief.friction.iter().all(|mu| !mu.known) && e.belief.weight_n.get().is_none());
+        tick(&mut fw, &mut e, 20, hanging, [false, true, false]);
+        let mu: Vec<_> = e.belief.friction.iter().map(BeliefValue::get).collect();
+        assert_eq!(
+            mu,
+            [Some(0.5), Some(0.25), None],
+            "every finger in contact, none without"
+        );
+        assert_eq!(e.belief.weight_n.get(), Some(3.0));
+        assert_eq!(e.belief.resultant_bound_n.get(), Some((1.0 + 0.4) * 3.0));
+        assert_eq!(e.belief.weight_n.stamp, Time::from_millis(20));
+    }
+
+    #[test]
+    fn the_weight_follows_stable_states_within_the_margin_only() {
+        let mut fw = FrictionWeight::default();
+        let mut e = Estimates::new(FINGERS);
+        let load = |y: f64| [(y, 2.0), (y, 2.0), (y, 2.0)];
+        tick(&mut fw, &mut e, 0, load(-1.0), [true, false, false]);
+        assert_eq!(e.belief.weight_n.get(), Some(3.0));
+        // Stable and within 40 %: |W| follows.
+        tick(&mut fw, &mut e, 20, load(-1.2), [false; 3]);
+        let w = e.belief.weight_n.get().unwrap();
+        assert!((w - 3.6).abs() < 1e-12, "{w}");
+        // Slipping, or a resultant above (1 + ε_W)|W|, or a finger off: |W| stays.
+        tick(&mut fw, &mut e, 40, load(-1.0), [false, false, true]);
+        tick(&mut fw, &mut e, 60, load(-2.0), [false; 3]);
+        tick(
+            &mut fw,
+            &mut e,
+            80,
+            [(-1.0, 2.0), (-1.0, 2.0), (0.0, 0.0)],
+            [false; 3],
+        );
+        assert_eq!(e.belief.weight_n.get(), Some(w));
+        assert_eq!(e.belief.resultant_bound_n.get(), Some((1.0 + 0.4) * w));
+        assert_eq!(e.belief.weight_n.stamp, Time::from_millis(20));
+    }
 
     #[test]
     fn upright_the_weight_is_the_sum_of_the_tangential_loads() {
