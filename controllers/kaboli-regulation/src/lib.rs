@@ -34,28 +34,20 @@
 //! `mode = "minimum_force"` (the paper's second baseline) runs the initialisation
 //! only and then holds the fingers where it left them.
 //!
-//! | parameter | unit | default | source |
-//! |---|---|---|---|
-//! | `algorithm` | – | 1 | Algorithm 1 or 2 |
-//! | `mode` | – | `"regulate"` | or `"minimum_force"` |
-//! | `contact_force_n` | N | 0.3 | f_Nε ∈ [0.2, 0.5] N (§IV-B) |
-//! | `normal_bound_n` | N | 3.0 | f̄_N ∈ [2, 5] N (§IV-C) |
-//! | `weight_margin` | 1 | 0.4 | ε_W = 40 % (§IV-C) |
-//! | `step_counts` | counts | 1 | one position count (§III-B) |
-//! | `closing_step_counts` | counts | 1 | counts per tick while first closing (Algorithm 1) |
-//! | `rotation_step_rad` | rad | 0.01 | Δθ per tick (ours; the paper gives none) |
-//! | `rotation_max_rad` | rad | π/2 | θ ≤ π/2 (Algorithm 2) |
-//! | `contact_threshold_n` | N | 0.05 | ours: no force ratio at or below it |
+//! Parameters, with units and defaults: [`KaboliRegulationParams`]. f_Nε ∈ [0.2, 0.5] N
+//! and f̄_N ∈ [2, 5] N are the paper's ranges (§IV-B/C, chosen per object); Δθ per
+//! tick is ours (the paper gives none). ε_W (40 %, §IV-C) is not a parameter here: the
+//! `friction_weight` estimator owns it and writes the bound (1 + ε_W)|W| to the object
+//! belief (`resultant_bound_n`), which rule 4 reads; the shared friction-cone test
+//! comes from `gentlegrip-slip-tests`.
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    CommandMode, ErrorKind, Estimates, FingerSetpoint, ForceTarget, Lifecycle, Provision,
-    Requirement, Setpoints, SlipEstimate, StageError, StartContext, TaskPhase, TickContext,
+    BuildContext, CommandMode, Estimates, FingerSetpoint, ForceTarget, Lifecycle, MAX_FINGERS,
+    ParamsError, Provision, Requirement, Setpoints, SlipEstimate, StageError, StartContext,
+    TargetParams, TaskPhase, TickContext,
 };
-use gentlegrip_tangential_increment::outside_cone;
+use gentlegrip_slip_tests::outside_cone;
 use serde::{Deserialize, Serialize};
-
-const MAX_FINGERS: usize = 5;
 
 /// Finger `i`'s normal force this tick, N (0 without a valid estimate).
 fn normal_n(estimates: &Estimates, i: usize) -> f64 {
@@ -98,31 +90,38 @@ enum Stage {
     Holding,
 }
 
-/// The regulation (`kaboli_regulation`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+gentlegrip_core::params! {
+    /// Parameters of [`KaboliRegulation`] (`kaboli_regulation`), paper 001 §III-B/C
+    /// and §IV-B/C.
+    pub struct KaboliRegulationParams {
+        /// Which controller runs after the initialisation: `"1"` (Algorithm 1) or `"2"`
+        /// (Algorithm 2).
+        pub algorithm: Algorithm = Algorithm::One => text("1"),
+        /// `"regulate"` (the initialisation, then the control loop) or `"minimum_force"`
+        /// (the paper's baseline: the initialisation only).
+        pub mode: Mode = Mode::Regulate => text("regulate"),
+        /// f_Nε: a finger at or below it has lost contact (0.2–0.5 N, §IV-B).
+        pub contact_force_n: f64 = 0.3 => float("N", 0.0, 100.0),
+        /// f̄_N: the normal bound against large deformation (2–5 N, §IV-C).
+        pub normal_bound_n: f64 = 3.0 => float("N", 0.0, 100.0),
+        /// Counts per move (one position count, §III-B).
+        pub step_counts: f64 = 1.0 => float("counts", 0.0, 255.0),
+        /// Counts per tick while first closing onto the object (one, as in Algorithm 1).
+        pub closing_step_counts: f64 = 1.0 => float("counts", 0.0, 255.0),
+        /// Δθ per tick (Algorithm 2; ours, the paper gives none).
+        pub rotation_step_rad: f64 = 0.01 => float("rad", 0.0, 1.0),
+        /// Largest θ (Algorithm 2: θ ≤ π/2).
+        pub rotation_max_rad: f64 = std::f64::consts::FRAC_PI_2 => float("rad", 0.0, std::f64::consts::PI),
+        /// No force ratio at or below this normal force (ours).
+        pub contact_threshold_n: f64 = 0.05 => float("N", 0.0, 100.0),
+    }
+}
+
+/// The regulation (`kaboli_regulation`): parameters plus the finger positions it
+/// commands and its stage in Algorithm 1.
+#[derive(Debug, Clone, PartialEq)]
 pub struct KaboliRegulation {
-    /// Algorithm 1 or 2 (default 1).
-    pub algorithm: Algorithm,
-    /// Regulate, or the minimum-force baseline (default regulate).
-    pub mode: Mode,
-    /// f_Nε, N (default 0.3 N).
-    pub contact_force_n: f64,
-    /// f̄_N, N (default 3 N).
-    pub normal_bound_n: f64,
-    /// ε_W (default 0.4).
-    pub weight_margin: f64,
-    /// Counts per move (default 1).
-    pub step_counts: f64,
-    /// Counts per tick while first closing onto the object (default 1).
-    pub closing_step_counts: f64,
-    /// Δθ per tick, rad (default 0.01 rad).
-    pub rotation_step_rad: f64,
-    /// Largest θ, rad (default π/2).
-    pub rotation_max_rad: f64,
-    /// No force ratio at or below this normal force, N (default 0.05 N).
-    pub contact_threshold_n: f64,
-    #[serde(skip)]
+    params: KaboliRegulationParams,
     state: State,
 }
 
@@ -134,76 +133,25 @@ struct State {
     limits: (f64, f64),
 }
 
-impl Default for KaboliRegulation {
-    fn default() -> Self {
-        KaboliRegulation {
-            algorithm: Algorithm::One,
-            mode: Mode::Regulate,
-            contact_force_n: 0.3,
-            normal_bound_n: 3.0,
-            weight_margin: 0.4,
-            step_counts: 1.0,
-            closing_step_counts: 1.0,
-            rotation_step_rad: 0.01,
-            rotation_max_rad: std::f64::consts::FRAC_PI_2,
-            contact_threshold_n: 0.05,
-            state: State::default(),
-        }
+#[typetag::serde(name = "kaboli_regulation")]
+impl TargetParams for KaboliRegulationParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ForceTarget>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(KaboliRegulation::new(self.clone())))
     }
 }
 
 impl KaboliRegulation {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::text("algorithm", "1", "\"1\" or \"2\""),
-        ParamSpec::text("mode", "regulate", "\"regulate\" or \"minimum_force\""),
-        ParamSpec::float(
-            "contact_force_n",
-            "N",
-            0.3,
-            0.0,
-            100.0,
-            "f_Nε: contact force",
-        ),
-        ParamSpec::float("normal_bound_n", "N", 3.0, 0.0, 100.0, "f̄_N: normal bound"),
-        ParamSpec::float("weight_margin", "1", 0.4, 0.0, 10.0, "ε_W"),
-        ParamSpec::float("step_counts", "counts", 1.0, 0.0, 255.0, "counts per move"),
-        ParamSpec::float(
-            "closing_step_counts",
-            "counts",
-            1.0,
-            0.0,
-            255.0,
-            "counts per tick while first closing",
-        ),
-        ParamSpec::float(
-            "rotation_step_rad",
-            "rad",
-            0.01,
-            0.0,
-            1.0,
-            "Δθ per tick (Algorithm 2)",
-        ),
-        ParamSpec::float(
-            "rotation_max_rad",
-            "rad",
-            std::f64::consts::FRAC_PI_2,
-            0.0,
-            std::f64::consts::PI,
-            "largest θ (Algorithm 2)",
-        ),
-        ParamSpec::float(
-            "contact_threshold_n",
-            "N",
-            0.05,
-            0.0,
-            100.0,
-            "no force ratio at or below this normal force",
-        ),
-    ];
+    /// A regulation with these parameters, fingers open (what `build` makes).
+    pub fn new(params: KaboliRegulationParams) -> Self {
+        KaboliRegulation {
+            params,
+            state: State::default(),
+        }
+    }
 
     fn step(&mut self, i: usize, sign: f64) {
-        self.move_by(i, sign * self.step_counts);
+        self.move_by(i, sign * self.params.step_counts);
     }
 
     fn move_by(&mut self, i: usize, counts: f64) {
@@ -214,27 +162,28 @@ impl KaboliRegulation {
 
     /// One tick of the control loop (Algorithm 1 lines 20–31 or Algorithm 2).
     fn regulate(&mut self, estimates: &Estimates, n: usize) {
+        let p = &self.params;
         let normal = |i: usize| normal_n(estimates, i);
         let cone = |i: usize| {
             outside_cone(
                 &estimates.contacts[i],
                 estimates.belief.friction.get(i),
-                self.contact_threshold_n,
+                p.contact_threshold_n,
             )
         };
         let lost: [bool; MAX_FINGERS] =
-            std::array::from_fn(|i| i < n && normal(i) <= self.contact_force_n);
+            std::array::from_fn(|i| i < n && normal(i) <= p.contact_force_n);
         if lost.iter().any(|&b| b) {
             (0..n).filter(|&i| lost[i]).for_each(|i| self.step(i, 1.0));
             return;
         }
         let bounded: [bool; MAX_FINGERS] =
-            std::array::from_fn(|i| i < n && normal(i) >= self.normal_bound_n);
+            std::array::from_fn(|i| i < n && normal(i) >= p.normal_bound_n);
         let slipping: [bool; MAX_FINGERS] = std::array::from_fn(|i| i < n && cone(i));
         if bounded.iter().any(|&b| b) {
-            if self.algorithm == Algorithm::Two && slipping.iter().any(|&s| s) {
+            if p.algorithm == Algorithm::Two && slipping.iter().any(|&s| s) {
                 self.state.theta_rad =
-                    (self.state.theta_rad + self.rotation_step_rad).min(self.rotation_max_rad);
+                    (self.state.theta_rad + p.rotation_step_rad).min(p.rotation_max_rad);
             } else {
                 (0..n)
                     .filter(|&i| bounded[i])
@@ -254,8 +203,9 @@ impl KaboliRegulation {
             .filter(|c| c.valid)
             .map(|c| c.force_world_n.z)
             .sum();
-        if let Some(w) = estimates.belief.weight_n.get()
-            && sum_fz.abs() > (1.0 + self.weight_margin) * w
+        // Rule 4 against (1 + ε_W)|W|, the bound the weight estimator writes with |W|.
+        if let Some(bound_n) = estimates.belief.resultant_bound_n.get()
+            && sum_fz.abs() > bound_n
             && let Some(im) = (0..n).max_by(|&a, &b| normal(a).total_cmp(&normal(b)))
         {
             self.step(im, -1.0);
@@ -265,9 +215,6 @@ impl KaboliRegulation {
 
 impl Lifecycle for KaboliRegulation {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        if ctx.gripper.fingers > MAX_FINGERS {
-            return Err(StageError::new(ErrorKind::OutOfRange, "at most 5 fingers"));
-        }
         self.state = State {
             limits: (ctx.gripper.command_min, ctx.gripper.command_max),
             ..State::default()
@@ -284,8 +231,8 @@ impl Lifecycle for KaboliRegulation {
     }
 }
 
-#[typetag::serde(name = "kaboli_regulation")]
 impl ForceTarget for KaboliRegulation {
+    /// Weight: |W| and the redundancy bound that comes with it (`friction_weight`).
     fn requirements(&self) -> Vec<Requirement> {
         let mut r = vec![
             Requirement::Estimate(Provision::ContactForce),
@@ -293,7 +240,7 @@ impl ForceTarget for KaboliRegulation {
             Requirement::Estimate(Provision::Weight),
             Requirement::CommandMode(CommandMode::PositionCounts),
         ];
-        if self.algorithm == Algorithm::Two {
+        if self.params.algorithm == Algorithm::Two {
             r.push(Requirement::Wrist);
         }
         r
@@ -331,8 +278,8 @@ impl ForceTarget for KaboliRegulation {
             }
             Stage::Closing => {
                 for i in 0..n {
-                    if normal(i) <= self.contact_force_n {
-                        self.move_by(i, self.closing_step_counts);
+                    if normal(i) <= self.params.contact_force_n {
+                        self.move_by(i, self.params.closing_step_counts);
                     }
                 }
             }
@@ -341,7 +288,7 @@ impl ForceTarget for KaboliRegulation {
                     // Algorithm 1 lines 15–18: re-grip one count. (Line 18 records the
                     // minimum normal forces, which neither algorithm reads afterwards.)
                     (0..n).for_each(|i| self.step(i, 1.0));
-                    self.state.stage = match self.mode {
+                    self.state.stage = match self.params.mode {
                         Mode::Regulate => Stage::Regulating,
                         Mode::MinimumForce => Stage::Holding,
                     };
@@ -355,22 +302,24 @@ impl ForceTarget for KaboliRegulation {
         for i in 0..n {
             out.fingers[i] = FingerSetpoint::Position(self.state.positions[i]);
         }
-        out.wrist_angle_rad = (self.algorithm == Algorithm::Two).then_some(self.state.theta_rad);
+        out.wrist_angle_rad =
+            (self.params.algorithm == Algorithm::Two).then_some(self.state.theta_rad);
         Ok(())
     }
 }
 
-gentlegrip_core::register_plugin!(KaboliRegulation, kind: Target, name: "kaboli_regulation",
-    paper: "kaboli-deformable-dynamic-com (§III-B/C, Algorithms 1 and 2; f_Nε 0.2-0.5 N, f̄_N 2-5 N, ε_W 40 %)",
+gentlegrip_core::register_plugin!(KaboliRegulationParams, kind: Target, name: "kaboli_regulation",
+    paper: "kaboli-deformable-dynamic-com (§III-B/C, Algorithms 1 and 2; f_Nε 0.2-0.5 N, f̄_N 2-5 N; ε_W 40 % from friction_weight)",
     equation: "per tick: contact → +1; |f_N| ≥ f̄_N → −1 (Alg 2: rotate if slipping); |f_T|/|f_N| ≥ μ → +1; |Σf_z| > (1+ε_W)|W| → −1 on argmax f_N",
     summary: "position-level slip correction and grip-force regulation of a 3-finger gripper",
-    params: KaboliRegulation::PARAMS);
+    params: KaboliRegulationParams::PARAMS);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gentlegrip_core::registry::{self, PluginKind};
     use gentlegrip_core::{
-        CommandMode, GripperSpec, GripperState, SensorSpec, SlipState, TaskContext, Time,
+        CommandMode, FileBase, GripperSpec, GripperState, SensorSpec, SlipState, TaskContext, Time,
     };
     use nalgebra::Vector3;
 
@@ -378,10 +327,10 @@ mod tests {
 
     /// A regulation already in its control loop, fingers at 100 counts, μ_i = 0.5, |W| = 2 N.
     fn regulating(algorithm: Algorithm) -> KaboliRegulation {
-        let mut r = KaboliRegulation {
+        let mut r = KaboliRegulation::new(KaboliRegulationParams {
             algorithm,
-            ..KaboliRegulation::default()
-        };
+            ..KaboliRegulationParams::default()
+        });
         r.state = State {
             stage: Stage::Regulating,
             positions: [START; MAX_FINGERS],
@@ -391,7 +340,8 @@ mod tests {
         r
     }
 
-    /// Estimates with per-finger (normal, tangential) forces in newtons and world z forces.
+    /// Estimates with per-finger (normal, tangential) forces in newtons and world z
+    /// forces, and the bound (1 + ε_W)|W| = 2.8 N that `friction_weight` would write.
     fn estimates(forces: [(f64, f64); 3], sum_fz_n: f64) -> Estimates {
         let mut e = Estimates::new(3);
         for (c, (n, t)) in e.contacts.iter_mut().zip(forces) {
@@ -402,6 +352,9 @@ mod tests {
             mu.set(0.5, 0.0, Time::ZERO);
         }
         e.belief.weight_n.set(2.0, 0.0, Time::ZERO);
+        e.belief
+            .resultant_bound_n
+            .set((1.0 + 0.4) * 2.0, 0.0, Time::ZERO);
         e
     }
 
@@ -442,6 +395,31 @@ mod tests {
         let mut r = regulating(Algorithm::One);
         r.regulate(&estimates([(2.0, 0.5), (1.0, 0.3), (1.0, 0.3)], 2.7), 3);
         assert_eq!(moved(&r), [0.0, 0.0, 0.0]);
+        // Nor without a bound from the weight estimator.
+        let mut r = regulating(Algorithm::One);
+        let mut e = estimates([(2.0, 0.5), (1.0, 0.3), (1.0, 0.3)], 3.0);
+        e.belief.resultant_bound_n = Default::default();
+        r.regulate(&e, 3);
+        assert_eq!(moved(&r), [0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn registered_with_its_params_and_built_from_them() {
+        let d = registry::find(PluginKind::Target, "kaboli_regulation").unwrap();
+        registry::check_descriptor(d).unwrap();
+        let files = FileBase::default();
+        let ctx = BuildContext::new(&files);
+        let two = KaboliRegulationParams {
+            algorithm: Algorithm::Two,
+            ..KaboliRegulationParams::default()
+        };
+        let reqs = two.build(&ctx).unwrap().requirements();
+        assert!(reqs.contains(&Requirement::Wrist), "{reqs:?}");
+        let too_far = KaboliRegulationParams {
+            rotation_max_rad: 4.0,
+            ..KaboliRegulationParams::default()
+        };
+        assert!(too_far.build(&ctx).is_err());
     }
 
     #[test]
@@ -458,11 +436,11 @@ mod tests {
         let bounded_and_slipping = estimates([(4.0, 0.5), (2.0, 1.5), (2.0, 0.5)], 2.0);
         r.regulate(&bounded_and_slipping, 3);
         assert_eq!(moved(&r), [0.0, 0.0, 0.0], "rotates instead of squeezing");
-        assert!((r.state.theta_rad - r.rotation_step_rad).abs() < 1e-12);
+        assert!((r.state.theta_rad - r.params.rotation_step_rad).abs() < 1e-12);
         for _ in 0..1000 {
             r.regulate(&bounded_and_slipping, 3);
         }
-        assert_eq!(r.state.theta_rad, r.rotation_max_rad);
+        assert_eq!(r.state.theta_rad, r.params.rotation_max_rad);
         // At the bound without slip it opens the bounded finger, as Algorithm 1 does.
         let mut r = regulating(Algorithm::Two);
         r.regulate(&estimates([(4.0, 0.5), (2.0, 0.5), (2.0, 0.5)], 2.0), 3);
@@ -527,10 +505,10 @@ mod tests {
     #[test]
     fn initialisation_closes_to_contact_then_releases_until_the_first_slip() {
         for mode in [Mode::Regulate, Mode::MinimumForce] {
-            let mut r = KaboliRegulation {
+            let mut r = KaboliRegulation::new(KaboliRegulationParams {
                 mode,
-                ..KaboliRegulation::default()
-            };
+                ..KaboliRegulationParams::default()
+            });
             r.state.limits = (0.0, 255.0);
             let (free, touching, outside_cone) = ((0.0, 0.0), (1.0, 0.0), (1.0, 0.9));
             assert_eq!(
