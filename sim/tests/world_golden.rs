@@ -109,8 +109,8 @@ fn jaw() -> Script {
     }
 }
 
-/// Robotiq 3-finger (counts): grasp under a force limit, lift, rotate by arm and
-/// wrist, shift the centre of mass and pour until the object twists out of the
+/// Robotiq 3-finger (counts): grasp under a force limit, lift and, while still
+/// rising, rotate by arm and wrist, shift the centre of mass and pour until the object twists out of the
 /// grasp (a torsional drop), open.
 fn robotiq() -> Script {
     let mut o = object("sloshing-cup");
@@ -149,7 +149,7 @@ fn robotiq() -> Script {
             }
         },
         drive: |k| Drive {
-            arm_speed_m_per_s: if within(k, 1100, 1500) { 0.1 } else { 0.0 },
+            arm_speed_m_per_s: if within(k, 1100, 1700) { 0.1 } else { 0.0 },
             rotation_rate_rad_per_s: if within(k, 1500, 1900) { 0.5 } else { 0.0 },
             com_shift_rate_m_per_s: if within(k, 1600, 2100) { 0.02 } else { 0.0 },
             pour_rate_kg_per_s: if within(k, 1700, 2100) { 0.2 } else { 0.0 },
