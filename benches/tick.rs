@@ -46,7 +46,7 @@ fn time_ticks(mut run: SimRun, warmup: u64, iters: u64) -> Duration {
 
 fn tick_latency(c: &mut Criterion) {
     let mut group = c.benchmark_group("tick");
-    for path in gentlegrip_cli::presets().expect("pipelines/ readable") {
+    for path in gentlegrip_experiments::presets::paths().expect("the presets are written out") {
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -60,7 +60,9 @@ fn tick_latency(c: &mut Criterion) {
 }
 
 fn world_real_time(c: &mut Criterion) {
-    let path = gentlegrip_cli::pipelines_dir().join("baseline-constant-force.toml");
+    let path = gentlegrip_experiments::presets::folder()
+        .expect("the presets are written out")
+        .join("baseline-constant-force.toml");
     let mut group = c.benchmark_group("world");
     group.sample_size(20);
     // One iteration = the whole 6 s grasp-lift-hold trial (6000 physics steps, 300 ticks).
@@ -156,9 +158,12 @@ fn tick_latency_paper000(c: &mut Criterion) {
     use gentlegrip_force_ratio::ForceRatioDetector;
     use gentlegrip_force_search::{ForceSearch, Method};
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
-    let cal =
-        Calibration::load(&gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"))
-            .expect("committed calibration loads");
+    let cal = Calibration::load(
+        &gentlegrip_experiments::presets::folder()
+            .expect("the presets are written out")
+            .join("calibration/magnetic-sim.json"),
+    )
+    .expect("committed calibration loads");
     let mut group = c.benchmark_group("tick");
     group.bench_function("paper000-g3-admittance", |b| {
         b.iter_custom(|iters| {

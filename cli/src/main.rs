@@ -1,9 +1,13 @@
 //! The `gentlegrip` command-line tool.
 
 use anyhow::{Context, Result, bail};
-use clap::{Parser, Subcommand};
-use gentlegrip_cli::commands;
-use gentlegrip_cli::outputs;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use gentlegrip_cli::commands::{self, experiment, experiment::cli_error};
+use gentlegrip_cli::progress::Bars;
+use gentlegrip_experiments::ProgressFn;
+use gentlegrip_experiments::evals::bts3;
+use gentlegrip_experiments::outputs;
+use gentlegrip_experiments::training::biotac_detector::{self as t, TrainSettings};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -120,9 +124,6 @@ enum Command {
     },
     /// List the built-in scenarios with their phases.
     Scenarios,
-    /// Reproduce a paper's evaluation (the paper issues add experiments here).
-    #[command(subcommand)]
-    Experiment(Experiment),
     /// Train and score a model on recorded data.
     #[command(subcommand)]
     Eval(Eval),
@@ -216,114 +217,6 @@ enum CalibrateSensor {
     Magnetic,
 }
 
-#[derive(Subcommand)]
-enum Experiment {
-    /// List the experiments this build can run.
-    List,
-    /// Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9.
-    GentleGrasping {
-        /// Trials per object and method (the paper: 15); at most 10,000.
-        #[arg(long, default_value_t = 15)]
-        trials: u64,
-        /// Seed of the experiment.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Only these objects (comma-separated names of the `gentle-grasping` catalog).
-        #[arg(long, value_delimiter = ',')]
-        objects: Vec<String>,
-        /// Folder for objects.csv, trials.csv, report.json and the Fig 9 plots.
-        #[arg(long, default_value = "results/gentle-grasping")]
-        out: PathBuf,
-        /// Worker threads (default: all cores; at most 256).
-        #[arg(long)]
-        threads: Option<usize>,
-    },
-    /// Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand.
-    MultiFinger {
-        /// Trials per object (the paper: 10); at most 10,000.
-        #[arg(long, default_value_t = 10)]
-        trials: u64,
-        /// Seed of the experiment.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Only these objects (comma-separated names of the `biotac-materials` catalog).
-        #[arg(long, value_delimiter = ',')]
-        objects: Vec<String>,
-        /// Folder for report.json and the force plots.
-        #[arg(long, default_value = "results/multi-finger")]
-        out: PathBuf,
-        /// Worker threads (default: all cores; at most 256).
-        #[arg(long)]
-        threads: Option<usize>,
-    },
-    /// Paper 004 Table 1: the LSTM detector for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz.
-    BiotacDetectorGrid {
-        /// Folder for every cell's weights and grid.json.
-        #[arg(long, default_value = "results/biotac-detector-grid")]
-        out: PathBuf,
-        /// Simulated episodes per object (at most 100).
-        #[arg(long, default_value_t = 3)]
-        episodes: u64,
-        /// Seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Cut a window every this many sensor samples.
-        #[arg(long, default_value_t = 10)]
-        every: usize,
-        /// Encoder–decoder epochs (ours: 10; the paper: 20).
-        #[arg(long, default_value_t = 10)]
-        autoencoder_epochs: usize,
-        /// Head epochs (ours: 20, as the paper).
-        #[arg(long, default_value_t = 20)]
-        head_epochs: usize,
-        /// Windows per batch (ours: 32; the paper: 5).
-        #[arg(long, default_value_t = 32)]
-        batch: usize,
-        /// Adam learning rate (ours: 1e-3; the paper: 1e-5).
-        #[arg(long, default_value_t = 1e-3)]
-        learning_rate: f64,
-    },
-    /// Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate,
-    /// drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6).
-    DeformableCom {
-        /// Trials per object, strategy and disturbance (the paper gives no count); at most 10,000.
-        #[arg(long, default_value_t = 5)]
-        trials: u64,
-        /// Seed of the experiment.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Only these objects (comma-separated names of the `deformable-com` catalog).
-        #[arg(long, value_delimiter = ',')]
-        objects: Vec<String>,
-        /// Folder for objects.csv, trials.csv, report.json and the Fig 5–7 plots.
-        #[arg(long, default_value = "results/deformable-com")]
-        out: PathBuf,
-        /// Worker threads (default: all cores; at most 256).
-        #[arg(long)]
-        threads: Option<usize>,
-    },
-}
-
-/// An experiment's options from its command line (progress bar on), with the
-/// worker pool sized.
-fn experiment_options(
-    trials: u64,
-    seed: u64,
-    objects: Vec<String>,
-    out: PathBuf,
-    threads: Option<usize>,
-) -> Result<gentlegrip_cli::experiments::Options> {
-    set_threads(threads)?;
-    outputs::ready_dir(&out)?;
-    Ok(gentlegrip_cli::experiments::Options {
-        trials,
-        seed,
-        objects,
-        out: Some(out),
-        progress: true,
-    })
-}
-
 /// The detector's optimiser settings from the command line.
 fn train_settings(
     autoencoder_epochs: usize,
@@ -331,8 +224,8 @@ fn train_settings(
     batch: usize,
     learning_rate: f64,
     seed: u64,
-) -> gentlegrip_lstm_slip_material::train::TrainSettings {
-    gentlegrip_lstm_slip_material::train::TrainSettings {
+) -> TrainSettings {
+    TrainSettings {
         autoencoder_epochs,
         head_epochs,
         batch,
@@ -378,13 +271,29 @@ macro_rules! emitln {
     ($($t:tt)*) => { write_out(&format!("{}\n", format!($($t)*))) };
 }
 
-/// Run a simulated experiment, print its report and the worker threads it used.
-fn print_experiment<R>(
-    opts: &gentlegrip_cli::experiments::Options,
-    run: fn(&gentlegrip_cli::experiments::Options) -> Result<R>,
-    text: fn(&R) -> String,
-) -> Result<()> {
-    emit!("{}", text(&run(opts)?));
+/// Run `work` with progress bars on stderr, cleared when it ends.
+fn with_bars<T>(work: impl FnOnce(&ProgressFn<'_>) -> T) -> T {
+    let bars = Bars::new(true);
+    let result = work(&|p| bars.update(p));
+    bars.finish();
+    result
+}
+
+/// `gentlegrip experiment …`: list the experiments, or run one and print its report.
+fn experiment(matches: &clap::ArgMatches) -> Result<()> {
+    let Some((name, sub)) = matches.subcommand() else {
+        bail!("name an experiment (see `gentlegrip experiment list`)");
+    };
+    if name == "list" {
+        emit!("{}", experiment::list_text());
+        return Ok(());
+    }
+    let e = gentlegrip_experiments::find(name)
+        .with_context(|| format!("unknown experiment `{name}`"))?;
+    let values = experiment::values(e, sub).map_err(cli_error)?;
+    set_threads(sub.get_one::<usize>("threads").copied())?;
+    let report = with_bars(|progress| e.run(&values, progress)).map_err(cli_error)?;
+    emit!("{}", report.text());
     emitln!("on {} worker thread(s)", rayon::current_num_threads());
     Ok(())
 }
@@ -405,9 +314,25 @@ fn init_logging(verbose: u8) {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    init_logging(cli.verbose);
-    match dispatch(cli.command) {
+    // `experiment`'s subcommands and flags come from the library's list; the
+    // other commands are declared here.
+    let matches = Cli::command()
+        .subcommand(experiment::command())
+        .get_matches();
+    let ran = match matches.subcommand() {
+        Some(("experiment", sub)) => {
+            init_logging(matches.get_count("verbose"));
+            experiment(sub)
+        }
+        _ => match Cli::from_arg_matches(&matches) {
+            Ok(cli) => {
+                init_logging(cli.verbose);
+                dispatch(cli.command)
+            }
+            Err(e) => e.exit(),
+        },
+    };
+    match ran {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", gentlegrip_cli::errors::error_text(&e));
@@ -592,70 +517,6 @@ fn dispatch(command: Command) -> Result<()> {
                 );
             }
         }
-        Command::Experiment(Experiment::List) => {
-            let cli = <Cli as clap::CommandFactory>::command();
-            emit!("{}", gentlegrip_cli::experiments::list_text(&cli));
-        }
-        Command::Experiment(Experiment::GentleGrasping {
-            trials,
-            seed,
-            objects,
-            out,
-            threads,
-        }) => {
-            use gentlegrip_cli::experiments::gentle_grasping as e;
-            let opts = experiment_options(trials, seed, objects, out, threads)?;
-            print_experiment(&opts, e::run, e::text)?;
-        }
-        Command::Experiment(Experiment::DeformableCom {
-            trials,
-            seed,
-            objects,
-            out,
-            threads,
-        }) => {
-            use gentlegrip_cli::experiments::deformable_com as e;
-            let opts = experiment_options(trials, seed, objects, out, threads)?;
-            print_experiment(&opts, e::run, e::text)?;
-        }
-        Command::Experiment(Experiment::MultiFinger {
-            trials,
-            seed,
-            objects,
-            out,
-            threads,
-        }) => {
-            use gentlegrip_cli::experiments::multi_finger as e;
-            let opts = experiment_options(trials, seed, objects, out, threads)?;
-            print_experiment(&opts, e::run, e::text)?;
-        }
-        Command::Experiment(Experiment::BiotacDetectorGrid {
-            out,
-            episodes,
-            seed,
-            every,
-            autoencoder_epochs,
-            head_epochs,
-            batch,
-            learning_rate,
-        }) => {
-            use gentlegrip_cli::experiments::biotac_detector_grid as g;
-            let report = g::run(&g::GridOptions {
-                out,
-                episodes,
-                seed,
-                every,
-                settings: train_settings(
-                    autoencoder_epochs,
-                    head_epochs,
-                    batch,
-                    learning_rate,
-                    seed,
-                ),
-                progress: true,
-            })?;
-            emit!("{}", g::text(&report));
-        }
         Command::Train(Train::BiotacDetector {
             out,
             episodes,
@@ -668,11 +529,8 @@ fn dispatch(command: Command) -> Result<()> {
             batch,
             learning_rate,
         }) => {
-            use gentlegrip_cli::training::biotac_detector as t;
-            let out = outputs::file_in(&out, "biotac-detector.bpk");
-            outputs::ready_file(&out)?;
-            let summary = t::train_detector(&t::TrainOptions {
-                out,
+            let options = t::TrainOptions {
+                out: outputs::file_in(&out, "biotac-detector.bpk"),
                 episodes,
                 seed,
                 window,
@@ -685,8 +543,9 @@ fn dispatch(command: Command) -> Result<()> {
                     learning_rate,
                     seed,
                 ),
-                progress: true,
-            })?;
+            };
+            let summary =
+                with_bars(|progress| t::train_detector(&options, progress)).map_err(cli_error)?;
             emit!("{}", t::train_text(&summary));
         }
         Command::Eval(Eval::BiotacDetector {
@@ -695,22 +554,15 @@ fn dispatch(command: Command) -> Result<()> {
             seed,
             every,
         }) => {
-            use gentlegrip_cli::training::biotac_detector as t;
-            let (arch, composition, scores) =
-                t::eval_detector(&weights, episodes, seed, every, true)?;
-            emit!(
-                "{}",
-                t::evaluation_text(
-                    &format!(
-                        "{} (l = {}, f = {:.1} Hz) on fresh simulated episodes",
-                        weights.display(),
-                        arch.window,
-                        100.0 / arch.stride as f64
-                    ),
-                    &composition,
-                    &scores
-                )
-            );
+            let options = t::EvalOptions {
+                weights,
+                episodes,
+                seed,
+                every,
+            };
+            let evaluation =
+                with_bars(|progress| t::eval_detector(&options, progress)).map_err(cli_error)?;
+            emit!("{}", evaluation.text());
         }
         Command::Eval(Eval::Bts3 {
             data,
@@ -719,15 +571,14 @@ fn dispatch(command: Command) -> Result<()> {
             out,
             threads,
         }) => {
-            use gentlegrip_cli::evals::bts3;
             set_threads(threads)?;
-            let report = bts3::run(&bts3::Options {
+            let options = bts3::Options {
                 data,
                 repeats,
                 trees,
                 out: Some(out),
-                progress: true,
-            })?;
+            };
+            let report = with_bars(|progress| bts3::run(&options, progress)).map_err(cli_error)?;
             emit!("{}", bts3::text(&report));
         }
     }

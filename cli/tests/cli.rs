@@ -58,7 +58,7 @@ fn check_prints_the_resolved_pipeline() {
 
 #[test]
 fn every_preset_passes_check_with_its_stages_started() {
-    for p in gentlegrip_cli::presets().unwrap() {
+    for p in gentlegrip_experiments::presets::paths().unwrap() {
         let o = gentlegrip(&["check", p.to_str().unwrap()]);
         assert!(o.status.success(), "{}: {}", p.display(), stderr(&o));
         assert!(
@@ -86,10 +86,18 @@ fn check_and_run_refuse(name: &str, text: &str, key: &str, needle: &str) {
 
 #[test]
 fn check_refuses_what_run_refuses_at_start() {
-    let preset_text =
-        |name: &str| std::fs::read_to_string(gentlegrip_cli::pipelines_dir().join(name)).unwrap();
+    let preset_text = |name: &str| {
+        std::fs::read_to_string(
+            gentlegrip_experiments::presets::folder()
+                .unwrap()
+                .join(name),
+        )
+        .unwrap()
+    };
     // The LSTM detector without its `weights` key.
-    let models = gentlegrip_cli::pipelines_dir().join("../models/");
+    let models = gentlegrip_experiments::presets::folder()
+        .unwrap()
+        .join("../models/");
     let lstm = preset_text("biotac-lstm-pid.toml").replace(
         "type = \"lstm_slip\"                  # eq 3: non-contact / contact / slip\nweights = \"../models/biotac-detector.bpk\"",
         "type = \"lstm_slip\"",
@@ -119,7 +127,9 @@ fn check_refuses_what_run_refuses_at_start() {
     // A calibration of 3 taxels for the 4-taxel magnetic fingertip.
     let mut cal: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
-            gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"),
+            gentlegrip_experiments::presets::folder()
+                .unwrap()
+                .join("calibration/magnetic-sim.json"),
         )
         .unwrap(),
     )
@@ -178,8 +188,12 @@ fn assert_located_failure(o: &Output, file: &std::path::Path, needles: &[&str]) 
 }
 
 fn base() -> String {
-    std::fs::read_to_string(gentlegrip_cli::pipelines_dir().join("baseline-constant-force.toml"))
-        .unwrap()
+    std::fs::read_to_string(
+        gentlegrip_experiments::presets::folder()
+            .unwrap()
+            .join("baseline-constant-force.toml"),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -316,6 +330,43 @@ fn gentle_grasping_experiment_reports_and_plots() {
     let bad = gentlegrip(&["experiment", "gentle-grasping", "--objects", "unicorn"]);
     assert!(!bad.status.success());
     assert!(stderr(&bad).contains("unicorn"), "{}", stderr(&bad));
+}
+
+#[test]
+fn an_experiment_runs_from_any_folder_on_the_built_in_presets() {
+    // The presets and the files they name are built into the binary: nothing is
+    // read from the source tree, so this holds after `cargo install` too.
+    let cwd = std::env::temp_dir().join(format!("gentlegrip-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(&cwd).unwrap();
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gentlegrip"))
+            .current_dir(&cwd)
+            .args([
+                "experiment",
+                "gentle-grasping",
+                "--trials",
+                "1",
+                "--objects",
+                "orange",
+                "--out",
+                "out",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("3 trials in"), "{}", stdout(&o));
+    assert!(cwd.join("out/report.json").is_file());
+    // `--pipelines` takes them from a folder instead, here one that has none.
+    let o = run(&["--pipelines", "no-such-folder"]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("no-such-folder/gentle-g1.toml"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -958,7 +1009,9 @@ fn calibrate_magnetic_reports_scores_and_regenerates_the_committed_file() {
     }
     let fresh = gentlegrip_polynomial_calibration::Calibration::load(&out).unwrap();
     let committed = gentlegrip_polynomial_calibration::Calibration::load(
-        &gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"),
+        &gentlegrip_experiments::presets::folder()
+            .unwrap()
+            .join("calibration/magnetic-sim.json"),
     )
     .unwrap();
     assert_eq!(

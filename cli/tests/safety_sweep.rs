@@ -52,7 +52,7 @@ struct Preset {
 }
 
 fn presets() -> Vec<Preset> {
-    let paths = gentlegrip_cli::presets().unwrap();
+    let paths = gentlegrip_experiments::presets::paths().unwrap();
     assert!(paths.len() >= 10, "{} presets", paths.len());
     paths
         .into_iter()

@@ -81,7 +81,7 @@ fn the_counter_sees_allocations() {
 
 #[test]
 fn every_preset_ticks_without_allocating() {
-    let presets = gentlegrip_cli::presets().expect("pipelines/ is readable");
+    let presets = gentlegrip_experiments::presets::paths().expect("the presets are written out");
     assert!(!presets.is_empty(), "no presets found");
     for path in presets {
         let config = PipelineConfig::load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -168,9 +168,12 @@ fn paper_000_stages_tick_without_allocating() {
     use gentlegrip_force_search::{ForceSearch, Method};
     use gentlegrip_magnetic::SimMagnetic2x2;
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
-    let cal =
-        Calibration::load(&gentlegrip_cli::pipelines_dir().join("calibration/magnetic-sim.json"))
-            .unwrap();
+    let cal = Calibration::load(
+        &gentlegrip_experiments::presets::folder()
+            .unwrap()
+            .join("calibration/magnetic-sim.json"),
+    )
+    .unwrap();
     for method in [Method::G1, Method::G2, Method::G3] {
         let builder = gentlegrip_core::PipelineBuilder::new(
             Box::new(SimMagnetic2x2::default()),

@@ -1,10 +1,10 @@
 //! `gentlegrip batch`: pipelines × objects × trials in parallel, with CSV, JSON and a summary table.
 
-use crate::csv_table::CsvTable;
-use crate::experiments::pm;
 use anyhow::{Context, Result};
+use gentlegrip_experiments::csv_rows::{self, RowWriter, display};
+use gentlegrip_experiments::text::pm;
 use gentlegrip_sim::batch::{self, Grid, PipelineSource, Summarizer, SummaryRow};
-use gentlegrip_sim::{ObjectSpec, Scenario, TraceRow, TrialOutcome};
+use gentlegrip_sim::{ObjectSpec, Scenario, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -38,21 +38,6 @@ pub fn trial_bar(trials: usize, show: bool) -> ProgressBar {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar
-}
-
-/// Run `specs` in parallel behind a progress bar (shown when `progress`), each
-/// trial reduced by `reduce` on its worker; returns the results in `specs` order
-/// and the wall time, s.
-pub fn run_trials_timed<T: Send>(
-    specs: &[batch::TrialSpec],
-    progress: bool,
-    reduce: impl Fn(TrialOutcome, Vec<TraceRow>) -> T + Sync,
-) -> Result<(Vec<T>, f64)> {
-    let bar = trial_bar(specs.len(), progress);
-    let started = Instant::now();
-    let results = batch::run_trials_map(specs, &|done, _| bar.set_position(done as u64), reduce);
-    bar.finish_and_clear();
-    Ok((results?, started.elapsed().as_secs_f64()))
 }
 
 /// Run every pipeline on every object `trials` times (1..=[`batch::MAX_TRIALS`])
@@ -111,12 +96,90 @@ fn close_after(files: Option<TrialFiles>, ran: Result<()>) -> Result<()> {
     ran.and(closed)
 }
 
-/// The header of `trials.csv`.
-const TRIALS_CSV_HEADER: &str = "pipeline,object,seed,success,lifted,broken,dropped,f_g_n,t_g_s,minimum_force_n,overload_n,max_grip_force_n,squeeze_work_j,excess_impulse_n_s,max_deformation_pct,slip_distance_m,interventions,faulted_ticks";
+/// A row of `trials.csv`: one trial's outcome.
+#[derive(Serialize)]
+struct TrialCsvRow<'a> {
+    pipeline: &'a str,
+    object: &'a str,
+    seed: u64,
+    success: bool,
+    lifted: bool,
+    broken: bool,
+    dropped: bool,
+    #[serde(serialize_with = "display")]
+    f_g_n: f64,
+    #[serde(serialize_with = "display")]
+    t_g_s: f64,
+    #[serde(serialize_with = "display")]
+    minimum_force_n: f64,
+    #[serde(serialize_with = "display")]
+    overload_n: f64,
+    #[serde(serialize_with = "display")]
+    max_grip_force_n: f64,
+    #[serde(serialize_with = "display")]
+    squeeze_work_j: f64,
+    #[serde(serialize_with = "display")]
+    excess_impulse_n_s: f64,
+    #[serde(serialize_with = "display")]
+    max_deformation_pct: f64,
+    #[serde(serialize_with = "display")]
+    slip_distance_m: f64,
+    interventions: u64,
+    faulted_ticks: u64,
+}
+
+impl<'a> TrialCsvRow<'a> {
+    fn of(o: &'a TrialOutcome) -> Self {
+        TrialCsvRow {
+            pipeline: &o.pipeline,
+            object: &o.object,
+            seed: o.seed,
+            success: o.success,
+            lifted: o.lifted,
+            broken: o.broken,
+            dropped: o.dropped,
+            f_g_n: o.mean_hold_force_n,
+            t_g_s: o.time_to_grip_s,
+            minimum_force_n: o.minimum_force_n,
+            overload_n: o.overload_n,
+            max_grip_force_n: o.max_grip_force_n,
+            squeeze_work_j: o.squeeze_work_j,
+            excess_impulse_n_s: o.excess_impulse_n_s,
+            max_deformation_pct: o.max_deformation_pct,
+            slip_distance_m: o.slip_distance_m,
+            interventions: o.interventions.total(),
+            faulted_ticks: o.faulted_ticks,
+        }
+    }
+}
+
+/// A row of `summary.csv`: one pipeline on one object.
+#[derive(Serialize)]
+struct SummaryCsvRow<'a> {
+    pipeline: &'a str,
+    object: &'a str,
+    trials: usize,
+    #[serde(serialize_with = "display")]
+    success_rate: f64,
+    broken: usize,
+    dropped: usize,
+    #[serde(serialize_with = "display")]
+    f_g_mean_n: f64,
+    #[serde(serialize_with = "display")]
+    f_g_sd_n: f64,
+    #[serde(serialize_with = "display")]
+    t_g_mean_s: f64,
+    #[serde(serialize_with = "display")]
+    t_g_sd_s: f64,
+    #[serde(serialize_with = "display")]
+    overload_mean_n: f64,
+    #[serde(serialize_with = "display")]
+    max_deformation_mean_pct: f64,
+}
 
 /// `trials.csv` and `trials.json`, written one trial at a time.
 struct TrialFiles {
-    csv: CsvTable<BufWriter<File>>,
+    csv: RowWriter<BufWriter<File>>,
     json: JsonArray<BufWriter<File>>,
     paths: [PathBuf; 2],
 }
@@ -131,8 +194,7 @@ impl TrialFiles {
                 .map(BufWriter::new)
                 .with_context(|| format!("cannot write {}", p.display()))
         };
-        let csv = CsvTable::to_writer(open(&paths[0])?, TRIALS_CSV_HEADER)
-            .with_context(|| format!("cannot write {}", paths[0].display()))?;
+        let csv = RowWriter::new(open(&paths[0])?);
         let json = JsonArray::new(open(&paths[1])?);
         Ok(TrialFiles { csv, json, paths })
     }
@@ -140,26 +202,7 @@ impl TrialFiles {
     /// Append one trial to both files.
     fn push(&mut self, o: &TrialOutcome) -> Result<()> {
         self.csv
-            .row(&[
-                &o.pipeline,
-                &o.object,
-                &o.seed,
-                &o.success,
-                &o.lifted,
-                &o.broken,
-                &o.dropped,
-                &o.mean_hold_force_n,
-                &o.time_to_grip_s,
-                &o.minimum_force_n,
-                &o.overload_n,
-                &o.max_grip_force_n,
-                &o.squeeze_work_j,
-                &o.excess_impulse_n_s,
-                &o.max_deformation_pct,
-                &o.slip_distance_m,
-                &o.interventions.total(),
-                &o.faulted_ticks,
-            ])
+            .row(&TrialCsvRow::of(o))
             .with_context(|| format!("cannot write {}", self.paths[0].display()))?;
         self.json
             .push(o)
@@ -258,27 +301,22 @@ pub fn table(rows: &[SummaryRow]) -> String {
 /// Write `summary.csv` and `summary.json` into `dir` (created by [`run`], which
 /// wrote `trials.csv` and `trials.json` there as the trials ran).
 pub fn write_summary(dir: &Path, report: &BatchReport) -> Result<()> {
-    let mut summary = CsvTable::new(
-        "pipeline,object,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,overload_mean_n,max_deformation_mean_pct",
-    )?;
-    for r in &report.summary {
-        summary.row(&[
-            &r.pipeline,
-            &r.object,
-            &r.trials,
-            &r.success_rate,
-            &r.broken,
-            &r.dropped,
-            &r.f_g_mean_n,
-            &r.f_g_sd_n,
-            &r.t_g_mean_s,
-            &r.t_g_sd_s,
-            &r.overload_mean_n,
-            &r.max_deformation_mean_pct,
-        ])?;
-    }
+    let summary = csv_rows::to_text(report.summary.iter().map(|r| SummaryCsvRow {
+        pipeline: &r.pipeline,
+        object: &r.object,
+        trials: r.trials,
+        success_rate: r.success_rate,
+        broken: r.broken,
+        dropped: r.dropped,
+        f_g_mean_n: r.f_g_mean_n,
+        f_g_sd_n: r.f_g_sd_n,
+        t_g_mean_s: r.t_g_mean_s,
+        t_g_sd_s: r.t_g_sd_s,
+        overload_mean_n: r.overload_mean_n,
+        max_deformation_mean_pct: r.max_deformation_mean_pct,
+    }))?;
     let files = [
-        ("summary.csv", summary.finish()?),
+        ("summary.csv", summary),
         (
             "summary.json",
             serde_json::to_string_pretty(&report.summary)?,

@@ -1,10 +1,11 @@
 //! `gentlegrip calibrate magnetic`: fit paper 000's per-taxel cubic calibration.
 
-use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
+use gentlegrip_experiments::csv_rows::{self, display};
 use gentlegrip_magnetic::{MagneticModel, TAXELS, calibration_session};
 use gentlegrip_polynomial_calibration::{Calibration, Sample, fit, read_session_csv};
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -53,22 +54,36 @@ pub fn samples(source: &Source<'_>) -> Result<(Vec<Sample>, String)> {
     })
 }
 
+/// A row of a session CSV: one press of one taxel, field µT and force N.
+#[derive(Serialize)]
+struct SessionCsvRow {
+    taxel: usize,
+    #[serde(serialize_with = "display")]
+    bx_ut: f64,
+    #[serde(serialize_with = "display")]
+    by_ut: f64,
+    #[serde(serialize_with = "display")]
+    bz_ut: f64,
+    #[serde(serialize_with = "display")]
+    fx_n: f64,
+    #[serde(serialize_with = "display")]
+    fy_n: f64,
+    #[serde(serialize_with = "display")]
+    fz_n: f64,
+}
+
 /// Write samples as a session CSV.
 pub fn write_session(path: &Path, samples: &[Sample]) -> Result<()> {
-    let mut table = CsvTable::new("taxel,bx_ut,by_ut,bz_ut,fx_n,fy_n,fz_n")?;
-    for x in samples {
-        table.row(&[
-            &x.taxel,
-            &x.field_ut[0],
-            &x.field_ut[1],
-            &x.field_ut[2],
-            &x.force_n[0],
-            &x.force_n[1],
-            &x.force_n[2],
-        ])?;
-    }
-    std::fs::write(path, table.finish()?)
-        .with_context(|| format!("cannot write {}", path.display()))
+    let rows = samples.iter().map(|x| SessionCsvRow {
+        taxel: x.taxel,
+        bx_ut: x.field_ut[0],
+        by_ut: x.field_ut[1],
+        bz_ut: x.field_ut[2],
+        fx_n: x.force_n[0],
+        fy_n: x.force_n[1],
+        fz_n: x.force_n[2],
+    });
+    Ok(csv_rows::write_file(path, rows)?)
 }
 
 /// Fit and report; the report lists per-axis RMSE and R² on the test split.

@@ -3,6 +3,7 @@
 pub mod batch;
 pub mod calibrate;
 pub mod check;
+pub mod experiment;
 pub mod inputs;
 pub mod plugins;
 pub mod run;

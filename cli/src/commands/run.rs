@@ -1,12 +1,11 @@
 //! `gentlegrip run`: one grasp of the pipeline in the simulator.
 
-use crate::csv_table::CsvTable;
 use anyhow::{Context, Result};
 use gentlegrip_core::PipelineConfig;
-use gentlegrip_sim::{
-    GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TRACE_FINGERS, TraceRow, TrialOutcome,
-};
+use gentlegrip_experiments::csv_rows::{self, display};
+use gentlegrip_sim::{GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TraceRow, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
@@ -136,53 +135,100 @@ pub fn run(
     })
 }
 
+/// A row of the time series: one tick, with the normal and tangential force of
+/// each of the trace's three fingers ([`gentlegrip_sim::TRACE_FINGERS`]; a trace
+/// of another count fails to compile at [`TraceCsvRow::of`]).
+#[derive(Serialize)]
+struct TraceCsvRow {
+    #[serde(serialize_with = "display")]
+    t_s: f64,
+    #[serde(serialize_with = "display")]
+    true_force_n: f64,
+    #[serde(serialize_with = "display")]
+    measured_force_n: f64,
+    #[serde(serialize_with = "display")]
+    measured_load_n: f64,
+    #[serde(serialize_with = "display")]
+    slip_metric: f64,
+    slip_flag: u8,
+    #[serde(serialize_with = "display")]
+    target_force_n: f64,
+    #[serde(serialize_with = "display")]
+    friction_n: f64,
+    #[serde(serialize_with = "display")]
+    finger_pos_m: f64,
+    #[serde(serialize_with = "display")]
+    command_m: f64,
+    #[serde(serialize_with = "display")]
+    object_height_m: f64,
+    #[serde(serialize_with = "display")]
+    arm_height_m: f64,
+    #[serde(serialize_with = "display")]
+    slip_velocity_m_per_s: f64,
+    #[serde(serialize_with = "display")]
+    normal_0_n: f64,
+    #[serde(serialize_with = "display")]
+    tangential_0_n: f64,
+    #[serde(serialize_with = "display")]
+    normal_1_n: f64,
+    #[serde(serialize_with = "display")]
+    tangential_1_n: f64,
+    #[serde(serialize_with = "display")]
+    normal_2_n: f64,
+    #[serde(serialize_with = "display")]
+    tangential_2_n: f64,
+    any_slip: u8,
+    #[serde(serialize_with = "display")]
+    pad_separation_m: f64,
+    #[serde(serialize_with = "display")]
+    rotation_rad: f64,
+    #[serde(serialize_with = "display")]
+    mass_kg: f64,
+}
+
+impl TraceCsvRow {
+    fn of(r: &TraceRow) -> Self {
+        let [n0, n1, n2] = r.finger_normal_n;
+        let [t0, t1, t2] = r.finger_tangential_n;
+        TraceCsvRow {
+            t_s: r.t_s,
+            true_force_n: r.true_force_n,
+            measured_force_n: r.measured_force_n,
+            measured_load_n: r.measured_load_n,
+            slip_metric: r.slip_metric,
+            slip_flag: u8::from(r.slip_flag),
+            target_force_n: r.target_force_n,
+            friction_n: r.friction_n,
+            finger_pos_m: r.finger_pos_m,
+            command_m: r.command_m,
+            object_height_m: r.object_height_m,
+            arm_height_m: r.arm_height_m,
+            slip_velocity_m_per_s: r.slip_velocity_m_per_s,
+            normal_0_n: n0,
+            tangential_0_n: t0,
+            normal_1_n: n1,
+            tangential_1_n: t1,
+            normal_2_n: n2,
+            tangential_2_n: t2,
+            any_slip: u8::from(r.any_slip),
+            pad_separation_m: r.pad_separation_m,
+            rotation_rad: r.rotation_rad,
+            mass_kg: r.mass_kg,
+        }
+    }
+}
+
 /// Write the time series as CSV.
 pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
-    let mut header = String::from(
-        "t_s,true_force_n,measured_force_n,measured_load_n,slip_metric,slip_flag,target_force_n,friction_n,finger_pos_m,command_m,object_height_m,arm_height_m,slip_velocity_m_per_s",
-    );
-    for i in 0..TRACE_FINGERS {
-        let _ = write!(header, ",normal_{i}_n,tangential_{i}_n");
-    }
-    header.push_str(",any_slip,pad_separation_m,rotation_rad,mass_kg");
-    let mut table = CsvTable::new(&header)?;
-    for r in trace {
-        let mut fields: Vec<&dyn std::fmt::Display> = Vec::with_capacity(17 + 2 * TRACE_FINGERS);
-        let (slip_flag, any_slip) = (u8::from(r.slip_flag), u8::from(r.any_slip));
-        fields.extend([
-            &r.t_s as &dyn std::fmt::Display,
-            &r.true_force_n,
-            &r.measured_force_n,
-            &r.measured_load_n,
-            &r.slip_metric,
-            &slip_flag,
-            &r.target_force_n,
-            &r.friction_n,
-            &r.finger_pos_m,
-            &r.command_m,
-            &r.object_height_m,
-            &r.arm_height_m,
-            &r.slip_velocity_m_per_s,
-        ]);
-        for i in 0..TRACE_FINGERS {
-            fields.push(&r.finger_normal_n[i]);
-            fields.push(&r.finger_tangential_n[i]);
-        }
-        fields.extend([
-            &any_slip as &dyn std::fmt::Display,
-            &r.pad_separation_m,
-            &r.rotation_rad,
-            &r.mass_kg,
-        ]);
-        table.row(&fields)?;
-    }
-    std::fs::write(path, table.finish()?)
-        .with_context(|| format!("cannot write {}", path.display()))
+    Ok(csv_rows::write_file(
+        path,
+        trace.iter().map(TraceCsvRow::of),
+    )?)
 }
 
 /// Draw forces and heights over time as an SVG file.
 pub fn write_plot(path: &Path, title: &str, trace: &[TraceRow]) -> Result<()> {
-    use crate::plot::{Panel, Series, svg};
+    use gentlegrip_experiments::plot::{Panel, Series, svg};
     let pts = |f: fn(&TraceRow) -> f64| trace.iter().map(|r| (r.t_s, f(r))).collect::<Vec<_>>();
     let doc = svg(
         title,

@@ -10,9 +10,11 @@ pub fn gentlegrip(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-/// The path of the preset pipeline file `name`, as text.
+/// The path of the preset pipeline file `name` (in the library's copy of the
+/// built-in presets), as text.
 pub fn preset(name: &str) -> String {
-    gentlegrip_cli::pipelines_dir()
+    gentlegrip_experiments::presets::folder()
+        .unwrap()
         .join(name)
         .display()
         .to_string()

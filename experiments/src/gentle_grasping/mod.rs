@@ -1,4 +1,4 @@
-//! `gentlegrip experiment gentle-grasping`: paper 000's grasping experiment (§III-C).
+//! Experiment `gentle-grasping`: paper 000's grasping experiment (§III-C).
 //!
 //! The paper's protocol: 28 everyday objects (catalog `gentle-grasping`, in the
 //! paper's id order), 15 trials each, with G1 (fixed 1 N), G2 (fixed step δf = f_0/5)
@@ -18,16 +18,82 @@
 //! on the per-object success rate and on the per-object mean t_g (objects where
 //! both methods succeeded at least once), as in the paper's Fig 10.
 
-use super::pm;
-use crate::csv_table::CsvTable;
-use anyhow::{Context, Result};
-use gentlegrip_sim::batch::{self, PipelineSource, mean_sd, trial_seed};
+mod files;
+mod text;
+
+pub use files::fig9_svg;
+pub use text::text;
+
+use crate::error::Result;
+use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
+use crate::options::OptionValues;
+use crate::sim_options::{sim_specs, start_of_last};
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_sim::batch::{self, mean_sd, trial_seed};
 use gentlegrip_sim::stats::{Wilcoxon, wilcoxon_signed_rank};
 use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow, TrialOutcome};
 use serde::Serialize;
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
+
+pub use crate::sim_options::SimOptions as Options;
+
+/// Trials per object and method by default (the paper's 15).
+pub const DEFAULT_TRIALS: u64 = 15;
+
+/// The output folder by default.
+pub const DEFAULT_OUT: &str = "results/gentle-grasping";
+
+/// The options, as data.
+pub static OPTIONS: [ParamSpec; 5] = sim_specs(
+    DEFAULT_TRIALS,
+    "Trials per object and method (the paper: 15); at most 10,000.",
+    "Only these objects (comma-separated names of the `gentle-grasping` catalog).",
+    DEFAULT_OUT,
+    "Folder for objects.csv, trials.csv, report.json and the Fig 9 plots.",
+);
+
+/// The options at their defaults.
+pub fn default_options() -> Options {
+    Options::with_defaults(DEFAULT_TRIALS, DEFAULT_OUT)
+}
+
+/// The experiment, for [`crate::all`].
+pub struct GentleGrasping;
+
+impl Experiment for GentleGrasping {
+    fn name(&self) -> &'static str {
+        "gentle-grasping"
+    }
+    fn description(&self) -> &'static str {
+        "Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9"
+    }
+    fn options(&self) -> &'static [ParamSpec] {
+        &OPTIONS
+    }
+    fn run(
+        &self,
+        options: &OptionValues,
+        progress: &ProgressFn<'_>,
+    ) -> Result<Box<dyn ExperimentReport>> {
+        Ok(Box::new(run(&Options::from_values(options)?, progress)?))
+    }
+}
+
+impl ExperimentReport for Report {
+    fn to_json(&self) -> Result<serde_json::Value> {
+        json_of(self)
+    }
+    fn text(&self) -> String {
+        text(self)
+    }
+    fn files(&self) -> Vec<PathBuf> {
+        self.files.clone()
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
 
 /// The three methods, in the order of the paper's tables.
 pub const METHODS: [&str; 3] = ["G1", "G2", "G3"];
@@ -44,8 +110,6 @@ pub const PAPER_G1_BROKEN_IDS: [usize; 4] = [9, 11, 17, 21];
 
 /// Band around f_g that ends t_g.
 const T_G_BAND: f64 = 0.05;
-
-pub use super::Options;
 
 /// One trial, reduced to the paper's metrics.
 #[derive(Debug, Clone, Serialize)]
@@ -207,28 +271,17 @@ fn finite_mean(values: impl Iterator<Item = f64>) -> f64 {
     mean_sd(&v).0
 }
 
-/// Run the experiment.
-pub fn run(opts: &Options) -> Result<Report> {
+/// Run the experiment, reporting finished trials to `progress`.
+pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
+    opts.check(&OPTIONS)?;
     let catalog = Catalog::builtin("gentle-grasping")?;
     let scenario = Scenario::builtin("gentle-grasping")?;
-    let lift_start_s = scenario
-        .start_of_last(PhaseKind::Lift)
-        .context("scenario `gentle-grasping` has no lift phase")?
-        .as_secs_f64();
-    let hold_start_s = scenario
-        .start_of_last(PhaseKind::Hold)
-        .context("scenario `gentle-grasping` has no hold phase")?
-        .as_secs_f64();
+    let lift_start_s = start_of_last(&scenario, PhaseKind::Lift)?;
+    let hold_start_s = start_of_last(&scenario, PhaseKind::Hold)?;
     let objects = opts.objects_of(&catalog)?;
-    let presets = crate::pipelines_dir();
     let sources = METHODS
         .iter()
-        .map(|m| {
-            let path = presets.join(format!("gentle-{}.toml", m.to_lowercase()));
-            PipelineSource::load(&path)
-                .map(Arc::new)
-                .with_context(|| format!("cannot load the preset {}", path.display()))
-        })
+        .map(|m| opts.pipeline(&format!("gentle-{}", m.to_lowercase())))
         .collect::<Result<Vec<_>>>()?;
     let specs = batch::grid(
         &sources,
@@ -240,18 +293,17 @@ pub fn run(opts: &Options) -> Result<Report> {
     let fig9_seed = trial_seed(opts.seed, 0);
 
     // Each trial is reduced to its metrics on its worker; only Fig 9's traces are kept.
-    let (results, wall_s) =
-        crate::commands::batch::run_trials_timed(&specs, opts.progress, |outcome, trace| {
-            let method = METHODS
-                .iter()
-                .position(|m| outcome.pipeline == format!("gentle-{}", m.to_lowercase()))
-                .unwrap_or(0);
-            let metrics = trial_metrics(method, &outcome, &trace, lift_start_s, hold_start_s);
-            let keep = method > 0
-                && outcome.seed == fig9_seed
-                && FIG9_OBJECTS.contains(&outcome.object.as_str());
-            (metrics, keep.then_some(trace))
-        })?;
+    let (results, wall_s) = crate::trials::run_trials_timed(&specs, progress, |outcome, trace| {
+        let method = METHODS
+            .iter()
+            .position(|m| outcome.pipeline == format!("gentle-{}", m.to_lowercase()))
+            .unwrap_or(0);
+        let metrics = trial_metrics(method, &outcome, &trace, lift_start_s, hold_start_s);
+        let keep = method > 0
+            && outcome.seed == fig9_seed
+            && FIG9_OBJECTS.contains(&outcome.object.as_str());
+        (metrics, keep.then_some(trace))
+    })?;
 
     let mut metrics = Vec::with_capacity(results.len());
     let mut fig9: Vec<(String, usize, Vec<TraceRow>)> = Vec::new();
@@ -335,270 +387,9 @@ pub fn run(opts: &Options) -> Result<Report> {
         files: Vec::new(),
     };
     if let Some(dir) = &opts.out {
-        report.files = write_files(dir, &report, &metrics, &fig9)?;
+        report.files = files::write(dir, &report, &metrics, &fig9)?;
     }
     Ok(report)
-}
-
-fn write_files(
-    dir: &Path,
-    report: &Report,
-    metrics: &[TrialMetrics],
-    fig9: &[(String, usize, Vec<TraceRow>)],
-) -> Result<Vec<PathBuf>> {
-    let mut out = super::OutDir::create(dir)?;
-    let mut csv = CsvTable::new(
-        "id,object,fragile,method,trials,success_rate,broken,dropped,f_g_mean_n,f_g_sd_n,t_g_mean_s,t_g_sd_s,slip_ticks",
-    )?;
-    for r in &report.rows {
-        for (m, s) in r.methods.iter().enumerate() {
-            csv.row(&[
-                &r.id,
-                &r.object,
-                &r.fragile,
-                &METHODS[m],
-                &s.trials,
-                &s.success_rate,
-                &s.broken,
-                &s.dropped,
-                &s.f_g_n.0,
-                &s.f_g_n.1,
-                &s.t_g_s.0,
-                &s.t_g_s.1,
-                &s.slip_ticks,
-            ])?;
-        }
-    }
-    out.write("objects.csv", csv.finish()?)?;
-    let mut trials =
-        CsvTable::new("method,object,success,broken,dropped,f_g_n,t_g_s,slip_ticks,true_f_g_n")?;
-    for t in metrics {
-        trials.row(&[
-            &METHODS[t.method],
-            &t.object,
-            &t.success,
-            &t.broken,
-            &t.dropped,
-            &t.f_g_n,
-            &t.t_g_s,
-            &t.slip_ticks,
-            &t.true_f_g_n,
-        ])?;
-    }
-    out.write("trials.csv", trials.finish()?)?;
-    out.write(
-        "report.json",
-        serde_json::to_string_pretty(report).context("cannot encode the report")?,
-    )?;
-    for object in FIG9_OBJECTS {
-        let traces: Vec<(usize, &[TraceRow])> = fig9
-            .iter()
-            .filter(|(o, _, _)| o == object)
-            .map(|(_, m, t)| (*m, t.as_slice()))
-            .collect();
-        if !traces.is_empty() {
-            out.write(&format!("fig9-{object}.svg"), fig9_svg(object, &traces))?;
-        }
-    }
-    Ok(out.into_files())
-}
-
-/// The paper's Fig 9 for one object: f̂_d, f_y and f_z over time, one panel per method.
-pub fn fig9_svg(object: &str, traces: &[(usize, &[TraceRow])]) -> String {
-    use crate::plot::{Panel, Series, svg};
-    let titles: Vec<String> = traces
-        .iter()
-        .map(|(m, _)| format!("{} on {object}: fingertip forces (taxel mean)", METHODS[*m]))
-        .collect();
-    let panels: Vec<Panel<'_>> = traces
-        .iter()
-        .zip(&titles)
-        .map(|((_, trace), title)| {
-            let pts = |f: fn(&TraceRow) -> f64| -> Vec<(f64, f64)> {
-                trace.iter().map(|r| (r.t_s, f(r))).collect()
-            };
-            Panel {
-                title,
-                y_label: "force [N]",
-                series: vec![
-                    Series {
-                        name: "f_d (desired)",
-                        color: "#2ca02c",
-                        points: pts(|r| r.target_force_n),
-                    },
-                    Series {
-                        name: "f_z (normal)",
-                        color: "#1f77b4",
-                        points: pts(|r| r.measured_force_n),
-                    },
-                    Series {
-                        name: "f_y (lift load)",
-                        color: "#ff7f0e",
-                        points: pts(|r| r.measured_load_n),
-                    },
-                ],
-            }
-        })
-        .collect();
-    svg(
-        &format!("paper 000 Fig 9 reproduction: {object}"),
-        "time [s]",
-        &panels,
-    )
-}
-
-fn pct(v: f64) -> String {
-    format!("{:.0}%", 100.0 * v)
-}
-
-fn p_text(w: &Option<Wilcoxon>) -> String {
-    match w {
-        Some(w) => format!(
-            "p = {:.5} (n = {}, W = {:.1}, {})",
-            w.p_value,
-            w.n,
-            w.statistic + 0.0,
-            if w.exact { "exact" } else { "normal approx." }
-        ),
-        None => "not computable (no non-zero paired difference)".to_string(),
-    }
-}
-
-/// The report as text: the per-object table, the per-method summary, the tests and
-/// the paper's findings beside ours.
-pub fn text(report: &Report) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:>3} {:<15} {:>4} {:>11} {:>4} {:>11} {:>11} {:>4} {:>11} {:>11}",
-        "id", "object", "G1", "f_g [N]", "G2", "f_g [N]", "t_g [s]", "G3", "f_g [N]", "t_g [s]"
-    );
-    for r in &report.rows {
-        let [g1, g2, g3] = &r.methods;
-        let _ = writeln!(
-            s,
-            "{:>3} {:<15} {:>4} {:>11} {:>4} {:>11} {:>11} {:>4} {:>11} {:>11}{}",
-            r.id,
-            r.object,
-            pct(g1.success_rate),
-            pm(g1.f_g_n, 2),
-            pct(g2.success_rate),
-            pm(g2.f_g_n, 2),
-            pm(g2.t_g_s, 1),
-            pct(g3.success_rate),
-            pm(g3.f_g_n, 2),
-            pm(g3.t_g_s, 1),
-            if r.fragile {
-                format!(
-                    "  fragile; broken G1 {} G2 {} G3 {}",
-                    g1.broken, g2.broken, g3.broken
-                )
-            } else {
-                String::new()
-            }
-        );
-    }
-    let _ = writeln!(
-        s,
-        "(s_r: success rate; f_g: mean fingertip f_z over the final 4 s, taxel mean; t_g: lift start to f_z within 5 % of f_g; mean ± sd over successful trials)\n"
-    );
-    let _ = writeln!(
-        s,
-        "{:<6} {:>8} {:>15} {:>14} {:>16} {:>10} {:>10}",
-        "method",
-        "mean s_r",
-        "objects lifted",
-        "broken trials",
-        "fragile broken",
-        "mean f_g",
-        "mean t_g"
-    );
-    for m in &report.summary {
-        let _ = writeln!(
-            s,
-            "{:<6} {:>8} {:>12}/{:<2} {:>14} {:>16} {:>8.3} N {:>8.2} s",
-            m.method,
-            pct(m.mean_success_rate),
-            m.objects_with_success,
-            report.rows.len(),
-            m.broken_trials,
-            m.fragile_broken_ids.len(),
-            m.mean_f_g_n,
-            m.mean_t_g_s
-        );
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "Wilcoxon signed-rank, G2 vs G3 over objects (two-sided):\n  success rate: {}   paper Fig 10: p = {}\n  t_g ({} objects lifted by both): {}   paper Fig 10: p = {}",
-        p_text(&report.wilcoxon_success),
-        PAPER_P_VALUES.0,
-        report.t_g_pairs,
-        p_text(&report.wilcoxon_t_g),
-        PAPER_P_VALUES.1
-    );
-    let [g1, g2, g3] = [&report.summary[0], &report.summary[1], &report.summary[2]];
-    let fragile = report.rows.iter().filter(|r| r.fragile).count();
-    let ids = |v: &[usize]| {
-        v.iter()
-            .map(|i| format!("id{i}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let _ = writeln!(
-        s,
-        "\npaper 000 finding                              | this run"
-    );
-    let _ = writeln!(
-        s,
-        "G1 (1 N) breaks fragile items (ids 9, 11, 17, 21) | G1 broke {} of {} fragile objects at least once ({})",
-        g1.fragile_broken_ids.len(),
-        fragile,
-        ids(&g1.fragile_broken_ids)
-    );
-    let _ = writeln!(
-        s,
-        "G2 breaks none but fails some (ids 9, 11)        | G2 broke {} fragile objects ({}); lifted {}/{} objects, mean s_r {}",
-        g2.fragile_broken_ids.len(),
-        ids(&g2.fragile_broken_ids),
-        g2.objects_with_success,
-        report.rows.len(),
-        pct(g2.mean_success_rate)
-    );
-    let _ = writeln!(
-        s,
-        "G3: higher s_r than G2, lower t_g (p < 0.05)     | G3 mean s_r {} vs G2 {}; mean t_g {:.2} s vs {:.2} s; p = {} and {}",
-        pct(g3.mean_success_rate),
-        pct(g2.mean_success_rate),
-        g3.mean_t_g_s,
-        g2.mean_t_g_s,
-        report
-            .wilcoxon_success
-            .map_or("–".to_string(), |w| format!("{:.5}", w.p_value)),
-        report
-            .wilcoxon_t_g
-            .map_or("–".to_string(), |w| format!("{:.5}", w.p_value)),
-    );
-    let flags: Vec<String> = (0..3)
-        .map(|m| {
-            let mean = finite_mean(report.rows.iter().map(|r| r.methods[m].slip_ticks));
-            format!("{} {:.1}", METHODS[m], mean)
-        })
-        .collect();
-    let _ = writeln!(
-        s,
-        "\nslip-flagged ticks per trial after the lift began (what drives the search): {}",
-        flags.join(", ")
-    );
-    let _ = writeln!(
-        s,
-        "{} trials in {:.2} s wall",
-        report.trials_run, report.wall_s
-    );
-    for f in &report.files {
-        let _ = writeln!(s, "wrote {}", f.display());
-    }
-    s
 }
 
 #[cfg(test)]

@@ -1,14 +1,17 @@
-//! `gentlegrip train biotac-detector`, `gentlegrip eval biotac-detector` and
-//! `gentlegrip experiment biotac-detector-grid`: paper 004's online detection
-//! module trained on simulated BioTac episodes ([`super::biotac_data`]).
+//! Paper 004's online detection module trained on simulated BioTac episodes
+//! ([`super::biotac_data`]) and scored on fresh ones: the library behind
+//! `gentlegrip train biotac-detector`, `gentlegrip eval biotac-detector` and the
+//! `biotac-detector-grid` experiment.
 
 use super::biotac_data::{self, FEATURES, Windowing};
-use anyhow::{Context, Result, bail};
+use crate::error::{ExperimentError, Result};
+use crate::experiment::{Progress, ProgressFn};
 use gentlegrip_lstm_slip_material::files;
 use gentlegrip_lstm_slip_material::forward::Inference;
-use gentlegrip_lstm_slip_material::model::{Architecture, EVENTS, MATERIALS};
-use gentlegrip_lstm_slip_material::train::{self, Dataset, Evaluation, TrainReport, TrainSettings};
-use indicatif::{ProgressBar, ProgressStyle};
+use gentlegrip_lstm_slip_material::model::{Architecture, DetectorNet, EVENTS, MATERIALS};
+use gentlegrip_lstm_slip_material::train::{self, Dataset, Evaluation, TrainReport};
+
+pub use gentlegrip_lstm_slip_material::train::TrainSettings;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,8 +37,6 @@ pub struct TrainOptions {
     pub every: usize,
     /// Optimiser settings.
     pub settings: TrainSettings,
-    /// Show progress bars.
-    pub progress: bool,
 }
 
 /// Class counts of a dataset.
@@ -87,20 +88,6 @@ pub struct TrainSummary {
     pub wall_s: f64,
 }
 
-fn bar(len: u64, show: bool, what: &str) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::new(len);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{msg:>16} [{bar:30}] {pos}/{len} {elapsed_precise} (eta {eta})",
-    ) {
-        b.set_style(style.progress_chars("=> "));
-    }
-    b.set_message(what.to_string());
-    b
-}
-
 /// Split windows at random into (train, test) with `share` in test.
 pub fn split(d: &Dataset, share: f64, seed: u64) -> (Dataset, Dataset) {
     let order = gentlegrip_burn::shuffled(d.len(), seed);
@@ -114,38 +101,81 @@ pub fn split(d: &Dataset, share: f64, seed: u64) -> (Dataset, Dataset) {
     (train, test)
 }
 
-fn simulate(episodes: u64, seed: u64, cut: Windowing, progress: bool) -> Result<Dataset> {
-    if !(1..=biotac_data::MAX_EPISODES).contains(&episodes) {
-        bail!(
-            "--episodes {episodes} is outside 1..={}",
-            biotac_data::MAX_EPISODES
-        );
-    }
-    let b = bar(12 * episodes, progress, "simulating");
-    let data = biotac_data::build(episodes, seed, cut, &|n| b.set_position(n))?;
-    b.finish_and_clear();
-    Ok(data)
+fn simulate(
+    episodes: u64,
+    seed: u64,
+    cut: Windowing,
+    progress: &ProgressFn<'_>,
+) -> Result<Dataset> {
+    check_episodes(episodes)?;
+    let total = 12 * episodes;
+    let report = |done: u64| {
+        progress(Progress {
+            done,
+            total,
+            label: "simulating",
+            detail: "",
+        });
+    };
+    report(0);
+    biotac_data::build(episodes, seed, cut, &report)
 }
 
-/// Build the dataset, train, save, score.
-pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
-    if opts.every == 0 {
-        bail!("--every must be at least 1");
+/// Refuse episodes outside 1..=[`biotac_data::MAX_EPISODES`].
+fn check_episodes(episodes: u64) -> Result<()> {
+    if (1..=biotac_data::MAX_EPISODES).contains(&episodes) {
+        Ok(())
+    } else {
+        Err(ExperimentError::invalid(
+            "episodes",
+            format!("{episodes} is outside 1..={}", biotac_data::MAX_EPISODES),
+        ))
     }
-    // Everything the command line sets is checked before the episodes are simulated.
+}
+
+/// Refuse a window step `every` of 0.
+fn check_every(every: usize) -> Result<()> {
+    if every == 0 {
+        Err(ExperimentError::invalid("every", "0 is outside 1.."))
+    } else {
+        Ok(())
+    }
+}
+
+/// The allocation-free inference of a trained network.
+fn inference_of(arch: &Architecture, net: &DetectorNet, weights: &Path) -> Result<Inference> {
+    Inference::new(arch, net).ok_or_else(|| {
+        ExperimentError::data(
+            weights.display().to_string(),
+            "the trained encoder has no forget gate",
+        )
+    })
+}
+
+/// Build the dataset, train, save, score; reports the simulation and each epoch
+/// to `progress` (stages `simulating` and `training`, the loss as detail).
+pub fn train_detector(opts: &TrainOptions, progress: &ProgressFn<'_>) -> Result<TrainSummary> {
+    // Every option is checked, and the weights file shown writable, before the
+    // episodes are simulated.
+    check_every(opts.every)?;
+    check_episodes(opts.episodes)?;
     Architecture::new(FEATURES, opts.window, opts.stride)
         .validate()
         .map_err(|why| {
-            anyhow::anyhow!("--window {} --stride {}: {why}", opts.window, opts.stride)
+            ExperimentError::invalid(
+                "window",
+                format!("{} (stride {}): {why}", opts.window, opts.stride),
+            )
         })?;
     opts.settings.validate()?;
+    crate::outputs::ready_file(&opts.out)?;
     let started = Instant::now();
     let cut = Windowing {
         window: opts.window,
         stride: opts.stride,
         every: opts.every,
     };
-    let data = simulate(opts.episodes, opts.seed, cut, opts.progress)?;
+    let data = simulate(opts.episodes, opts.seed, cut, progress)?;
     tracing::info!(
         "simulated {} windows in {:.1} s",
         data.len(),
@@ -154,24 +184,28 @@ pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
     let (train_set, test_set) = split(&data, TEST_SHARE, opts.seed);
     let mut arch = Architecture::new(FEATURES, opts.window, opts.stride);
     let s = &opts.settings;
-    let b = bar(
-        (s.autoencoder_epochs + s.head_epochs) as u64,
-        opts.progress,
-        "training",
-    );
-    let trained = train::train(&mut arch, &train_set, s, &mut |stage, _, _, loss| {
-        b.set_message(format!("{stage} {loss:.4}"));
-        b.inc(1);
+    let total = (s.autoencoder_epochs + s.head_epochs) as u64;
+    let mut done = 0;
+    progress(Progress {
+        done,
+        total,
+        label: "training",
+        detail: "",
     });
-    b.finish_and_clear();
-    let (net, losses) = trained.with_context(|| {
-        format!(
-            "training for {} failed; nothing was written",
-            opts.out.display()
-        )
+    let trained = train::train(&mut arch, &train_set, s, &mut |stage, _, _, loss| {
+        done += 1;
+        progress(Progress {
+            done,
+            total,
+            label: "training",
+            detail: &format!("{stage} {loss:.4}"),
+        });
+    });
+    let (net, losses) = trained.map_err(|source| ExperimentError::TrainingFailed {
+        weights: opts.out.clone(),
+        source,
     })?;
-    let mut inference =
-        Inference::new(&arch, &net).context("the trained encoder has no forget gate")?;
+    let mut inference = inference_of(&arch, &net, &opts.out)?;
     files::save(&arch, net, &opts.out)?;
     let summary = TrainSummary {
         weights: opts.out.clone(),
@@ -185,34 +219,72 @@ pub fn train_detector(opts: &TrainOptions) -> Result<TrainSummary> {
         test_scores: train::evaluate(&mut inference, &test_set),
         wall_s: started.elapsed().as_secs_f64(),
     };
-    let metrics = opts.out.with_extension("metrics.json");
-    std::fs::write(
-        &metrics,
-        serde_json::to_string_pretty(&summary).context("cannot encode the metrics")?,
-    )
-    .with_context(|| format!("cannot write {}", metrics.display()))?;
+    crate::outputs::write_json(&opts.out.with_extension("metrics.json"), &summary)?;
     Ok(summary)
 }
 
-/// Score trained weights on fresh simulated episodes (seeds the training never used).
-pub fn eval_detector(
-    weights: &Path,
-    episodes: u64,
-    seed: u64,
-    every: usize,
-    progress: bool,
-) -> Result<(Architecture, Composition, Evaluation)> {
-    let (arch, net) = files::load(weights)?;
-    let mut inference =
-        Inference::new(&arch, &net).context("the trained encoder has no forget gate")?;
+/// What to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalOptions {
+    /// The weights file (`.bpk`, its `.json` architecture beside it).
+    pub weights: PathBuf,
+    /// Simulated episodes per object, 1..=[`biotac_data::MAX_EPISODES`].
+    pub episodes: u64,
+    /// Seed of the episodes (use one the training did not).
+    pub seed: u64,
+    /// A window is cut every this many sensor samples (at least 1).
+    pub every: usize,
+}
+
+/// A trained detector scored on fresh episodes.
+#[derive(Debug, Clone, Serialize)]
+pub struct DetectorEvaluation {
+    /// The weights file.
+    pub weights: PathBuf,
+    /// Its architecture.
+    pub architecture: Architecture,
+    /// Class counts of the fresh windows.
+    pub composition: Composition,
+    /// Accuracy and confusion matrices on them.
+    pub scores: Evaluation,
+}
+
+impl DetectorEvaluation {
+    /// Accuracy and both confusion matrices as text.
+    pub fn text(&self) -> String {
+        evaluation_text(
+            &format!(
+                "{} (l = {}, f = {:.1} Hz) on fresh simulated episodes",
+                self.weights.display(),
+                self.architecture.window,
+                100.0 / self.architecture.stride as f64
+            ),
+            &self.composition,
+            &self.scores,
+        )
+    }
+}
+
+/// Score trained weights on fresh simulated episodes (seeds the training never
+/// used), reporting the simulation to `progress`.
+pub fn eval_detector(opts: &EvalOptions, progress: &ProgressFn<'_>) -> Result<DetectorEvaluation> {
+    check_every(opts.every)?;
+    check_episodes(opts.episodes)?;
+    let (arch, net) = files::load(&opts.weights)?;
+    let mut inference = inference_of(&arch, &net, &opts.weights)?;
     let cut = Windowing {
         window: arch.window,
         stride: arch.stride,
-        every: every.max(1),
+        every: opts.every,
     };
-    let data = simulate(episodes, seed, cut, progress)?;
+    let data = simulate(opts.episodes, opts.seed, cut, progress)?;
     let scores = train::evaluate(&mut inference, &data);
-    Ok((arch, composition(&data), scores))
+    Ok(DetectorEvaluation {
+        weights: opts.weights.clone(),
+        architecture: arch,
+        composition: composition(&data),
+        scores,
+    })
 }
 
 fn matrix<const N: usize>(s: &mut String, names: &[&str; N], m: &[[usize; N]; N]) {

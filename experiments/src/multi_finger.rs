@@ -1,4 +1,4 @@
-//! `gentlegrip experiment multi-finger`: paper 004 §4.3 — 8 objects × 10 trials,
+//! Experiment `multi-finger`: paper 004 §4.3 — 8 objects × 10 trials,
 //! each grasped by the thumb, first and middle finger of the simulated torque hand,
 //! lifted, and disturbed by pushes and shakes; success = held (lifted, not dropped,
 //! not broken). The paper: 95 % (76 of 80; three failures on the metal mug, one on
@@ -11,16 +11,79 @@
 //! material and slip detection update f_d) and the GMM + PID loop with a fixed
 //! f_0 (`biotac-gmm-pid`), so the detection's contribution is measured.
 
-use super::Options;
-use anyhow::{Context, Result};
-use gentlegrip_sim::batch::{PipelineSource, TrialSpec, trial_seed};
+use crate::error::Result;
+use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
+use crate::options::OptionValues;
+use crate::outputs::OutDir;
+use crate::sim_options::sim_specs;
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_sim::batch::{TrialSpec, trial_seed};
 use gentlegrip_sim::{Catalog, PhaseKind, Scenario, TraceRow};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+pub use crate::sim_options::SimOptions as Options;
+
+/// Trials per object by default (the paper's 10).
+pub const DEFAULT_TRIALS: u64 = 10;
+
+/// The output folder by default.
+pub const DEFAULT_OUT: &str = "results/multi-finger";
+
+/// The options, as data.
+pub static OPTIONS: [ParamSpec; 5] = sim_specs(
+    DEFAULT_TRIALS,
+    "Trials per object (the paper: 10); at most 10,000.",
+    "Only these objects (comma-separated names of the `biotac-materials` catalog); the paper's eight by default.",
+    DEFAULT_OUT,
+    "Folder for report.json and the force plots.",
+);
+
+/// The options at their defaults.
+pub fn default_options() -> Options {
+    Options::with_defaults(DEFAULT_TRIALS, DEFAULT_OUT)
+}
+
+/// The experiment, for [`crate::all`].
+pub struct MultiFinger;
+
+impl Experiment for MultiFinger {
+    fn name(&self) -> &'static str {
+        "multi-finger"
+    }
+    fn description(&self) -> &'static str {
+        "Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand"
+    }
+    fn options(&self) -> &'static [ParamSpec] {
+        &OPTIONS
+    }
+    fn run(
+        &self,
+        options: &OptionValues,
+        progress: &ProgressFn<'_>,
+    ) -> Result<Box<dyn ExperimentReport>> {
+        Ok(Box::new(run(&Options::from_values(options)?, progress)?))
+    }
+}
+
+impl ExperimentReport for Report {
+    fn to_json(&self) -> Result<serde_json::Value> {
+        json_of(self)
+    }
+    fn text(&self) -> String {
+        text(self)
+    }
+    fn files(&self) -> Vec<PathBuf> {
+        self.files.clone()
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
 
 /// The eight objects: two per material of catalog `biotac-materials`.
 pub const OBJECTS: [&str; 8] = [
@@ -86,11 +149,12 @@ pub struct Report {
     /// Wall time, s.
     pub wall_s: f64,
     /// Files written.
-    pub files: Vec<std::path::PathBuf>,
+    pub files: Vec<PathBuf>,
 }
 
-/// Run the experiment.
-pub fn run(opts: &Options) -> Result<Report> {
+/// Run the experiment, reporting finished trials to `progress`.
+pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
+    opts.check(&OPTIONS)?;
     let catalog = Catalog::builtin("biotac-materials")?;
     let names: Vec<String> = if opts.objects.is_empty() {
         OBJECTS.iter().map(|s| s.to_string()).collect()
@@ -105,12 +169,7 @@ pub fn run(opts: &Options) -> Result<Report> {
     let base = Scenario::builtin("multi-finger-disturbance")?;
     let sources = PIPELINES
         .iter()
-        .map(|(_, p)| {
-            let path = crate::pipelines_dir().join(format!("{p}.toml"));
-            PipelineSource::load(&path)
-                .map(Arc::new)
-                .with_context(|| format!("cannot load the preset {}", path.display()))
-        })
+        .map(|(_, p)| opts.pipeline(p))
         .collect::<Result<Vec<_>>>()?;
     let mut specs = Vec::new();
     for source in &sources {
@@ -127,11 +186,10 @@ pub fn run(opts: &Options) -> Result<Report> {
         }
     }
     let plot_seed = trial_seed(opts.seed, 0);
-    let (results, wall_s) =
-        crate::commands::batch::run_trials_timed(&specs, opts.progress, |outcome, trace| {
-            let keep = outcome.seed == plot_seed && outcome.pipeline == PIPELINES[0].1;
-            (outcome, keep.then_some(trace))
-        })?;
+    let (results, wall_s) = crate::trials::run_trials_timed(&specs, progress, |outcome, trace| {
+        let keep = outcome.seed == plot_seed && outcome.pipeline == PIPELINES[0].1;
+        (outcome, keep.then_some(trace))
+    })?;
     let mut rows: Vec<Row> = objects
         .iter()
         .map(|o| Row {
@@ -174,13 +232,10 @@ fn write_files(
     dir: &Path,
     report: &Report,
     traces: &[(String, Vec<TraceRow>)],
-) -> Result<Vec<std::path::PathBuf>> {
+) -> Result<Vec<PathBuf>> {
     use crate::plot::{Panel, Series, svg};
-    let mut out = super::OutDir::create(dir)?;
-    out.write(
-        "report.json",
-        serde_json::to_string_pretty(report).context("cannot encode the report")?,
-    )?;
+    let mut out = OutDir::create(dir)?;
+    out.write_json("report.json", report)?;
     for (object, trace) in traces {
         let pts = |f: &dyn Fn(&TraceRow) -> f64| -> Vec<(f64, f64)> {
             trace.iter().map(|r| (r.t_s, f(r))).collect()

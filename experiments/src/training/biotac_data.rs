@@ -14,7 +14,7 @@
 //! 10–30 mm/s, so the pads slide along the object resting on the table (slip, as
 //! the paper's objects were dragged across the fingertips by hand) → open.
 
-use anyhow::{Context, Result};
+use crate::error::{ExperimentError, Result};
 use gentlegrip_biotac::{BioTacModel, SimBioTac};
 use gentlegrip_core::{
     ActuatorCommand, CommandMode, ContactFeed, Lifecycle, ReadStatus, Resources, StartContext,
@@ -32,11 +32,11 @@ pub const FEATURES: usize = 23;
 /// Relative speed above which a touching finger's window is "slip", m/s.
 pub const SLIP_SPEED_M_PER_S: f64 = 1e-3;
 
-/// Most episodes per object (`--episodes`): 100, 25 times the default.
+/// Most episodes per object (option `episodes`): 100, 25 times the default.
 pub const MAX_EPISODES: u64 = 100;
 
 /// Most values a dataset may hold: 2^28 f32 (1 GiB). Its size grows with the
-/// episodes, the window length and one over `--every`; past this the build stops
+/// episodes, the window length and one over `every`; past this the build stops
 /// with an error instead of exhausting memory.
 pub const MAX_DATASET_VALUES: usize = 1 << 28;
 
@@ -53,15 +53,12 @@ pub struct Windowing {
 
 /// The material index of an object's class.
 fn material_of(o: &ObjectSpec) -> Result<usize> {
-    MATERIALS
-        .iter()
-        .position(|m| *m == o.class)
-        .with_context(|| {
-            format!(
-                "object `{}` has class `{}`, not a material",
-                o.name, o.class
-            )
-        })
+    MATERIALS.iter().position(|m| *m == o.class).ok_or_else(|| {
+        ExperimentError::data(
+            format!("object `{}`", o.name),
+            format!("has class `{}`, not a material", o.class),
+        )
+    })
 }
 
 /// Run one episode and append its windows.
@@ -173,10 +170,13 @@ pub fn build(episodes: u64, seed: u64, cut: Windowing, progress: &dyn Fn(u64)) -
             let s = gentlegrip_sim::batch::trial_seed(seed, (k as u64) << 16 | e);
             episode(object, s, cut, &mut data)?;
             if data.values.len() > MAX_DATASET_VALUES {
-                anyhow::bail!(
-                    "the dataset outgrew {MAX_DATASET_VALUES} values (1 GiB) after {} windows; use fewer episodes, a shorter window or a larger --every",
-                    data.len()
-                );
+                return Err(ExperimentError::data(
+                    "the simulated dataset",
+                    format!(
+                        "outgrew {MAX_DATASET_VALUES} values (1 GiB) after {} windows; use fewer episodes, a shorter window or a larger `every`",
+                        data.len()
+                    ),
+                ));
             }
             done += 1;
             progress(done);

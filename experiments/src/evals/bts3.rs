@@ -1,4 +1,4 @@
-//! `gentlegrip eval bts3`: grasp stability (slipped vs held) from the BioTac SP
+//! The BTS3 evaluation (`gentlegrip eval bts3`): grasp stability (slipped vs held) from the BioTac SP
 //! electrodes of a Shadow hand's three fingers (the BTS3 file, one row per grasp).
 //!
 //! A file of one class, or whose electrodes never change, is refused: no accuracy
@@ -29,7 +29,8 @@
 //! 81.9–94.5 % across five `GroupShuffleSplit` seeds, so we report mean ± sd
 //! over ten seeds beside it.
 
-use anyhow::{Context, Result, bail};
+use crate::error::{ExperimentError, Result};
+use crate::experiment::{Progress, ProgressFn};
 use gentlegrip_datasets::bts3::{Bts3, Grasp};
 use gentlegrip_forest::{ForestParams, RandomForest};
 use gentlegrip_logistic::{LogisticModel, LogisticParams};
@@ -60,7 +61,7 @@ pub const REFERENCE_FILE: (&str, &str) = (
 pub const TEST_SHARE: f64 = 0.2;
 
 /// What to run.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Options {
     /// The BTS3 CSV file.
     pub data: PathBuf,
@@ -70,8 +71,6 @@ pub struct Options {
     pub trees: usize,
     /// Where to write report.json (none: no file).
     pub out: Option<PathBuf>,
-    /// Show a progress bar.
-    pub progress: bool,
 }
 
 /// The 72 raw electrode values of a grasp (finger by finger), counts.
@@ -139,9 +138,17 @@ pub fn objects_out_split(
     (train, test, held)
 }
 
+fn fit_error(what: &str, e: impl std::error::Error + Send + Sync + 'static) -> ExperimentError {
+    ExperimentError::Fit {
+        what: what.to_string(),
+        source: Box::new(e),
+    }
+}
+
 /// Accuracy of each model (in [`Model::ALL`] order), fitted on `train` and
-/// scored on `test`.
+/// scored on `test`; `what` names the split in errors.
 fn score(
+    what: &str,
     rows: &[Vec<f64>],
     labels: &[bool],
     train: &[usize],
@@ -151,8 +158,9 @@ fn score(
     let x: Vec<Vec<f64>> = train.iter().map(|&i| rows[i].clone()).collect();
     let y: Vec<bool> = train.iter().map(|&i| labels[i]).collect();
     let classes: Vec<usize> = y.iter().map(|&s| usize::from(s)).collect();
-    let forest = RandomForest::fit(&x, &classes, 2, params)?;
-    let logistic = LogisticModel::fit(&x, &y, &LogisticParams::default())?;
+    let forest = RandomForest::fit(&x, &classes, 2, params).map_err(|e| fit_error(what, e))?;
+    let logistic =
+        LogisticModel::fit(&x, &y, &LogisticParams::default()).map_err(|e| fit_error(what, e))?;
     let mut hits = [0usize; 3];
     let mut proba = [0.0; 2];
     for &i in test {
@@ -212,19 +220,24 @@ pub struct Report {
     pub files: Vec<PathBuf>,
 }
 
-/// Most repetitions of each split (`--repeats`).
+/// Most repetitions of each split (option `repeats`).
 pub const MAX_REPEATS: u64 = 1000;
-/// Most trees per forest (`--trees`; one forest is held at a time).
+/// Most trees per forest (option `trees`; one forest is held at a time).
 pub const MAX_TREES: usize = 10_000;
 
-/// Run the evaluation.
-pub fn run(opts: &Options) -> Result<Report> {
-    if !(1..=MAX_REPEATS).contains(&opts.repeats) || !(1..=MAX_TREES).contains(&opts.trees) {
-        bail!(
-            "--repeats {} and --trees {} must be within 1..={MAX_REPEATS} and 1..={MAX_TREES}",
-            opts.repeats,
-            opts.trees
-        );
+/// Run the evaluation, reporting each finished split to `progress` (stage `splits`).
+pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
+    if !(1..=MAX_REPEATS).contains(&opts.repeats) {
+        return Err(ExperimentError::invalid(
+            "repeats",
+            format!("{} is outside 1..={MAX_REPEATS}", opts.repeats),
+        ));
+    }
+    if !(1..=MAX_TREES).contains(&opts.trees) {
+        return Err(ExperimentError::invalid(
+            "trees",
+            format!("{} is outside 1..={MAX_TREES}", opts.trees),
+        ));
     }
     if let Some(dir) = &opts.out {
         crate::outputs::ready_dir(dir)?;
@@ -238,7 +251,17 @@ pub fn run(opts: &Options) -> Result<Report> {
     let objects: Vec<&str> = data.grasps.iter().map(|g| g.object.as_str()).collect();
     let rows: Vec<Vec<f64>> = data.grasps.iter().map(raw_electrodes).collect();
 
-    let bar = crate::commands::batch::trial_bar((2 * opts.repeats) as usize, opts.progress);
+    let total = 2 * opts.repeats;
+    let mut done = 0;
+    let report_done = |done: u64| {
+        progress(Progress {
+            done,
+            total,
+            label: "splits",
+            detail: "",
+        });
+    };
+    report_done(done);
     let started = Instant::now();
     let mut results = Vec::new();
     let mut held_out = Vec::new();
@@ -257,12 +280,13 @@ pub fn run(opts: &Options) -> Result<Report> {
                 seed,
                 ..ForestParams::default()
             };
-            let accuracies = score(&rows, &slipped, &train, &test, &params)
-                .with_context(|| format!("{split} split, seed {seed}"))?;
+            let what = format!("{split} split, seed {seed}");
+            let accuracies = score(&what, &rows, &slipped, &train, &test, &params)?;
             for (k, a) in accuracies.into_iter().enumerate() {
                 per_model[k].push(a);
             }
-            bar.inc(1);
+            done += 1;
+            report_done(done);
         }
         for (model, accuracies) in Model::ALL.into_iter().zip(per_model) {
             let (mean, sd) = gentlegrip_sim::batch::mean_sd(&accuracies);
@@ -275,7 +299,6 @@ pub fn run(opts: &Options) -> Result<Report> {
             });
         }
     }
-    bar.finish_and_clear();
     let mut report = Report {
         data: data.origin.clone(),
         grasps: data.grasps.len(),
@@ -301,20 +324,24 @@ pub fn run(opts: &Options) -> Result<Report> {
 fn refuse_uninformative(data: &Bts3) -> Result<()> {
     let slipped = data.grasps.iter().filter(|g| g.slipped).count();
     if slipped == 0 || slipped == data.grasps.len() {
-        bail!(
-            "{}: all {} grasp(s) {}: with one class there is nothing to tell apart, so no accuracy is reported",
-            data.origin,
-            data.grasps.len(),
-            if slipped == 0 { "held" } else { "slipped" }
-        );
+        return Err(ExperimentError::data(
+            &data.origin,
+            format!(
+                "all {} grasp(s) {}: with one class there is nothing to tell apart, so no accuracy is reported",
+                data.grasps.len(),
+                if slipped == 0 { "held" } else { "slipped" }
+            ),
+        ));
     }
     let first = data.grasps.first().map(raw_electrodes).unwrap_or_default();
     if data.grasps.iter().all(|g| raw_electrodes(g) == first) {
-        bail!(
-            "{}: no electrode value changes over the {} grasps: nothing to learn from, so no accuracy is reported",
-            data.origin,
-            data.grasps.len()
-        );
+        return Err(ExperimentError::data(
+            &data.origin,
+            format!(
+                "no electrode value changes over the {} grasps: nothing to learn from, so no accuracy is reported",
+                data.grasps.len()
+            ),
+        ));
     }
     Ok(())
 }
@@ -326,11 +353,8 @@ fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 fn write_files(dir: &Path, report: &Report) -> Result<Vec<PathBuf>> {
-    let mut out = crate::experiments::OutDir::create(dir)?;
-    out.write(
-        "report.json",
-        serde_json::to_string_pretty(report).context("cannot encode the report")?,
-    )?;
+    let mut out = crate::outputs::OutDir::create(dir)?;
+    out.write_json("report.json", report)?;
     Ok(out.into_files())
 }
 
@@ -403,6 +427,7 @@ pub fn text(report: &Report) -> String {
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
     use super::*;
 
     #[test]

@@ -1,0 +1,140 @@
+//! The options of the simulated experiments (gentle grasping, deformable CoM,
+//! multi-finger): trials, seed, objects, output folder and pipeline folder.
+
+use crate::error::{ExperimentError, Result};
+use crate::options::{OptionValues, check_named};
+use gentlegrip_core::registry::ParamSpec;
+use gentlegrip_sim::batch::{MAX_TRIALS, PipelineSource};
+use gentlegrip_sim::{Catalog, ObjectSpec};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The seed every simulated experiment starts from unless told otherwise.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// What to run: the options every simulated experiment takes. Each experiment
+/// module gives its defaults (`default_options()`) and declares them as data
+/// (`OPTIONS`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// Trials per object and method, 1..=[`MAX_TRIALS`].
+    pub trials: u64,
+    /// Seed of the experiment (each trial's seed derives from it).
+    pub seed: u64,
+    /// Only these objects, by name in the experiment's catalog (all when empty).
+    pub objects: Vec<String>,
+    /// Folder for the CSV files, report.json and the figures (none: no files).
+    pub out: Option<PathBuf>,
+    /// A folder of pipeline files to run instead of the built-in presets (each
+    /// read as `<preset>.toml`); none: the built-in presets.
+    pub pipelines: Option<PathBuf>,
+}
+
+/// The option specs of a simulated experiment with `trials` trials by default and
+/// output folder `out`; the docs say what the experiment's trials and objects are.
+pub(crate) const fn sim_specs(
+    trials: u64,
+    trials_doc: &'static str,
+    objects_doc: &'static str,
+    out: &'static str,
+    out_doc: &'static str,
+) -> [ParamSpec; 5] {
+    [
+        ParamSpec::int(
+            "trials",
+            "1",
+            trials as i64,
+            1,
+            MAX_TRIALS as i64,
+            trials_doc,
+        ),
+        ParamSpec::int(
+            "seed",
+            "1",
+            DEFAULT_SEED as i64,
+            0,
+            i64::MAX,
+            "Seed of the experiment (each trial's seed derives from it).",
+        ),
+        ParamSpec::text("objects", "", objects_doc),
+        ParamSpec::text("out", out, out_doc),
+        ParamSpec::text(
+            "pipelines",
+            "",
+            "A folder of pipeline files (`<preset>.toml`) to run instead of the built-in presets.",
+        ),
+    ]
+}
+
+impl SimOptions {
+    /// The defaults of an experiment with `trials` trials and output folder `out`.
+    pub(crate) fn with_defaults(trials: u64, out: &str) -> Self {
+        SimOptions {
+            trials,
+            seed: DEFAULT_SEED,
+            objects: Vec::new(),
+            out: Some(PathBuf::from(out)),
+            pipelines: None,
+        }
+    }
+
+    /// The options from their values (see [`sim_specs`]).
+    pub fn from_values(v: &OptionValues) -> Result<Self> {
+        Ok(SimOptions {
+            trials: v.u64("trials")?,
+            seed: v.u64("seed")?,
+            objects: v.list("objects")?,
+            out: v.path("out")?,
+            pipelines: v.path("pipelines")?,
+        })
+    }
+
+    /// Refuse trials outside the range `specs` gives them; then make the output
+    /// folder ready, so a bad folder fails before any trial runs.
+    pub(crate) fn check(&self, specs: &[ParamSpec]) -> Result<()> {
+        check_named(specs, "trials", self.trials as f64, &self.trials)?;
+        if let Some(dir) = &self.out {
+            crate::outputs::ready_dir(dir)?;
+        }
+        Ok(())
+    }
+
+    /// The objects to run from `catalog`: the named ones in the given order, or all;
+    /// an unknown name fails naming it.
+    pub fn objects_of(&self, catalog: &Catalog) -> Result<Vec<ObjectSpec>> {
+        if self.objects.is_empty() {
+            return Ok(catalog.objects.clone());
+        }
+        Ok(self
+            .objects
+            .iter()
+            .map(|name| catalog.get(name).cloned())
+            .collect::<Result<_, _>>()?)
+    }
+
+    /// The pipeline `name`: the built-in preset, or `<name>.toml` in [`SimOptions::pipelines`].
+    pub fn pipeline(&self, name: &str) -> Result<Arc<PipelineSource>> {
+        crate::presets::source(name, self.pipelines.as_deref())
+    }
+}
+
+/// The error of an option that must name a folder but is empty.
+pub(crate) fn folder_needed(option: &str) -> ExperimentError {
+    ExperimentError::invalid(option, "is empty; it must name a folder")
+}
+
+/// When the last phase of `kind` of `scenario` starts, s.
+pub(crate) fn start_of_last(
+    scenario: &gentlegrip_sim::Scenario,
+    kind: gentlegrip_sim::PhaseKind,
+) -> Result<f64> {
+    Ok(scenario
+        .start_of_last(kind)
+        .ok_or_else(|| {
+            ExperimentError::data(
+                format!("scenario `{}`", scenario.name),
+                format!("has no {kind:?} phase"),
+            )
+        })?
+        .as_secs_f64())
+}
