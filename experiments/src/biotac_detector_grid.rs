@@ -23,13 +23,13 @@ use std::time::Instant;
 pub const WINDOWS: [usize; 3] = [16, 32, 48];
 /// Strides giving f = 50, 33.3, 25 Hz from 100 Hz.
 pub const STRIDES: [usize; 3] = [2, 3, 4];
-/// Table 1(a), slip detection accuracy, [l][f].
+/// Table 1(a), slip detection accuracy, `[l][f]`.
 pub const PAPER_SLIP: [[f64; 3]; 3] = [
     [0.969, 0.960, 0.976],
     [0.986, 0.986, 0.974],
     [0.990, 0.990, 0.980],
 ];
-/// Table 1(b), material detection accuracy, [l][f].
+/// Table 1(b), material detection accuracy, `[l][f]`.
 pub const PAPER_MATERIAL: [[f64; 3]; 3] = [
     [0.902, 0.907, 0.920],
     [0.945, 0.950, 0.972],
@@ -120,7 +120,8 @@ pub struct GridOptions {
     pub seed: u64,
     /// A window every this many samples (at least 1).
     pub every: usize,
-    /// Optimiser settings for every cell (its seed is [`GridOptions::seed`]).
+    /// Optimiser settings for every cell ([`GridOptions::from_values`] and the
+    /// defaults give them [`GridOptions::seed`]).
     pub settings: TrainSettings,
 }
 

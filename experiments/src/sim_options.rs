@@ -78,7 +78,8 @@ impl SimOptions {
         }
     }
 
-    /// The options from their values (see [`sim_specs`]).
+    /// The options from their values (an experiment's `OPTIONS`: `trials`, `seed`,
+    /// `objects`, `out`, `pipelines`).
     pub fn from_values(v: &OptionValues) -> Result<Self> {
         Ok(SimOptions {
             trials: v.u64("trials")?,

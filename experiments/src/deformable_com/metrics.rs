@@ -10,9 +10,9 @@ const GROSS_SLIP_M_PER_S: f64 = 1e-3;
 /// One trial, reduced to the paper's measures.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrialMetrics {
-    /// Index into [`STRATEGIES`] (or [`HEAVY_STRATEGIES`] for the heavy runs).
+    /// Index into [`STRATEGIES`](super::STRATEGIES) (or [`HEAVY_STRATEGIES`](super::HEAVY_STRATEGIES) for the heavy runs).
     pub strategy: usize,
-    /// Index into [`DISTURBANCES`].
+    /// Index into [`DISTURBANCES`](super::DISTURBANCES).
     pub disturbance: usize,
     /// Object name.
     pub object: String,
