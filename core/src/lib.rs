@@ -44,7 +44,7 @@ pub use build::{
     ActuatorParams, Assets, BuildContext, ControllerParams, DetectorParams, EmbeddedFiles,
     EstimatorParams, FileBase, FileRef, ParamsError, SensorParams, TargetParams,
 };
-pub use electrode_grid::{ElectrodeGrid, ImageFill};
+pub use electrode_grid::ElectrodeGrid;
 pub use error::{ErrorKind, StageError};
 pub use feed::{ContactFeed, FeedSample, FeedSampler, attach_feed};
 pub use msg::*;

@@ -22,12 +22,14 @@
 //! - Gaussian noise on every channel; values clamped to 0–4095.
 //!
 //! Electrode positions ([`ELECTRODES_M`]) approximate the BioTac's face layout.
+//! Parameters, with units and defaults: [`SimBioTacParams`].
 //!
 //! **Tactile image (paper 004 §3.2, Fig 5).** The 19 electrodes sit on an 8 × 5
 //! pixel grid ([`IMAGE_PIXELS`], rows along the finger from the tip, columns across
 //! it), derived from [`ELECTRODES_M`] at a 3 mm pitch; the sensor declares it in its
 //! spec ([`tactile_grid`]) and an estimator fills the 21 empty pixels with the mean
-//! of their non-empty neighbours ([`gentlegrip_core::ImageFill`]):
+//! of their non-empty neighbours (`ImageFill` of the libs crate
+//! `gentlegrip-electrode-grid`):
 //!
 //! ```text
 //!  .   .  E7   .   .
@@ -40,15 +42,14 @@
 //!  .  E18  .  E19  .
 //! ```
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactFeed, ElectrodeGrid, ErrorKind, FeedSampler, Lifecycle, ReadStatus, SensorSpec,
-    StageError, StartContext, TactileFrame, TactileSensor, Time,
+    BuildContext, ContactFeed, ElectrodeGrid, ErrorKind, FeedSampler, Lifecycle, MAX_FINGERS,
+    ParamsError, ReadStatus, SensorParams, SensorSpec, StageError, StartContext, TactileFrame,
+    TactileSensor, Time,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::{Deserialize, Serialize};
 
 /// Electrodes per BioTac.
 pub const ELECTRODES: usize = 19;
@@ -116,144 +117,40 @@ pub fn tactile_grid() -> ElectrodeGrid {
     }
 }
 
-/// Parameters of the simulated BioTac.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct BioTacModel {
-    /// Fingers with a BioTac, from finger 0 (default 3).
-    pub fingers: usize,
-    /// Sample rate, Hz (default 100 Hz, paper 004).
-    pub rate_hz: f64,
-    /// Electrode rest value, counts (default 3000).
-    pub electrode_rest_counts: f64,
-    /// Electrode drop per newton at the contact centre, counts/N (default 120).
-    pub electrode_gain_counts_per_n: f64,
-    /// Pdc at rest, counts (default 1800).
-    pub pdc_rest_counts: f64,
-    /// Pdc rise per newton, counts/N (default 60).
-    pub pdc_gain_counts_per_n: f64,
-    /// Pac vibration per m/s of slip, counts/(m/s) (default 20000).
-    pub pac_gain_counts_per_m_per_s: f64,
-    /// Tdc at rest, counts (default 2500).
-    pub tdc_rest_counts: f64,
-    /// Tdc drop after long contact with a perfect heat conductor, counts (default 40).
-    pub contact_cooling_counts: f64,
-    /// Thermal effusivity of the silicone skin, W s^½ m⁻² K⁻¹ (default 600:
-    /// k 0.2 W/(m K), ρ 1100 kg/m³, c 1500 J/(kg K)).
-    pub skin_effusivity: f64,
-    /// Noise on every channel, counts (default 3).
-    pub noise_counts: f64,
-}
-
-impl Default for BioTacModel {
-    fn default() -> Self {
-        BioTacModel {
-            fingers: 3,
-            rate_hz: 100.0,
-            electrode_rest_counts: 3000.0,
-            electrode_gain_counts_per_n: 120.0,
-            pdc_rest_counts: 1800.0,
-            pdc_gain_counts_per_n: 60.0,
-            pac_gain_counts_per_m_per_s: 20_000.0,
-            tdc_rest_counts: 2500.0,
-            contact_cooling_counts: 40.0,
-            skin_effusivity: 600.0,
-            noise_counts: 3.0,
-        }
+gentlegrip_core::params! {
+    /// Parameters of [`SimBioTac`] (`sim_biotac`): the phenomenological model's
+    /// constants, each an assumption of plausible magnitude (see the crate docs).
+    pub struct SimBioTacParams {
+        /// Fingers with a BioTac, from finger 0.
+        pub fingers: usize = 3 => int("1", 1, 5),
+        /// Sample rate (paper 004: 100 Hz).
+        pub rate_hz: f64 = 100.0 => float("Hz", 1.0, 10_000.0),
+        /// Electrode rest value.
+        pub electrode_rest_counts: f64 = 3000.0 => float("counts", 0.0, 4095.0),
+        /// Electrode drop per newton at the contact centre.
+        pub electrode_gain_counts_per_n: f64 = 120.0 => float("counts/N", 0.0, 4095.0),
+        /// Pdc at rest.
+        pub pdc_rest_counts: f64 = 1800.0 => float("counts", 0.0, 4095.0),
+        /// Pdc rise per newton.
+        pub pdc_gain_counts_per_n: f64 = 60.0 => float("counts/N", 0.0, 4095.0),
+        /// Pac vibration per slip speed.
+        pub pac_gain_counts_per_m_per_s: f64 = 20_000.0 => float("counts/(m/s)", 0.0, 1e7),
+        /// Tdc at rest.
+        pub tdc_rest_counts: f64 = 2500.0 => float("counts", 0.0, 4095.0),
+        /// Tdc drop after long contact with a perfect heat conductor.
+        pub contact_cooling_counts: f64 = 40.0 => float("counts", 0.0, 4095.0),
+        /// Thermal effusivity of the silicone skin (600: k 0.2 W/(m K),
+        /// ρ 1100 kg/m³, c 1500 J/(kg K)).
+        pub skin_effusivity: f64 = 600.0 => float("W s^1/2 m^-2 K^-1", 1.0, 1e6),
+        /// Noise on every channel.
+        pub noise_counts: f64 = 3.0 => float("counts", 0.0, 500.0),
     }
 }
 
-impl BioTacModel {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::int(
-            "fingers",
-            "1",
-            3,
-            1,
-            5,
-            "fingers with a BioTac, from finger 0",
-        ),
-        ParamSpec::float("rate_hz", "Hz", 100.0, 1.0, 10_000.0, "sample rate"),
-        ParamSpec::float(
-            "electrode_rest_counts",
-            "counts",
-            3000.0,
-            0.0,
-            4095.0,
-            "electrode rest value",
-        ),
-        ParamSpec::float(
-            "electrode_gain_counts_per_n",
-            "counts/N",
-            120.0,
-            0.0,
-            4095.0,
-            "electrode drop per newton",
-        ),
-        ParamSpec::float(
-            "pdc_rest_counts",
-            "counts",
-            1800.0,
-            0.0,
-            4095.0,
-            "Pdc at rest",
-        ),
-        ParamSpec::float(
-            "pdc_gain_counts_per_n",
-            "counts/N",
-            60.0,
-            0.0,
-            4095.0,
-            "Pdc rise per newton",
-        ),
-        ParamSpec::float(
-            "pac_gain_counts_per_m_per_s",
-            "counts/(m/s)",
-            20_000.0,
-            0.0,
-            1e7,
-            "Pac vibration per slip speed",
-        ),
-        ParamSpec::float(
-            "tdc_rest_counts",
-            "counts",
-            2500.0,
-            0.0,
-            4095.0,
-            "Tdc at rest",
-        ),
-        ParamSpec::float(
-            "contact_cooling_counts",
-            "counts",
-            40.0,
-            0.0,
-            4095.0,
-            "Tdc drop after long contact with a perfect heat conductor",
-        ),
-        ParamSpec::float(
-            "skin_effusivity",
-            "W s^1/2 m^-2 K^-1",
-            600.0,
-            1.0,
-            1e6,
-            "thermal effusivity of the skin",
-        ),
-        ParamSpec::float(
-            "noise_counts",
-            "counts",
-            3.0,
-            0.0,
-            500.0,
-            "noise per channel",
-        ),
-    ];
-}
-
-/// The simulated BioTac fingertips (`sim_biotac`).
-#[derive(Default)]
+/// The simulated BioTac fingertips (`sim_biotac`): the parameters and, once
+/// started, the world's contact feed, the noise generator and each finger's Tdc.
 pub struct SimBioTac {
-    model: BioTacModel,
+    params: SimBioTacParams,
     live: Option<Live>,
 }
 
@@ -261,24 +158,21 @@ struct Live {
     sampler: FeedSampler,
     rng: ChaCha8Rng,
     /// Per finger: Tdc now, counts.
-    tdc: [f64; 5],
+    tdc: [f64; MAX_FINGERS],
 }
 
-impl From<BioTacModel> for SimBioTac {
-    fn from(model: BioTacModel) -> Self {
-        SimBioTac { model, live: None }
+impl SimBioTac {
+    /// A sensor with these parameters (what `build` makes; not yet attached to a world).
+    pub fn new(params: SimBioTacParams) -> Self {
+        SimBioTac { params, live: None }
     }
 }
 
-impl<'de> Deserialize<'de> for SimBioTac {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        BioTacModel::deserialize(d).map(Self::from)
-    }
-}
-
-impl Serialize for SimBioTac {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        self.model.serialize(s)
+#[typetag::serde(name = "sim_biotac")]
+impl SensorParams for SimBioTacParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(SimBioTac::new(self.clone())))
     }
 }
 
@@ -286,20 +180,23 @@ impl Lifecycle for SimBioTac {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
         let feed = ContactFeed::take_from(ctx)?;
         self.live = Some(Live {
-            sampler: FeedSampler::new(feed.contacts, self.model.rate_hz),
+            sampler: FeedSampler::new(feed.contacts, self.params.rate_hz),
             rng: ChaCha8Rng::seed_from_u64(feed.noise_seed),
-            tdc: [self.model.tdc_rest_counts; 5],
+            tdc: [self.params.tdc_rest_counts; MAX_FINGERS],
         });
         Ok(())
     }
 }
 
-#[typetag::serde(name = "sim_biotac")]
 impl TactileSensor for SimBioTac {
     fn spec(&self) -> SensorSpec {
-        SensorSpec::new("BioTac (simulated)", self.model.fingers, self.model.rate_hz)
-            .with_electrodes(ELECTRODES, 2, 2)
-            .with_electrode_grid(tactile_grid())
+        SensorSpec::new(
+            "BioTac (simulated)",
+            self.params.fingers,
+            self.params.rate_hz,
+        )
+        .with_electrodes(ELECTRODES, 2, 2)
+        .with_electrode_grid(tactile_grid())
     }
 
     fn read(&mut self, now: Time, frame: &mut TactileFrame) -> Result<ReadStatus, StageError> {
@@ -311,8 +208,8 @@ impl TactileSensor for SimBioTac {
         let Some(sample) = live.sampler.sample(now) else {
             return Ok(ReadStatus::NoNewData);
         };
-        let m = &self.model;
-        if sample.state.fingers.len() < m.fingers || m.fingers > live.tdc.len() {
+        let m = &self.params;
+        if sample.state.fingers.len() < m.fingers {
             return Err(StageError::new(
                 ErrorKind::InvalidData,
                 "world has fewer fingers than BioTacs",
@@ -323,7 +220,9 @@ impl TactileSensor for SimBioTac {
         let rng = &mut live.rng;
         let mut gauss = move || rng.sample::<f64, _>(StandardNormal);
         let clamp = |x: f64| x.clamp(0.0, 4095.0);
-        for (i, c) in sample.state.fingers.iter().take(m.fingers).enumerate() {
+        // The builder refuses more than MAX_FINGERS fingers, so `take` never truncates.
+        let fingers = m.fingers.min(MAX_FINGERS);
+        for (i, c) in sample.state.fingers.iter().take(fingers).enumerate() {
             let f = c.normal_force_n.max(0.0);
             let sigma = c.contact_radius_m.max(0.003);
             for (e, value) in frame.electrodes_of_mut(i).iter_mut().enumerate() {
@@ -359,8 +258,8 @@ impl TactileSensor for SimBioTac {
     }
 }
 
-gentlegrip_core::register_plugin!(SimBioTac, kind: Sensor, name: "sim_biotac",
+gentlegrip_core::register_plugin!(SimBioTacParams, kind: Sensor, name: "sim_biotac",
     paper: "multi-finger-biotac-force-control (BioTac: 19 electrodes, Pdc, Pac, Tdc, Tac at 100 Hz)",
     equation: "E_i = E0 − k_e F exp(−|x_i − c|²/2σ²); Pdc = P0 + k_p F; Pac ∝ |v_slip|; in contact Tdc → T0 − c_T e/(e + e_skin), τ = 5 s",
     summary: "simulated BioTac fingertips (raw counts)",
-    params: BioTacModel::PARAMS);
+    params: SimBioTacParams::PARAMS);

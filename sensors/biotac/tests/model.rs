@@ -1,12 +1,12 @@
 //! The simulated BioTac: rest within noise, electrodes near the contact drop, Pdc grows, Pac sees slip.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
-use gentlegrip_biotac::{BioTacModel, ELECTRODES_M, SimBioTac};
+use gentlegrip_biotac::{ELECTRODES_M, SimBioTac, SimBioTacParams};
 use gentlegrip_core::{ContactState, ReadStatus, TactileFrame, TactileSensor, Time, attach_feed};
 
 /// Mean electrodes and pressures of finger 0 over 1 s at the given contact.
 fn run(normal_n: f64, slip_m_per_s: f64, location: (f64, f64)) -> (Vec<f64>, f64, f64) {
-    let mut s = SimBioTac::from(BioTacModel::default());
+    let mut s = SimBioTac::new(SimBioTacParams::default());
     let mut tx = attach_feed(&mut s, 3, 5).unwrap();
     let mut f = TactileFrame::for_spec(&s.spec());
     let mut e = [0.0; 19];
@@ -89,7 +89,7 @@ fn the_tactile_grid_follows_the_electrode_positions() {
     // Every empty pixel has an electrode among its neighbours (no fallback needed).
     let mut image = [0.0; 40];
     let electrodes: Vec<f64> = (0..19).map(|i| 100.0 * i as f64).collect();
-    g.fill_image(&electrodes, &mut image);
+    gentlegrip_electrode_grid::fill_image(&g, &electrodes, &mut image);
     let mean_all = electrodes.iter().sum::<f64>() / 19.0;
     for r in 0..8 {
         for c in 0..5 {
@@ -106,9 +106,9 @@ fn the_tactile_grid_follows_the_electrode_positions() {
 
 /// Tdc of finger 0 after `seconds` of contact with an object of effusivity `e`.
 fn tdc_after(e: f64, seconds: u64) -> f64 {
-    let mut s = SimBioTac::from(BioTacModel {
+    let mut s = SimBioTac::new(SimBioTacParams {
         noise_counts: 0.0,
-        ..BioTacModel::default()
+        ..SimBioTacParams::default()
     });
     let mut tx = attach_feed(&mut s, 3, 5).unwrap();
     let mut f = TactileFrame::for_spec(&s.spec());
@@ -140,4 +140,24 @@ fn contact_cools_tdc_by_the_object_s_effusivity() {
     }
     // Unknown effusivity (0): no heat flow, no cooling.
     assert_eq!(tdc_after(0.0, 5), 2500.0);
+}
+
+#[test]
+fn build_checks_the_ranges_and_makes_the_declared_sensor() {
+    use gentlegrip_core::{BuildContext, FileBase, SensorParams};
+    let files = FileBase::WorkingDir;
+    let ctx = BuildContext::new(&files);
+    let params: SimBioTacParams = toml::from_str("fingers = 2").unwrap();
+    let spec = params.build(&ctx).unwrap().spec();
+    assert_eq!((spec.fingers, spec.electrodes_per_finger), (2, 19));
+    assert!(spec.electrode_grid.is_some_and(|g| g.is_valid()));
+    let e = SimBioTacParams {
+        fingers: 6,
+        ..params
+    }
+    .build(&ctx)
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("fingers"), "{e}");
 }
