@@ -23,16 +23,12 @@
 //!    coordinates (their centroid), in metres from the image centre (x across the
 //!    finger, y towards the tip); the area is the contact pixels times pitch².
 //!
-//! | parameter | unit | default | source |
-//! |---|---|---|---|
-//! | `components` | – | 3 | K = 3 (paper 004 §3.2) |
-//! | `contact_posterior` | 1 | 0.9 | α = 0.9 (eq 6) |
-//! | `newtons_per_count` | N/count | 0.0022 | ours: calibration of eq 7's sum against the simulated BioTac (a hardware user calibrates it) |
-//! | `pressed` | – | `"falls"` | ours: BioTac electrodes fall under load (`"rises"` for sensors that rise) |
-//! | `baseline_window_s` | s | 0.5 | ours: rest average while idle |
-//! | `contact_threshold_n` | N | 0.2 | ours: in contact above this force |
-//! | `max_iter` | – | 100 | EM iteration cap (scikit-learn's default) |
-//! | `tol` | 1 | 1e-3 | EM stop on the mean log-likelihood change (scikit-learn's default) |
+//! Parameters, with units and defaults: [`GmmContactParams`]. From the paper:
+//! K = 3 components ([`K`], §3.2) and α = 0.9 (`contact_posterior`, eq 6). Ours:
+//! `newtons_per_count` (eq 7's sum calibrated against the simulated BioTac; a
+//! hardware user calibrates it), `pressed` (BioTac electrodes fall under load),
+//! the idle rest average and the contact threshold; the EM cap and tolerance are
+//! scikit-learn's defaults.
 //!
 //! Deviation, stated: the paper does not say whether the image holds raw or tared
 //! values; with raw BioTac values the highest cluster would be the *unpressed*
@@ -40,18 +36,18 @@
 
 pub mod gmm;
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ContactEstimator, ElectrodeGrid, ErrorKind, Estimates, ImageFill, Lifecycle, Provision,
-    Requirement, StageError, StartContext, TactileFrame, TaskPhase, TickContext,
+    BuildContext, ContactEstimator, ElectrodeGrid, ErrorKind, Estimates, EstimatorParams,
+    Lifecycle, MAX_FINGERS, ParamsError, Provision, Requirement, StageError, StartContext,
+    TactileFrame, TaskPhase, TickContext,
 };
+use gentlegrip_electrode_grid::ImageFill;
 use gmm::{EmSettings, MAX_SAMPLES, Mixture};
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Components of the mixture (paper 004: K = 3).
 pub const K: usize = 3;
-const MAX_FINGERS: usize = 5;
 const MAX_ELECTRODES: usize = 32;
 
 /// Which way an electrode moves when pressed.
@@ -114,25 +110,41 @@ pub fn image_contact(
     })
 }
 
-/// The estimator (`gmm_contact`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+gentlegrip_core::params! {
+    /// Parameters of [`GmmContact`] (`gmm_contact`), paper 004 §3.2.
+    pub struct GmmContactParams {
+        /// α: posterior of the contact cluster at or above which a pixel is in contact (eq 6).
+        pub contact_posterior: f64 = 0.9 => float("1", 0.0, 1.0),
+        /// Force per count of eq 7's sum.
+        pub newtons_per_count: f64 = 0.0022 => float("N/count", 0.0, 1.0),
+        /// `"falls"` or `"rises"`: how a pressed electrode moves.
+        pub pressed: Pressed = Pressed::Falls => text("falls"),
+        /// Rest-average window while idle.
+        pub baseline_window_s: f64 = 0.5 => float("s", 0.0, 60.0),
+        /// In contact above this force.
+        pub contact_threshold_n: f64 = 0.2 => float("N", 0.0, 100.0),
+        /// EM iteration cap.
+        pub max_iter: usize = 100 => int("1", 1, 10_000),
+        /// EM stop on the change of the mean log-likelihood.
+        pub tol: f64 = 1e-3 => float("1", 0.0, 1.0),
+    }
+}
+
+impl GmmContactParams {
+    fn settings(&self) -> EmSettings {
+        EmSettings {
+            reg_covar: 1e-6,
+            tol: self.tol,
+            max_iter: self.max_iter,
+        }
+    }
+}
+
+/// The estimator (`gmm_contact`): the parameters and, once started, the sensor's
+/// image recipe and each finger's rest average.
+#[derive(Debug, Clone, PartialEq)]
 pub struct GmmContact {
-    /// α: posterior at or above which a pixel is in contact (default 0.9).
-    pub contact_posterior: f64,
-    /// Newtons per count of eq 7's sum (default 0.0022 N/count).
-    pub newtons_per_count: f64,
-    /// Which way a pressed electrode moves (default falls).
-    pub pressed: Pressed,
-    /// Rest-average window while idle, s (default 0.5 s).
-    pub baseline_window_s: f64,
-    /// In contact above this force, N (default 0.2 N).
-    pub contact_threshold_n: f64,
-    /// EM iteration cap (default 100).
-    pub max_iter: usize,
-    /// EM stop on the change of the mean log-likelihood (default 1e-3).
-    pub tol: f64,
-    #[serde(skip)]
+    params: GmmContactParams,
     live: Option<Live>,
 }
 
@@ -148,78 +160,18 @@ struct Live {
     image: [f64; MAX_SAMPLES],
 }
 
-impl Default for GmmContact {
-    fn default() -> Self {
-        GmmContact {
-            contact_posterior: 0.9,
-            newtons_per_count: 0.0022,
-            pressed: Pressed::Falls,
-            baseline_window_s: 0.5,
-            contact_threshold_n: 0.2,
-            max_iter: 100,
-            tol: 1e-3,
-            live: None,
-        }
+impl GmmContact {
+    /// An estimator with these parameters (what `build` makes).
+    pub fn new(params: GmmContactParams) -> Self {
+        GmmContact { params, live: None }
     }
 }
 
-impl GmmContact {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "contact_posterior",
-            "1",
-            0.9,
-            0.0,
-            1.0,
-            "α: posterior of the contact cluster for a contact pixel",
-        ),
-        ParamSpec::float(
-            "newtons_per_count",
-            "N/count",
-            0.0022,
-            0.0,
-            1.0,
-            "force per count of eq 7's sum",
-        ),
-        ParamSpec::text(
-            "pressed",
-            "falls",
-            "\"falls\" or \"rises\": how a pressed electrode moves",
-        ),
-        ParamSpec::float(
-            "baseline_window_s",
-            "s",
-            0.5,
-            0.0,
-            60.0,
-            "rest average while idle",
-        ),
-        ParamSpec::float(
-            "contact_threshold_n",
-            "N",
-            0.2,
-            0.0,
-            100.0,
-            "in contact above this force",
-        ),
-        ParamSpec::int("max_iter", "1", 100, 1, 10_000, "EM iteration cap"),
-        ParamSpec::float(
-            "tol",
-            "1",
-            1e-3,
-            0.0,
-            1.0,
-            "EM stop on the mean log-likelihood change",
-        ),
-    ];
-
-    fn settings(&self) -> EmSettings {
-        EmSettings {
-            reg_covar: 1e-6,
-            tol: self.tol,
-            max_iter: self.max_iter,
-        }
+#[typetag::serde(name = "gmm_contact")]
+impl EstimatorParams for GmmContactParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(GmmContact::new(self.clone())))
     }
 }
 
@@ -229,18 +181,15 @@ impl Lifecycle for GmmContact {
             ErrorKind::MissingResource,
             "the sensor declares no electrode grid",
         ))?;
-        let fill = grid.image_fill().ok_or(StageError::new(
+        let fill = ImageFill::new(&grid).ok_or(StageError::new(
             ErrorKind::InvalidData,
             "the sensor's electrode grid puts two electrodes on one pixel or one outside",
         ))?;
         let electrodes = ctx.sensor.electrodes_per_finger;
-        if electrodes > MAX_ELECTRODES
-            || grid.len() > MAX_SAMPLES
-            || ctx.sensor.fingers > MAX_FINGERS
-        {
+        if electrodes > MAX_ELECTRODES || grid.len() > MAX_SAMPLES {
             return Err(StageError::new(
                 ErrorKind::OutOfRange,
-                "at most 5 fingers, 32 electrodes and a 64-pixel image",
+                "at most 32 electrodes and a 64-pixel image",
             ));
         }
         let period = ctx.control_period.as_secs_f64().max(1e-9);
@@ -248,7 +197,7 @@ impl Lifecycle for GmmContact {
             grid,
             fill,
             electrodes,
-            baseline_ticks: (self.baseline_window_s / period).round().max(1.0) as u32,
+            baseline_ticks: (self.params.baseline_window_s / period).round().max(1.0) as u32,
             sums: [[0.0; MAX_ELECTRODES]; MAX_FINGERS],
             samples: [0; MAX_FINGERS],
             values: [0.0; MAX_ELECTRODES],
@@ -265,7 +214,6 @@ impl Lifecycle for GmmContact {
     }
 }
 
-#[typetag::serde(name = "gmm_contact")]
 impl ContactEstimator for GmmContact {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Electrodes(1), Requirement::ElectrodeGrid]
@@ -281,18 +229,20 @@ impl ContactEstimator for GmmContact {
         frame: &TactileFrame,
         estimates: &mut Estimates,
     ) -> Result<(), StageError> {
-        let settings = self.settings();
+        let p = &self.params;
+        let settings = p.settings();
         let (alpha, scale, threshold, pressed) = (
-            self.contact_posterior,
-            self.newtons_per_count,
-            self.contact_threshold_n,
-            self.pressed,
+            p.contact_posterior,
+            p.newtons_per_count,
+            p.contact_threshold_n,
+            p.pressed,
         );
         let live = self.live.as_mut().ok_or(StageError::new(
             ErrorKind::NotStarted,
             "estimator not started",
         ))?;
         let n = live.electrodes;
+        // The builder refuses more than MAX_FINGERS fingers: `min` never truncates.
         let fingers = frame.fingers().min(MAX_FINGERS);
         for finger in 0..fingers {
             let raw = frame.electrodes_of(finger);
@@ -337,8 +287,8 @@ impl ContactEstimator for GmmContact {
     }
 }
 
-gentlegrip_core::register_plugin!(GmmContact, kind: Estimator, name: "gmm_contact",
+gentlegrip_core::register_plugin!(GmmContactParams, kind: Estimator, name: "gmm_contact",
     paper: "multi-finger-biotac-force-control (§3.2, Figs 5-6, eqs 5-7; K = 3, α = 0.9)",
     equation: "GMM(K=3) on the tactile image; contact: P_c(e) ≥ α; f = Σ_C P_c(e_i) e_i; p = centroid of C",
     summary: "contact force and location from the electrode image by a Gaussian mixture",
-    params: GmmContact::PARAMS);
+    params: GmmContactParams::PARAMS);
