@@ -15,47 +15,41 @@
 //! - the integral is clamped to ±`integral_limit_nm` (anti-windup) and reset when
 //!   contact is lost.
 //!
-//! The paper uses a PID and gives no gains; ours are below (fingertip lever and
-//! mass of the simulated Shadow-like hand: 5 cm, 30 g). Real-time safe.
-//!
-//! | parameter | unit | default |
-//! |---|---|---|
-//! | `kp_nm_per_n` | N·m/N | 0.01 |
-//! | `ki_nm_per_n_s` | N·m/(N·s) | 0.2 |
-//! | `kd_nm_s_per_n` | N·m·s/N | 0 |
-//! | `lever_m` | m | 0.05 (joint to fingertip; τ_ff = f_d · lever) |
-//! | `integral_limit_nm` | N·m | 0.2 |
-//! | `approach_speed_m_per_s` | m/s | 0.03 |
-//! | `approach_gain_nm_s_per_m` | N·m·s/m | 0.5 |
+//! The paper uses a PID and gives no gains; ours (for the fingertip lever and
+//! mass of the simulated Shadow-like hand: 5 cm, 30 g), with units and defaults:
+//! [`PidForceParams`]. Real-time safe.
 
-use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
-    ActuatorCommand, CommandMode, ErrorKind, Estimates, FingerSetpoint, GripController, Lifecycle,
-    Provision, Requirement, Setpoints, StageError, StartContext, TickContext,
+    ActuatorCommand, BuildContext, CommandMode, ControllerParams, Estimates, FingerSetpoint,
+    GripController, Lifecycle, MAX_FINGERS, ParamsError, Provision, Requirement, Setpoints,
+    StageError, StartContext, TickContext,
 };
-use serde::{Deserialize, Serialize};
 
-const MAX_FINGERS: usize = 5;
+gentlegrip_core::params! {
+    /// Parameters of [`PidForce`] (`pid_force`), paper 004 Algorithm 1 (gains ours).
+    pub struct PidForceParams {
+        /// K_p: torque per newton of force error.
+        pub kp_nm_per_n: f64 = 0.01 => float("N·m/N", 0.0, 10.0),
+        /// K_i: torque per newton-second of integrated force error.
+        pub ki_nm_per_n_s: f64 = 0.2 => float("N·m/(N·s)", 0.0, 100.0),
+        /// K_d: torque per newton per second of force-error change.
+        pub kd_nm_s_per_n: f64 = 0.0 => float("N·m·s/N", 0.0, 10.0),
+        /// Joint-to-fingertip lever for the static feedforward τ_ff = f_d · lever (0 turns it off).
+        pub lever_m: f64 = 0.05 => float("m", 0.0, 1.0),
+        /// Largest |K_i ∫Δf dt| (anti-windup clamp).
+        pub integral_limit_nm: f64 = 0.2 => float("N·m", 0.0, 100.0),
+        /// Closing speed before contact.
+        pub approach_speed_m_per_s: f64 = 0.03 => float("m/s", 0.0, 1.0),
+        /// K_v: torque per m/s of approach-speed error.
+        pub approach_gain_nm_s_per_m: f64 = 0.5 => float("N·m·s/m", 0.0, 100.0),
+    }
+}
 
-/// The controller (`pid_force`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+/// The controller (`pid_force`): the parameters and each finger's integral,
+/// last force error and last position.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PidForce {
-    /// K_p, N·m per N of force error (default 0.01).
-    pub kp_nm_per_n: f64,
-    /// K_i, N·m per N·s (default 0.2).
-    pub ki_nm_per_n_s: f64,
-    /// K_d, N·m·s per N (default 0).
-    pub kd_nm_s_per_n: f64,
-    /// Joint-to-fingertip lever for the static feedforward, m (default 0.05 m; 0 turns it off).
-    pub lever_m: f64,
-    /// Largest |K_i ∫Δf dt|, N·m (default 0.2).
-    pub integral_limit_nm: f64,
-    /// Closing speed before contact, m/s (default 0.03 m/s).
-    pub approach_speed_m_per_s: f64,
-    /// Torque per m/s of approach-speed error, N·m·s/m (default 0.5).
-    pub approach_gain_nm_s_per_m: f64,
-    #[serde(skip)]
+    params: PidForceParams,
     state: [FingerState; MAX_FINGERS],
 }
 
@@ -66,67 +60,26 @@ struct FingerState {
     last_position_m: Option<f64>,
 }
 
-impl Default for PidForce {
-    fn default() -> Self {
+impl PidForce {
+    /// A controller with these parameters and no history (what `build` makes).
+    pub fn new(params: PidForceParams) -> Self {
         PidForce {
-            kp_nm_per_n: 0.01,
-            ki_nm_per_n_s: 0.2,
-            kd_nm_s_per_n: 0.0,
-            lever_m: 0.05,
-            integral_limit_nm: 0.2,
-            approach_speed_m_per_s: 0.03,
-            approach_gain_nm_s_per_m: 0.5,
+            params,
             state: [FingerState::default(); MAX_FINGERS],
         }
     }
 }
 
-impl PidForce {
-    /// Parameters with units and ranges.
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float("kp_nm_per_n", "N·m/N", 0.01, 0.0, 10.0, "K_p"),
-        ParamSpec::float("ki_nm_per_n_s", "N·m/(N·s)", 0.2, 0.0, 100.0, "K_i"),
-        ParamSpec::float("kd_nm_s_per_n", "N·m·s/N", 0.0, 0.0, 10.0, "K_d"),
-        ParamSpec::float(
-            "lever_m",
-            "m",
-            0.05,
-            0.0,
-            1.0,
-            "lever for the static feedforward τ = f_d · lever",
-        ),
-        ParamSpec::float(
-            "integral_limit_nm",
-            "N·m",
-            0.2,
-            0.0,
-            100.0,
-            "anti-windup clamp",
-        ),
-        ParamSpec::float(
-            "approach_speed_m_per_s",
-            "m/s",
-            0.03,
-            0.0,
-            1.0,
-            "closing speed before contact",
-        ),
-        ParamSpec::float(
-            "approach_gain_nm_s_per_m",
-            "N·m·s/m",
-            0.5,
-            0.0,
-            100.0,
-            "torque per m/s of approach-speed error",
-        ),
-    ];
+#[typetag::serde(name = "pid_force")]
+impl ControllerParams for PidForceParams {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripController>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(PidForce::new(self.clone())))
+    }
 }
 
 impl Lifecycle for PidForce {
-    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
-        if ctx.gripper.fingers > MAX_FINGERS {
-            return Err(StageError::new(ErrorKind::OutOfRange, "at most 5 fingers"));
-        }
+    fn start(&mut self, _ctx: &mut StartContext<'_>) -> Result<(), StageError> {
         self.reset();
         Ok(())
     }
@@ -136,7 +89,6 @@ impl Lifecycle for PidForce {
     }
 }
 
-#[typetag::serde(name = "pid_force")]
 impl GripController for PidForce {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::ContactForce)]
@@ -154,6 +106,8 @@ impl GripController for PidForce {
         out: &mut ActuatorCommand,
     ) -> Result<(), StageError> {
         let dt = ctx.period.as_secs_f64().max(1e-9);
+        let p = &self.params;
+        // The builder refuses more than MAX_FINGERS fingers: `min` never truncates.
         let fingers = out.fingers.len().min(MAX_FINGERS);
         for i in 0..fingers {
             let st = &mut self.state[i];
@@ -173,24 +127,24 @@ impl GripController for PidForce {
                         last_position_m: st.last_position_m,
                         ..FingerState::default()
                     };
-                    -self.approach_gain_nm_s_per_m * (self.approach_speed_m_per_s + speed)
+                    -p.approach_gain_nm_s_per_m * (p.approach_speed_m_per_s + speed)
                 }
                 (FingerSetpoint::Hold, _) | (FingerSetpoint::Position(_), _) => out.fingers[i],
                 (FingerSetpoint::Force(_), None) => {
                     st.integral_nm = 0.0;
                     st.last_error_n = None;
-                    self.approach_gain_nm_s_per_m * (self.approach_speed_m_per_s - speed)
+                    p.approach_gain_nm_s_per_m * (p.approach_speed_m_per_s - speed)
                 }
                 (FingerSetpoint::Force(f_d), Some(c)) => {
                     let error = f_d - c.normal_n();
-                    st.integral_nm = (st.integral_nm + self.ki_nm_per_n_s * error * dt)
-                        .clamp(-self.integral_limit_nm, self.integral_limit_nm);
+                    st.integral_nm = (st.integral_nm + p.ki_nm_per_n_s * error * dt)
+                        .clamp(-p.integral_limit_nm, p.integral_limit_nm);
                     let derivative = st.last_error_n.map_or(0.0, |e| (error - e) / dt);
                     st.last_error_n = Some(error);
-                    f_d * self.lever_m
-                        + self.kp_nm_per_n * error
+                    f_d * p.lever_m
+                        + p.kp_nm_per_n * error
                         + st.integral_nm
-                        + self.kd_nm_s_per_n * derivative
+                        + p.kd_nm_s_per_n * derivative
                 }
             };
         }
@@ -199,11 +153,11 @@ impl GripController for PidForce {
     }
 }
 
-gentlegrip_core::register_plugin!(PidForce, kind: Controller, name: "pid_force",
+gentlegrip_core::register_plugin!(PidForceParams, kind: Controller, name: "pid_force",
     paper: "multi-finger-biotac-force-control (§3.3, Algorithm 1: position control until contact, then PID force control)",
     equation: "τ = f_d L + K_p Δf + K_i ∫Δf dt + K_d dΔf/dt, Δf = f_d − f; before contact τ = K_v (v_a − v)",
     summary: "per-finger PID force control to joint torque",
-    params: PidForce::PARAMS);
+    params: PidForceParams::PARAMS);
 
 #[cfg(test)]
 mod tests {
@@ -249,7 +203,7 @@ mod tests {
 
     #[test]
     fn before_contact_it_closes_at_the_approach_speed() {
-        let mut pid = PidForce::default();
+        let mut pid = PidForce::new(PidForceParams::default());
         // At rest: full approach torque K_v v_a; moving at v_a: none.
         let t0 = tick(&mut pid, 0.0, None, 1.0);
         assert!((t0 - 0.5 * 0.03).abs() < 1e-12, "{t0}");
@@ -259,7 +213,7 @@ mod tests {
 
     #[test]
     fn in_contact_it_holds_f_d_statically_and_integrates_the_error_with_a_clamp() {
-        let mut pid = PidForce::default();
+        let mut pid = PidForce::new(PidForceParams::default());
         // At the target force: just the feedforward f_d · L.
         let t = tick(&mut pid, 0.02, Some(1.0), 1.0);
         assert!((t - 0.05).abs() < 1e-12, "{t}");
