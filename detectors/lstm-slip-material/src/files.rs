@@ -1,6 +1,7 @@
 //! A trained detector on disk: the burn record (`<name>.bpk`) and its architecture
 //! with the input normalisation beside it (`<name>.json`).
 
+use crate::forward::Weights;
 use crate::model::{Architecture, DetectorNet};
 use gentlegrip_burn::WeightsError;
 use std::path::{Path, PathBuf};
@@ -53,17 +54,39 @@ pub fn load(weights: &Path) -> Result<(Architecture, DetectorNet), DetectorFileE
         file: arch_file.display().to_string(),
         why,
     };
-    let text = gentlegrip_core::read_capped::read_text(
+    let bytes = gentlegrip_core::read_capped::read_bytes(
         &arch_file,
         gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES,
     )
     .map_err(|e| err(e.to_string()))?;
-    let arch: Architecture = serde_json::from_str(&text).map_err(|e| err(e.to_string()))?;
-    // Sizes first: the network and the history are allocated from them.
-    arch.validate().map_err(err)?;
-    let device = gentlegrip_burn::device();
-    let net = gentlegrip_burn::load(DetectorNet::new(&arch, &device), weights)?;
+    let arch = parse_architecture(&bytes).map_err(err)?;
+    let net = gentlegrip_burn::load(DetectorNet::new(&arch, &gentlegrip_burn::device()), weights)?;
     Ok((arch, net))
+}
+
+/// An architecture file's bytes as an [`Architecture`], its sizes checked by
+/// [`Architecture::validate`] before anything is allocated from them.
+pub fn parse_architecture(bytes: &[u8]) -> Result<Architecture, String> {
+    let text = std::str::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())?;
+    let arch: Architecture = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    arch.validate()?;
+    Ok(arch)
+}
+
+/// A weights file's bytes (`file` names it in errors) as the inference weights of
+/// a network built for `arch`: the record must fit `arch` and hold finite values,
+/// and the encoder must have a forget gate. Allocates; burn is used only here.
+pub fn parse_weights(
+    arch: &Architecture,
+    bytes: &[u8],
+    file: &str,
+) -> Result<Weights, DetectorFileError> {
+    let empty = DetectorNet::new(arch, &gentlegrip_burn::device());
+    let net = gentlegrip_burn::load_bytes(empty, bytes.to_vec(), file)?;
+    Weights::of(arch, &net).ok_or_else(|| DetectorFileError::Architecture {
+        file: file.to_string(),
+        why: "the encoder has no forget gate".into(),
+    })
 }
 
 #[cfg(test)]

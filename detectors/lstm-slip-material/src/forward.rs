@@ -1,7 +1,8 @@
 //! The trained network's inference without burn: plain loops over the weights
 //! copied out of the burn model, into buffers sized once, so a window can be
 //! classified inside the control tick without allocating. Equal to burn's forward
-//! to float rounding (tests/forward_parity.rs).
+//! to float rounding (tests/forward_parity.rs). The weights ([`Weights`]) are made
+//! once and shared read-only; each [`Inference`] adds only its own state.
 //!
 //! The encoder's step runs on the widest instruction set the CPU offers, chosen
 //! at run time ([`Kernel`]): a library cannot assume the `target-cpu` its users
@@ -10,6 +11,7 @@
 use crate::kernels;
 use crate::model::{Architecture, DetectorNet, EVENTS, Head, MATERIALS};
 use gentlegrip_burn::burn::nn::{Linear, Lstm};
+use std::sync::Arc;
 
 /// y = x W + b for a burn `Linear` (W stored [in][out], row-major).
 #[derive(Debug, Clone, PartialEq)]
@@ -160,13 +162,40 @@ impl Mlp {
     }
 }
 
-/// Allocation-free inference of the encoder and both heads.
+/// A trained network's weights as plain arrays (the encoder's gates fused, both
+/// heads) with its architecture: immutable once made, so one copy is shared
+/// read-only (`Arc`) by every [`Inference`] that runs it, across threads.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Inference {
+pub struct Weights {
     arch: Architecture,
     encoder: FusedLstm,
     slip: Mlp,
     material: Mlp,
+}
+
+impl Weights {
+    /// Copy the weights out of `net` (built for `arch`). Allocates; not for the tick.
+    /// `None` if the network has no forget gate (coupled gates are not supported).
+    pub fn of(arch: &Architecture, net: &DetectorNet) -> Option<Self> {
+        Some(Weights {
+            arch: arch.clone(),
+            encoder: FusedLstm::of(&net.encoder)?,
+            slip: Mlp::of(&net.slip),
+            material: Mlp::of(&net.material),
+        })
+    }
+
+    /// The architecture.
+    pub fn architecture(&self) -> &Architecture {
+        &self.arch
+    }
+}
+
+/// Allocation-free inference of the encoder and both heads: shared [`Weights`]
+/// plus this runner's own recurrent state and buffers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inference {
+    weights: Arc<Weights>,
     kernel: Kernel,
     state: State,
     x: Vec<f32>,
@@ -184,17 +213,20 @@ pub struct Classes {
 }
 
 impl Inference {
-    /// Copy the weights out of `net` (built for `arch`). Allocates; not for the tick.
-    /// `None` if the network has no forget gate (coupled gates are not supported).
+    /// Copy the weights out of `net` (built for `arch`) into a runner of their own.
+    /// Allocates; not for the tick. `None` if the network has no forget gate
+    /// (coupled gates are not supported).
     pub fn new(arch: &Architecture, net: &DetectorNet) -> Option<Self> {
-        let encoder = FusedLstm::of(&net.encoder)?;
-        let hidden = encoder.hidden;
+        Weights::of(arch, net).map(|w| Inference::with_weights(Arc::new(w)))
+    }
+
+    /// A runner of shared `weights`, with its own state and buffers. Allocates;
+    /// not for the tick.
+    pub fn with_weights(weights: Arc<Weights>) -> Self {
+        let arch = &weights.arch;
+        let hidden = weights.encoder.hidden;
         let widest = arch.head_hidden[0].max(arch.head_hidden[1]);
-        Some(Inference {
-            arch: arch.clone(),
-            encoder,
-            slip: Mlp::of(&net.slip),
-            material: Mlp::of(&net.material),
+        Inference {
             kernel: Kernel::detect(),
             state: State {
                 h: vec![0.0; hidden],
@@ -204,12 +236,18 @@ impl Inference {
             x: vec![0.0; arch.features],
             a1: vec![0.0; widest],
             a2: vec![0.0; widest],
-        })
+            weights,
+        }
     }
 
     /// The architecture.
     pub fn architecture(&self) -> &Architecture {
-        &self.arch
+        &self.weights.arch
+    }
+
+    /// The weights this runner shares.
+    pub fn weights(&self) -> &Arc<Weights> {
+        &self.weights
     }
 
     /// The kernel the encoder runs on ([`Kernel::detect`] unless set).
@@ -237,15 +275,16 @@ impl Inference {
     /// (0 = oldest) into `out`. Normalises, runs the encoder over the window and
     /// both heads on its last hidden state. Real-time safe.
     pub fn classify(&mut self, mut sample: impl FnMut(usize, &mut [f32])) -> Classes {
+        let w = &*self.weights;
         self.state.h.fill(0.0);
         self.state.c.fill(0.0);
-        for t in 0..self.arch.window {
+        for t in 0..w.arch.window {
             sample(t, &mut self.x);
             for ((x, m), s) in self
                 .x
                 .iter_mut()
-                .zip(&self.arch.feature_mean)
-                .zip(&self.arch.feature_std)
+                .zip(&w.arch.feature_mean)
+                .zip(&w.arch.feature_std)
             {
                 *x = (*x - m) / s;
             }
@@ -253,20 +292,14 @@ impl Inference {
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: `kernel` is only ever `Avx2Fma` after `Kernel::detect`
                 // found AVX2 and FMA on this CPU (`new`, `use_kernel`).
-                Kernel::Avx2Fma => unsafe {
-                    step_avx2_fma(&self.encoder, &self.x, &mut self.state)
-                },
-                _ => step::<{ cfg!(target_feature = "fma") }>(
-                    &self.encoder,
-                    &self.x,
-                    &mut self.state,
-                ),
+                Kernel::Avx2Fma => unsafe { step_avx2_fma(&w.encoder, &self.x, &mut self.state) },
+                _ => step::<{ cfg!(target_feature = "fma") }>(&w.encoder, &self.x, &mut self.state),
             }
         }
         let mut out = Classes::default();
         let (h, a1, a2) = (&self.state.h, &mut self.a1, &mut self.a2);
-        head(&self.slip, h, a1, a2, &mut out.events);
-        head(&self.material, h, a1, a2, &mut out.materials);
+        head(&w.slip, h, a1, a2, &mut out.events);
+        head(&w.material, h, a1, a2, &mut out.materials);
         out
     }
 }

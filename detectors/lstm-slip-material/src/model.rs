@@ -14,8 +14,9 @@ use serde::{Deserialize, Serialize};
 
 /// Contact events (eq 3), in the slip head's output order.
 pub const EVENTS: [&str; 3] = ["non-contact", "contact", "slip"];
-/// Materials (eq 4), in the material head's output order.
-pub const MATERIALS: [&str; 4] = ["paper", "foam", "plastic", "metal"];
+/// Materials (eq 4), in the material head's output order (the names shared with
+/// the force target through `gentlegrip-materials`).
+pub const MATERIALS: [&str; 4] = gentlegrip_materials::NAMES;
 
 /// The architecture and the input it expects; saved beside the weights.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,12 +1,9 @@
 //! What both plugins share: the loaded network, and per finger a ring of the last
 //! `window × stride` samples of its 23 features, filled from the sensor's frames.
 
-use crate::files;
-use crate::forward::{Classes, Inference};
-use gentlegrip_core::{ErrorKind, StageError, TactileFrame};
-use std::path::Path;
-
-const MAX_FINGERS: usize = 5;
+use crate::forward::{Classes, Inference, Weights};
+use gentlegrip_core::{ErrorKind, MAX_FINGERS, StageError, TactileFrame};
+use std::sync::Arc;
 
 /// Write finger `i`'s input features of `frame` into `out`, in the order the
 /// detector is trained on: pressures, temperatures, then electrodes (BioTac:
@@ -23,7 +20,8 @@ pub fn features_of(frame: &TactileFrame, i: usize, out: &mut [f32]) {
     }
 }
 
-/// A loaded detector with its sample history.
+/// A runner of shared detector weights with its own sample history: what each
+/// plugin stage holds.
 #[derive(Debug, Clone)]
 pub struct Runtime {
     inference: Inference,
@@ -39,26 +37,29 @@ pub struct Runtime {
 }
 
 impl Runtime {
-    /// Load the weights file (and its architecture beside it). Allocates.
-    pub fn load(weights: &Path) -> Result<Self, files::DetectorFileError> {
-        let (arch, net) = files::load(weights)?;
-        let inference =
-            Inference::new(&arch, &net).ok_or_else(|| files::DetectorFileError::Architecture {
-                file: weights.display().to_string(),
-                why: "the encoder has no forget gate".into(),
-            })?;
-        Ok(Runtime {
-            inference,
+    /// A runner of `weights` (shared, read-only) with an empty history; sized by
+    /// [`Self::start`]. Allocates.
+    pub fn new(weights: Arc<Weights>) -> Self {
+        let arch = weights.architecture();
+        let len = arch.window * arch.stride;
+        Runtime {
+            inference: Inference::with_weights(weights),
             rings: Vec::new(),
-            len: arch.window * arch.stride,
+            len,
             next: 0,
             filled: 0,
             latest: [None; MAX_FINGERS],
-        })
+        }
+    }
+
+    /// The weights this runner shares.
+    pub fn weights(&self) -> &Arc<Weights> {
+        self.inference.weights()
     }
 
     /// Size the rings for `fingers` fingers of a sensor with `channels` features
-    /// per finger; the network must expect exactly that many.
+    /// per finger; the network must expect exactly that many. Fingers beyond
+    /// [`MAX_FINGERS`] (which the pipeline builder refuses) are not classified.
     pub fn start(&mut self, fingers: usize, channels: usize) -> Result<(), StageError> {
         if channels != self.inference.architecture().features {
             return Err(StageError::new(
@@ -66,10 +67,7 @@ impl Runtime {
                 "the sensor's channels per finger differ from the detector's input features",
             ));
         }
-        if fingers > MAX_FINGERS {
-            return Err(StageError::new(ErrorKind::OutOfRange, "at most 5 fingers"));
-        }
-        self.rings = vec![vec![0.0; self.len * channels]; fingers];
+        self.rings = vec![vec![0.0; self.len * channels]; fingers.min(MAX_FINGERS)];
         self.reset();
         Ok(())
     }

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use gentlegrip_core::{SensorSpec, TactileFrame};
-use gentlegrip_lstm_slip_material::forward::Inference;
+use gentlegrip_lstm_slip_material::forward::{Inference, Weights};
 use gentlegrip_lstm_slip_material::model::{Architecture, DetectorNet};
 use gentlegrip_lstm_slip_material::runtime::{Runtime, features_of};
 
@@ -21,7 +21,8 @@ fn classifies_the_latest_window_after_every_push() {
     std::fs::create_dir_all(&dir).unwrap();
     let weights = dir.join("det.bpk");
     gentlegrip_lstm_slip_material::files::save(&arch, net, &weights).unwrap();
-    let mut runtime = Runtime::load(&weights).unwrap();
+    let (arch, net) = gentlegrip_lstm_slip_material::files::load(&weights).unwrap();
+    let mut runtime = Runtime::new(std::sync::Arc::new(Weights::of(&arch, &net).unwrap()));
     runtime.start(1, 23).unwrap();
 
     let spec = SensorSpec::new("test", 1, 100.0).with_electrodes(19, 2, 2);

@@ -97,21 +97,34 @@ pub fn load<M: Module>(module: M, path: &Path) -> Result<M, WeightsError> {
     if !path.exists() {
         return Err(WeightsError::Missing { file });
     }
-    let unreadable = |why: String| WeightsError::Unreadable {
+    let bytes = read_bytes(path, WEIGHTS_FILE_MAX_BYTES).map_err(|e| WeightsError::Unreadable {
         file: file.clone(),
-        why,
-    };
-    let bytes = read_bytes(path, WEIGHTS_FILE_MAX_BYTES).map_err(|e| unreadable(e.to_string()))?;
-    let record = ModuleRecord::from_bytes(Bytes::from_bytes_vec(bytes))
-        .map_err(|e| unreadable(record_reason(&e)))?;
+        why: e.to_string(),
+    })?;
+    load_bytes(module, bytes, &file)
+}
+
+/// [`load`] from a weight file's bytes already read (`file` names it in errors), for
+/// hosts that read files themselves (a cache shared by several models, files
+/// compiled into the program).
+pub fn load_bytes<M: Module>(module: M, bytes: Vec<u8>, file: &str) -> Result<M, WeightsError> {
+    let record = ModuleRecord::from_bytes(Bytes::from_bytes_vec(bytes)).map_err(|e| {
+        WeightsError::Unreadable {
+            file: file.to_string(),
+            why: record_reason(&e),
+        }
+    })?;
     let module = module
         .try_load_record(record)
         .map_err(|e| WeightsError::Architecture {
-            file: file.clone(),
+            file: file.to_string(),
             why: record_reason(&e),
         })?;
     match first_non_finite(&module) {
-        Some(tensor) => Err(WeightsError::NonFinite { file, tensor }),
+        Some(tensor) => Err(WeightsError::NonFinite {
+            file: file.to_string(),
+            tensor,
+        }),
         None => Ok(module),
     }
 }
