@@ -372,9 +372,9 @@ pub struct Evaluation {
     pub event_accuracy: f64,
     /// Material accuracy.
     pub material_accuracy: f64,
-    /// Contact events, [truth][prediction].
+    /// Contact events, \[truth\]\[prediction\].
     pub event_confusion: [[usize; EVENTS.len()]; EVENTS.len()],
-    /// Materials, [truth][prediction].
+    /// Materials, \[truth\]\[prediction\].
     pub material_confusion: [[usize; MATERIALS.len()]; MATERIALS.len()],
 }
 
