@@ -22,9 +22,8 @@ fn bench(c: &mut Criterion) {
     reference.feature_std = vec![30.0; 23];
     let mean = reference.feature_mean.clone();
     let net = DetectorNet::new(&reference, &device);
-    let preset = gentlegrip_experiments::presets::folder()
-        .expect("the presets are written out")
-        .join("../models/biotac-detector.bpk");
+    let preset =
+        gentlegrip_experiments::presets::source_tree_folder().join("../models/biotac-detector.bpk");
     let runs = [
         ("23x64-l32", Inference::new(&reference, &net)),
         (

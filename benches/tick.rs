@@ -46,7 +46,7 @@ fn time_ticks(mut run: SimRun, warmup: u64, iters: u64) -> Duration {
 
 fn tick_latency(c: &mut Criterion) {
     let mut group = c.benchmark_group("tick");
-    for path in gentlegrip_experiments::presets::paths().expect("the presets are written out") {
+    for path in gentlegrip_experiments::presets::source_tree_paths() {
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -60,9 +60,8 @@ fn tick_latency(c: &mut Criterion) {
 }
 
 fn world_real_time(c: &mut Criterion) {
-    let path = gentlegrip_experiments::presets::folder()
-        .expect("the presets are written out")
-        .join("baseline-constant-force.toml");
+    let path =
+        gentlegrip_experiments::presets::source_tree_folder().join("baseline-constant-force.toml");
     let mut group = c.benchmark_group("world");
     group.sample_size(20);
     // One iteration = the whole 6 s grasp-lift-hold trial (6000 physics steps, 300 ticks).
@@ -82,13 +81,13 @@ fn world_real_time(c: &mut Criterion) {
 }
 
 /// Bench-only estimator: field → force by the magnetic model's linear gains
-/// (the real polynomial calibration arrives with paper 000's plugins).
-#[derive(serde::Serialize, serde::Deserialize, Default)]
+/// (the real polynomial calibration arrives with paper 000's plugins). Built in
+/// code, so it needs no parameters type.
+#[derive(Default)]
 struct LinearFieldForce {}
 
 impl gentlegrip_core::Lifecycle for LinearFieldForce {}
 
-#[typetag::serde(name = "bench_linear_field_force")]
 impl gentlegrip_core::ContactEstimator for LinearFieldForce {
     fn provides(&self) -> Vec<gentlegrip_core::Provision> {
         vec![gentlegrip_core::Provision::ContactForce]
@@ -131,8 +130,8 @@ fn world_real_time_magnetic(c: &mut Criterion) {
                     }),
                     Box::new(ForceToPosition::default()),
                     Box::new(gentlegrip_sim::SimHand::from(
-                gentlegrip_sim::JawModel::default(),
-            )),
+                        gentlegrip_sim::JawModel::default(),
+                    )),
                 )
                 .estimator(Box::new(LinearFieldForce::default()));
                 let run = SimRun::from_builder(
@@ -161,8 +160,7 @@ fn tick_latency_paper000(c: &mut Criterion) {
     use gentlegrip_force_search::{ForceSearch, ForceSearchParams, Method};
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
     let cal = Calibration::load(
-        &gentlegrip_experiments::presets::folder()
-            .expect("the presets are written out")
+        &gentlegrip_experiments::presets::source_tree_folder()
             .join("calibration/magnetic-sim.json"),
     )
     .expect("committed calibration loads");
@@ -174,8 +172,8 @@ fn tick_latency_paper000(c: &mut Criterion) {
                 Box::new(ForceSearch::new(ForceSearchParams::new(Method::G3))),
                 Box::new(Admittance::default()),
                 Box::new(gentlegrip_sim::SimHand::from(
-                gentlegrip_sim::JawModel::default(),
-            )),
+                    gentlegrip_sim::JawModel::default(),
+                )),
             )
             .estimator(Box::new(PolynomialCalibration::with_calibration(
                 cal.clone(),

@@ -58,7 +58,7 @@ fn check_prints_the_resolved_pipeline() {
 
 #[test]
 fn every_preset_passes_check_with_its_stages_started() {
-    for p in gentlegrip_experiments::presets::paths().unwrap() {
+    for p in gentlegrip_experiments::presets::source_tree_paths() {
         let o = gentlegrip(&["check", p.to_str().unwrap()]);
         assert!(o.status.success(), "{}: {}", p.display(), stderr(&o));
         assert!(
@@ -87,17 +87,11 @@ fn check_and_run_refuse(name: &str, text: &str, key: &str, needle: &str) {
 #[test]
 fn check_refuses_what_run_refuses_at_start() {
     let preset_text = |name: &str| {
-        std::fs::read_to_string(
-            gentlegrip_experiments::presets::folder()
-                .unwrap()
-                .join(name),
-        )
-        .unwrap()
+        std::fs::read_to_string(gentlegrip_experiments::presets::source_tree_folder().join(name))
+            .unwrap()
     };
     // The LSTM detector without its `weights` key.
-    let models = gentlegrip_experiments::presets::folder()
-        .unwrap()
-        .join("../models/");
+    let models = gentlegrip_experiments::presets::source_tree_folder().join("../models/");
     let lstm = preset_text("biotac-lstm-pid.toml").replace(
         "type = \"lstm_slip\"                  # eq 3: non-contact / contact / slip\nweights = \"../models/biotac-detector.bpk\"",
         "type = \"lstm_slip\"",
@@ -127,8 +121,7 @@ fn check_refuses_what_run_refuses_at_start() {
     // A calibration of 3 taxels for the 4-taxel magnetic fingertip.
     let mut cal: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
-            gentlegrip_experiments::presets::folder()
-                .unwrap()
+            gentlegrip_experiments::presets::source_tree_folder()
                 .join("calibration/magnetic-sim.json"),
         )
         .unwrap(),
@@ -189,9 +182,7 @@ fn assert_located_failure(o: &Output, file: &std::path::Path, needles: &[&str]) 
 
 fn base() -> String {
     std::fs::read_to_string(
-        gentlegrip_experiments::presets::folder()
-            .unwrap()
-            .join("baseline-constant-force.toml"),
+        gentlegrip_experiments::presets::source_tree_folder().join("baseline-constant-force.toml"),
     )
     .unwrap()
 }
@@ -1009,8 +1000,7 @@ fn calibrate_magnetic_reports_scores_and_regenerates_the_committed_file() {
     }
     let fresh = gentlegrip_polynomial_calibration::Calibration::load(&out).unwrap();
     let committed = gentlegrip_polynomial_calibration::Calibration::load(
-        &gentlegrip_experiments::presets::folder()
-            .unwrap()
+        &gentlegrip_experiments::presets::source_tree_folder()
             .join("calibration/magnetic-sim.json"),
     )
     .unwrap();

@@ -101,7 +101,9 @@ fn descriptors_agree_with_their_types() {
             PluginKind::Estimator => toml::from_str::<Box<dyn EstimatorParams>>(&text).map(|_| ()),
             PluginKind::Detector => toml::from_str::<Box<dyn DetectorParams>>(&text).map(|_| ()),
             PluginKind::Target => toml::from_str::<Box<dyn TargetParams>>(&text).map(|_| ()),
-            PluginKind::Controller => toml::from_str::<Box<dyn ControllerParams>>(&text).map(|_| ()),
+            PluginKind::Controller => {
+                toml::from_str::<Box<dyn ControllerParams>>(&text).map(|_| ())
+            }
             PluginKind::Actuator => toml::from_str::<Box<dyn ActuatorParams>>(&text).map(|_| ()),
         };
         ok.unwrap_or_else(|e| {

@@ -52,7 +52,7 @@ struct Preset {
 }
 
 fn presets() -> Vec<Preset> {
-    let paths = gentlegrip_experiments::presets::paths().unwrap();
+    let paths = gentlegrip_experiments::presets::source_tree_paths();
     assert!(paths.len() >= 10, "{} presets", paths.len());
     paths
         .into_iter()
@@ -69,7 +69,10 @@ fn presets() -> Vec<Preset> {
 /// The highest control rate the preset's gripper accepts, Hz.
 fn max_rate_hz(p: &Preset) -> f64 {
     let config = PipelineConfig::load(&p.path).unwrap();
-    config.actuator.spec().max_command_rate_hz
+    let builder = config
+        .into_builder(&gentlegrip_core::BuildContext::new(&config.files))
+        .unwrap();
+    builder.actuator().1.max_command_rate_hz
 }
 
 /// The preset at `rate_hz` with cap `cap_n` and, if given, a constant target of `target_n`.

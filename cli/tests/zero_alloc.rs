@@ -81,7 +81,7 @@ fn the_counter_sees_allocations() {
 
 #[test]
 fn every_preset_ticks_without_allocating() {
-    let presets = gentlegrip_experiments::presets::paths().expect("the presets are written out");
+    let presets = gentlegrip_experiments::presets::source_tree_paths();
     assert!(!presets.is_empty(), "no presets found");
     for path in presets {
         let config = PipelineConfig::load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -174,8 +174,7 @@ fn paper_000_stages_tick_without_allocating() {
     use gentlegrip_magnetic::SimMagnetic2x2;
     use gentlegrip_polynomial_calibration::{Calibration, PolynomialCalibration};
     let cal = Calibration::load(
-        &gentlegrip_experiments::presets::folder()
-            .unwrap()
+        &gentlegrip_experiments::presets::source_tree_folder()
             .join("calibration/magnetic-sim.json"),
     )
     .unwrap();

@@ -2,16 +2,14 @@
 //! files it names (a calibration, a detector's weights), so the experiments run
 //! from any folder and after `cargo install`.
 //!
-//! Until the pipeline loader can take a file's bytes from memory, a preset that
-//! names files is run from a copy of the presets in the system's temporary
-//! folder ([`folder`]): written once per content (the folder's name carries a
-//! hash of every preset and file), and checked byte for byte before each use.
+//! A built-in preset resolves the files it names from memory
+//! ([`gentlegrip_core::FileBase::Embedded`]); a folder given instead overrides it.
 
 use crate::error::{ExperimentError, Result};
-use gentlegrip_core::PipelineConfig;
+use gentlegrip_core::{FileBase, PipelineConfig};
 use gentlegrip_sim::batch::PipelineSource;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 /// One preset pipeline.
 #[derive(Debug, Clone, Copy)]
@@ -85,80 +83,20 @@ pub fn get(name: &str) -> Result<&'static Preset> {
         })
 }
 
-/// 64-bit FNV-1a over every preset's name, text and files: names the copy's folder.
-fn content_hash() -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for b in bytes.iter().chain([0xff].iter()) {
-            h ^= u64::from(*b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for p in &ALL {
-        eat(p.name.as_bytes());
-        eat(p.text.as_bytes());
-        for (name, bytes) in p.files {
-            eat(name.as_bytes());
-            eat(bytes);
-        }
+impl Preset {
+    /// The preset parsed and checked, the files it names served from memory.
+    pub fn config(&self) -> Result<PipelineConfig> {
+        Ok(PipelineConfig::parse(
+            self.text,
+            &self.origin(),
+            FileBase::Embedded(self.files),
+        )?)
     }
-    h
-}
 
-/// Write `bytes` to `path` unless it already holds them; through a file of this
-/// process renamed into place, so a reader never sees half a file.
-fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<()> {
-    if std::fs::read(path).is_ok_and(|b| b == bytes) {
-        return Ok(());
+    /// How messages name it.
+    pub fn origin(&self) -> String {
+        format!("built-in preset `{}`", self.name)
     }
-    let cannot = |e| ExperimentError::io(path, format!("cannot write {}", path.display()), e);
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(cannot)?;
-    }
-    let partial = path.with_extension(format!("partial-{}", std::process::id()));
-    std::fs::write(&partial, bytes).map_err(cannot)?;
-    std::fs::rename(&partial, path).map_err(cannot)
-}
-
-/// Write every preset and the files it names under `root/pipelines`, each as
-/// its text names it; returns `root/pipelines`.
-fn write_all(root: &Path) -> Result<PathBuf> {
-    let dir = root.join("pipelines");
-    for p in &ALL {
-        write_if_changed(&dir.join(format!("{}.toml", p.name)), p.text.as_bytes())?;
-        for (name, bytes) in p.files {
-            write_if_changed(&dir.join(name), bytes)?;
-        }
-    }
-    Ok(dir)
-}
-
-/// A folder holding every preset as `<name>.toml`, with the files they name where
-/// they name them: a copy in the system's temporary folder, written on first use.
-/// Tests and benchmarks that need preset files on disk use it; the experiments
-/// use it for presets that name files.
-pub fn folder() -> Result<PathBuf> {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    if let Some(dir) = DIR.get() {
-        // Checked again on every use: a cleaned temporary folder is written anew.
-        return write_all(dir.parent().unwrap_or(dir));
-    }
-    let root = std::env::temp_dir().join(format!(
-        "gentlegrip-{}-presets-{:016x}",
-        env!("CARGO_PKG_VERSION"),
-        content_hash()
-    ));
-    let dir = write_all(&root)?;
-    Ok(DIR.get_or_init(|| dir).clone())
-}
-
-/// Every preset's file in [`folder`], sorted by name.
-pub fn paths() -> Result<Vec<PathBuf>> {
-    let dir = folder()?;
-    Ok(ALL
-        .iter()
-        .map(|p| dir.join(format!("{}.toml", p.name)))
-        .collect())
 }
 
 /// The pipeline `name`: from `dir/<name>.toml` when an override folder is
@@ -171,20 +109,25 @@ pub fn source(name: &str, dir: Option<&Path>) -> Result<Arc<PipelineSource>> {
         )?));
     }
     let preset = get(name)?;
-    let origin = format!("built-in preset `{name}`");
-    let base_dir = if preset.files.is_empty() {
-        None
-    } else {
-        Some(folder()?)
-    };
-    gentlegrip_core::toml_file::with_base_dir(base_dir.as_deref(), || {
-        PipelineConfig::from_toml(preset.text, &origin)
-    })?;
     Ok(Arc::new(PipelineSource {
-        origin,
-        text: preset.text.to_string(),
-        base_dir,
+        origin: preset.origin(),
+        config: preset.config()?,
     }))
+}
+
+/// The folder of the preset files in the source tree, for tests and benchmarks
+/// that need them on disk (a program uses [`all`] or [`get`]: they work after
+/// `cargo install`, this does not).
+pub fn source_tree_folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../pipelines")
+}
+
+/// Every preset's file in [`source_tree_folder`], sorted by name.
+pub fn source_tree_paths() -> Vec<PathBuf> {
+    let dir = source_tree_folder();
+    ALL.iter()
+        .map(|p| dir.join(format!("{}.toml", p.name)))
+        .collect()
 }
 
 #[cfg(test)]
@@ -193,28 +136,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_preset_loads_built_in_and_from_the_copy() {
-        let dir = folder().unwrap();
+    fn every_preset_loads_built_in_and_from_the_source_tree() {
+        let dir = source_tree_folder();
         for p in all() {
-            source(p.name, None).unwrap();
-            source(p.name, Some(&dir)).unwrap();
+            let built_in = source(p.name, None).unwrap();
+            let on_disk = source(p.name, Some(&dir)).unwrap();
+            assert_eq!(
+                toml::to_string(&built_in.config).unwrap(),
+                toml::to_string(&on_disk.config).unwrap(),
+                "{}",
+                p.name
+            );
         }
         let e = get("gentle-g4").unwrap_err().to_string();
         assert!(e.contains("gentle-g4") && e.contains("gentle-g3"), "{e}");
     }
 
     #[test]
-    fn a_changed_copy_is_written_anew() {
-        // A folder of this test's own: the shared copy may be in use by other tests.
-        let root =
-            std::env::temp_dir().join(format!("gentlegrip-presets-test-{}", std::process::id()));
-        let dir = write_all(&root).unwrap();
-        let file = dir.join("calibration/magnetic-sim.json");
-        std::fs::write(&file, "{}").unwrap();
-        write_all(&root).unwrap();
-        assert_eq!(std::fs::read(&file).unwrap(), CALIBRATION[0].1);
-        assert!(root.join("models/biotac-detector.bpk").is_file());
-        std::fs::remove_dir_all(&root).unwrap();
+    fn the_built_in_files_are_the_source_trees() {
+        let dir = source_tree_folder();
+        for p in all() {
+            assert_eq!(
+                std::fs::read_to_string(dir.join(format!("{}.toml", p.name))).unwrap(),
+                p.text
+            );
+            for (name, bytes) in p.files {
+                assert_eq!(&std::fs::read(dir.join(name)).unwrap(), bytes, "{name}");
+            }
+        }
     }
 
     #[test]

@@ -13,8 +13,7 @@ pub fn gentlegrip(args: &[&str]) -> Output {
 /// The path of the preset pipeline file `name` (in the library's copy of the
 /// built-in presets), as text.
 pub fn preset(name: &str) -> String {
-    gentlegrip_experiments::presets::folder()
-        .unwrap()
+    gentlegrip_experiments::presets::source_tree_folder()
         .join(name)
         .display()
         .to_string()

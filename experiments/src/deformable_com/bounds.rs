@@ -1,6 +1,6 @@
 //! The per-object thresholds f_Nε and f̄_N that the paper chose by stiffness.
 
-use crate::error::{ExperimentError, Result};
+use gentlegrip_kaboli_regulation::KaboliRegulationParams;
 use gentlegrip_sim::ObjectSpec;
 use gentlegrip_sim::batch::PipelineSource;
 use serde::Serialize;
@@ -46,34 +46,27 @@ pub fn object_bounds(catalog: &[ObjectSpec]) -> Vec<ObjectBounds> {
         .collect()
 }
 
-/// `source` with the object's f_Nε and f̄_N written into its `kaboli_regulation`
-/// target; other targets (the built-in grasp) are returned unchanged.
-pub fn with_object_bounds(source: &PipelineSource, b: &ObjectBounds) -> Result<PipelineSource> {
-    let mut table: toml::Table = source
-        .text
-        .parse()
-        .map_err(|e| ExperimentError::data(&source.origin, format!("cannot parse: {e}")))?;
-    let Some(target) = table.get_mut("target").and_then(toml::Value::as_table_mut) else {
-        return Err(ExperimentError::data(
-            &source.origin,
-            "has no [target] table",
-        ));
+/// `source` with the object's f_Nε and f̄_N set on its `kaboli_regulation` target's
+/// parameters; other targets (the built-in grasp) are returned unchanged. The
+/// values are range-checked when a trial builds the pipeline.
+pub fn with_object_bounds(source: &PipelineSource, b: &ObjectBounds) -> PipelineSource {
+    let mut config = source.config.clone();
+    let Some(target) = config
+        .target
+        .as_any_mut()
+        .downcast_mut::<KaboliRegulationParams>()
+    else {
+        return source.clone();
     };
-    if target.get("type").and_then(toml::Value::as_str) != Some("kaboli_regulation") {
-        return Ok(source.clone());
-    }
-    target.insert("contact_force_n".into(), b.contact_force_n.into());
-    target.insert("normal_bound_n".into(), b.normal_bound_n.into());
-    Ok(PipelineSource {
+    target.contact_force_n = b.contact_force_n;
+    target.normal_bound_n = b.normal_bound_n;
+    PipelineSource {
         origin: format!(
             "{} (f_Nε {:.2} N, f̄_N {:.2} N for {})",
             source.origin, b.contact_force_n, b.normal_bound_n, b.object
         ),
-        text: toml::to_string(&table).map_err(|e| {
-            ExperimentError::encode(format!("{} with its bounds", source.origin), e)
-        })?,
-        base_dir: source.base_dir.clone(),
-    })
+        config,
+    }
 }
 
 #[cfg(test)]

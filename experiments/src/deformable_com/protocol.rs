@@ -47,7 +47,7 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
     for (d, scenario) in scenarios.iter().enumerate() {
         for (k, preset) in presets.iter().enumerate() {
             for o in &objects {
-                let source = Arc::new(with_object_bounds(preset, bounds_of(&o.name)?)?);
+                let source = Arc::new(with_object_bounds(preset, bounds_of(&o.name)?));
                 for t in 0..opts.trials {
                     specs.push(TrialSpec {
                         pipeline: Arc::clone(&source),
@@ -68,7 +68,7 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
         let source = Arc::new(with_object_bounds(
             &*opts.pipeline(preset)?,
             bounds_of(FIG6.0)?,
-        )?);
+        ));
         specs.push(TrialSpec {
             pipeline: source,
             object: heavy_object.clone(),

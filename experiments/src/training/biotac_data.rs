@@ -15,7 +15,7 @@
 //! the paper's objects were dragged across the fingertips by hand) → open.
 
 use crate::error::{ExperimentError, Result};
-use gentlegrip_biotac::{BioTacModel, SimBioTac};
+use gentlegrip_biotac::{SimBioTac, SimBioTacParams};
 use gentlegrip_core::{
     ActuatorCommand, CommandMode, ContactFeed, Lifecycle, ReadStatus, Resources, StartContext,
     TactileFrame, TactileSensor, Time,
@@ -67,7 +67,7 @@ pub fn episode(object: &ObjectSpec, seed: u64, cut: Windowing, out: &mut Dataset
     let hand = TorqueHandModel::default();
     let lever = hand.lever_m;
     let (mut world, mut handles) = World::standalone(object.clone(), hand.model(), PHYSICS_STEP)?;
-    let mut sensor = SimBioTac::from(BioTacModel::default());
+    let mut sensor = SimBioTac::new(SimBioTacParams::default());
     let spec = sensor.spec();
     let gripper = hand.spec();
     let mut resources = Resources::new().with(ContactFeed {
