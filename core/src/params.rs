@@ -77,6 +77,23 @@ pub fn first_out_of_range(
     Ok(())
 }
 
+/// The first sentence of a doc comment, without its full stop: the one-line doc
+/// of a [`ParamSpec`] (what `gentlegrip plugins` and error messages show). A
+/// sentence ends at a `.` followed by white space or the end.
+pub const fn first_sentence(doc: &'static str) -> &'static str {
+    let doc = doc.trim_ascii();
+    let bytes = doc.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'.' && (i + 1 == bytes.len() || bytes[i + 1].is_ascii_whitespace()) {
+            let (head, _) = doc.split_at(i);
+            return head;
+        }
+        i += 1;
+    }
+    doc
+}
+
 /// Declare a plugin's parameters once: the struct, its `Default`, its
 /// [`ParamSpec`](crate::ParamSpec) list `PARAMS` and `check_ranges`. See the
 /// [module docs](crate::params) for the syntax.
@@ -117,7 +134,7 @@ macro_rules! params {
                     $kind $( ( $($arg),* ) )?,
                     stringify!($field),
                     $default,
-                    concat!($($doc),+).trim_ascii()
+                    $crate::params::first_sentence(concat!($($doc),+))
                 ), )*
             ];
 
@@ -209,7 +226,7 @@ mod tests {
         /// Test parameters.
         pub struct Demo {
             /// A gain
-            /// over two lines.
+            /// over two lines. Then more.
             pub gain: f64 = 2.0 => float("1", 0.0, 10.0),
             /// A count.
             pub count: u32 = 3 => int("1", 1, 5),
@@ -229,7 +246,7 @@ mod tests {
         );
         let names: Vec<_> = Demo::PARAMS.iter().map(|p| p.name).collect();
         assert_eq!(names, ["gain", "count", "on", "label"]);
-        assert_eq!(Demo::PARAMS[0].doc, "A gain over two lines.");
+        assert_eq!(Demo::PARAMS[0].doc, "A gain over two lines");
         assert!(d.check_ranges().is_ok());
         let e = Demo {
             count: 9,
@@ -246,6 +263,14 @@ mod tests {
             .check_ranges()
             .is_err()
         );
+    }
+
+    #[test]
+    fn the_one_line_doc_is_the_first_sentence() {
+        use super::first_sentence;
+        assert_eq!(first_sentence(" Gain, 1.5 at most. More here."), "Gain, 1.5 at most");
+        assert_eq!(first_sentence(" No full stop"), "No full stop");
+        assert_eq!(first_sentence(" Ends here."), "Ends here");
     }
 
     #[test]

@@ -5,117 +5,39 @@
 //! only the supervisor's output. Every intervention is counted in the tick record.
 
 use crate::msg::{ActuatorCommand, ContactEstimate, GripperState};
-use crate::registry::ParamSpec;
 use crate::spec::{CommandMode, ForceLimit, GripperSpec};
 use crate::time::Time;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-/// Limits the supervisor enforces. Loaded from a pipeline file's `[supervisor]` table.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SupervisorConfig {
-    /// Hard per-finger normal-force cap in newtons (default 20 N, > 0). Every command
-    /// carries it as [`ActuatorCommand::force_limit_n`], which the gripper enforces in
-    /// its own loop between ticks (see [`crate::ForceLimit`]); force commands are also
-    /// clamped to it, and a position or torque finger measured above it may not close
-    /// further (and, on a gripper that does not enforce the cap itself, backs off by
-    /// one slew step per tick).
-    pub max_force_n: f64,
-    /// Largest change of a force command, N/s (default 50 N/s).
-    pub max_force_rate_n_per_s: f64,
-    /// Largest finger speed for position grippers in metres, m/s (default 0.05 m/s): it
-    /// bounds both each tick's command step (speed × period) and, sent as
-    /// [`ActuatorCommand::speed_limit_per_s`], the finger's travel between ticks.
-    pub max_speed_m_per_s: f64,
-    /// Largest finger speed for position grippers in counts, counts/s (default 500
-    /// counts/s); as `max_speed_m_per_s`, for grippers commanded in counts.
-    pub max_speed_counts_per_s: f64,
-    /// Largest joint torque magnitude, N·m (default 1 N·m).
-    pub max_torque_nm: f64,
-    /// Largest change of a torque command, N·m/s (default 5 N·m/s).
-    pub max_torque_rate_nm_per_s: f64,
-    /// Largest wrist rotation speed, rad/s (default 1 rad/s).
-    pub max_wrist_rate_rad_per_s: f64,
-    /// A sensor frame older than this, in seconds, is stale: the gripper holds (default 0.1 s).
-    pub stale_after_s: f64,
-}
-
-impl Default for SupervisorConfig {
-    fn default() -> Self {
-        SupervisorConfig {
-            max_force_n: 20.0,
-            max_force_rate_n_per_s: 50.0,
-            max_speed_m_per_s: 0.05,
-            max_speed_counts_per_s: 500.0,
-            max_torque_nm: 1.0,
-            max_torque_rate_nm_per_s: 5.0,
-            max_wrist_rate_rad_per_s: 1.0,
-            stale_after_s: 0.1,
-        }
+crate::params! {
+    /// Limits the supervisor enforces. Loaded from a pipeline file's `[supervisor]` table.
+    pub struct SupervisorConfig {
+        /// Hard per-finger normal-force cap. Every command carries it as
+        /// [`ActuatorCommand::force_limit_n`], which the gripper enforces in its own
+        /// loop between ticks (see [`crate::ForceLimit`]); force commands are also
+        /// clamped to it, and a position or torque finger measured above it may not
+        /// close further (and, on a gripper that does not enforce the cap itself,
+        /// backs off by one slew step per tick).
+        pub max_force_n: f64 = 20.0 => float("N", 1e-3, 500.0),
+        /// Force-command slew limit: the largest change of a force command.
+        pub max_force_rate_n_per_s: f64 = 50.0 => float("N/s", 1e-3, 1.0e4),
+        /// Finger speed limit for position grippers in metres. It bounds both each
+        /// tick's command step (speed × period) and, sent as
+        /// [`ActuatorCommand::speed_limit_per_s`], the finger's travel between ticks.
+        pub max_speed_m_per_s: f64 = 0.05 => float("m/s", 1e-6, 2.0),
+        /// Finger speed limit for position grippers in counts. As
+        /// `max_speed_m_per_s`, for grippers commanded in counts.
+        pub max_speed_counts_per_s: f64 = 500.0 => float("counts/s", 1e-3, 1.0e5),
+        /// Joint torque cap: the largest joint torque magnitude.
+        pub max_torque_nm: f64 = 1.0 => float("N·m", 1e-4, 100.0),
+        /// Torque-command slew limit: the largest change of a torque command.
+        pub max_torque_rate_nm_per_s: f64 = 5.0 => float("N·m/s", 1e-4, 1.0e4),
+        /// Wrist speed limit: the largest wrist rotation speed.
+        pub max_wrist_rate_rad_per_s: f64 = 1.0 => float("rad/s", 1e-4, 20.0),
+        /// Stale-sensor watchdog timeout. A sensor frame older than this is stale:
+        /// the gripper holds.
+        pub stale_after_s: f64 = 0.1 => float("s", 1e-3, 10.0),
     }
-}
-
-impl SupervisorConfig {
-    /// Parameter descriptions with units and allowed ranges (checked when a file is loaded).
-    pub const PARAMS: &'static [ParamSpec] = &[
-        ParamSpec::float(
-            "max_force_n",
-            "N",
-            20.0,
-            1e-3,
-            500.0,
-            "per-finger normal-force cap",
-        ),
-        ParamSpec::float(
-            "max_force_rate_n_per_s",
-            "N/s",
-            50.0,
-            1e-3,
-            1.0e4,
-            "force-command slew limit",
-        ),
-        ParamSpec::float(
-            "max_speed_m_per_s",
-            "m/s",
-            0.05,
-            1e-6,
-            2.0,
-            "finger speed limit (metres)",
-        ),
-        ParamSpec::float(
-            "max_speed_counts_per_s",
-            "counts/s",
-            500.0,
-            1e-3,
-            1.0e5,
-            "finger speed limit (counts)",
-        ),
-        ParamSpec::float("max_torque_nm", "N·m", 1.0, 1e-4, 100.0, "joint torque cap"),
-        ParamSpec::float(
-            "max_torque_rate_nm_per_s",
-            "N·m/s",
-            5.0,
-            1e-4,
-            1.0e4,
-            "torque-command slew limit",
-        ),
-        ParamSpec::float(
-            "max_wrist_rate_rad_per_s",
-            "rad/s",
-            1.0,
-            1e-4,
-            20.0,
-            "wrist speed limit",
-        ),
-        ParamSpec::float(
-            "stale_after_s",
-            "s",
-            0.1,
-            1e-3,
-            10.0,
-            "stale-sensor watchdog timeout",
-        ),
-    ];
 }
 
 /// Interventions of the supervisor, counted per finger and event.
