@@ -268,7 +268,10 @@ mod tests {
     #[test]
     fn the_one_line_doc_is_the_first_sentence() {
         use super::first_sentence;
-        assert_eq!(first_sentence(" Gain, 1.5 at most. More here."), "Gain, 1.5 at most");
+        assert_eq!(
+            first_sentence(" Gain, 1.5 at most. More here."),
+            "Gain, 1.5 at most"
+        );
         assert_eq!(first_sentence(" No full stop"), "No full stop");
         assert_eq!(first_sentence(" Ends here."), "Ends here");
     }

@@ -5,7 +5,7 @@
 //! paper's figures.
 
 use crate::error::Result;
-use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
+use crate::experiment::ProgressFn;
 use crate::options::{OptionValues, check_named};
 use crate::sim_options::{DEFAULT_SEED, folder_needed};
 use crate::training::biotac_data::MAX_EPISODES;
@@ -163,45 +163,21 @@ impl GridOptions {
     }
 }
 
-/// The experiment, for [`crate::all`].
-pub struct BiotacDetectorGrid;
-
-impl Experiment for BiotacDetectorGrid {
-    fn name(&self) -> &'static str {
-        "biotac-detector-grid"
-    }
-    fn description(&self) -> &'static str {
-        "Paper 004 Table 1: the LSTM detector for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz"
-    }
-    fn options(&self) -> &'static [ParamSpec] {
-        &OPTIONS
-    }
-    fn run(
-        &self,
-        options: &OptionValues,
-        progress: &ProgressFn<'_>,
-    ) -> Result<Box<dyn ExperimentReport>> {
-        Ok(Box::new(run(
-            &GridOptions::from_values(options)?,
-            progress,
-        )?))
-    }
-}
-
-impl ExperimentReport for GridReport {
-    fn to_json(&self) -> Result<serde_json::Value> {
-        json_of(self)
-    }
-    fn text(&self) -> String {
-        text(self)
-    }
-    fn files(&self) -> Vec<PathBuf> {
-        let mut files: Vec<PathBuf> = self.cells.iter().map(|c| c.run.weights.clone()).collect();
-        files.push(self.file.clone());
-        files
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+crate::experiment::experiment! {
+    /// The experiment, for [`crate::all`].
+    BiotacDetectorGrid {
+        name: "biotac-detector-grid",
+        description: "Paper 004 Table 1: the LSTM detector for l ∈ {16, 32, 48} × f ∈ {50, 33.3, 25} Hz",
+        options: OPTIONS,
+        typed: GridOptions,
+        run: run,
+        report: GridReport,
+        text: text,
+        files: |r| {
+            let mut files: Vec<PathBuf> = r.cells.iter().map(|c| c.run.weights.clone()).collect();
+            files.push(r.file.clone());
+            files
+        },
     }
 }
 

@@ -64,3 +64,63 @@ pub trait Experiment: Send + Sync {
 pub(crate) fn json_of(report: &impl serde::Serialize) -> Result<serde_json::Value> {
     serde_json::to_value(report).map_err(|e| crate::ExperimentError::encode("the report", e))
 }
+
+/// Declare an experiment: the unit struct [`crate::all`] lists, its [`Experiment`]
+/// impl over the typed `options` type and `run` function, and the
+/// [`ExperimentReport`] impl of its typed report (text from `text`, the written
+/// files from `files`), so each experiment writes only what is its own.
+macro_rules! experiment {
+    (
+        $(#[$doc:meta])*
+        $ty:ident {
+            name: $name:literal,
+            description: $description:literal,
+            options: $options:expr,
+            typed: $typed:ty,
+            run: $run:path,
+            report: $report:ty,
+            text: $text:path,
+            files: $files:expr $(,)?
+        }
+    ) => {
+        $(#[$doc])*
+        pub struct $ty;
+
+        impl $crate::experiment::Experiment for $ty {
+            fn name(&self) -> &'static str {
+                $name
+            }
+            fn description(&self) -> &'static str {
+                $description
+            }
+            fn options(&self) -> &'static [gentlegrip_core::registry::ParamSpec] {
+                &$options
+            }
+            fn run(
+                &self,
+                options: &$crate::options::OptionValues,
+                progress: &$crate::experiment::ProgressFn<'_>,
+            ) -> $crate::error::Result<Box<dyn $crate::experiment::ExperimentReport>> {
+                Ok(Box::new($run(&<$typed>::from_values(options)?, progress)?))
+            }
+        }
+
+        impl $crate::experiment::ExperimentReport for $report {
+            fn to_json(&self) -> $crate::error::Result<serde_json::Value> {
+                $crate::experiment::json_of(self)
+            }
+            fn text(&self) -> String {
+                $text(self)
+            }
+            fn files(&self) -> Vec<std::path::PathBuf> {
+                let files: fn(&$report) -> Vec<std::path::PathBuf> = $files;
+                files(self)
+            }
+            fn as_any(&self) -> &dyn std::any::Any {
+                self
+            }
+        }
+    };
+}
+
+pub(crate) use experiment;

@@ -12,8 +12,7 @@
 //! f_0 (`biotac-gmm-pid`), so the detection's contribution is measured.
 
 use crate::error::Result;
-use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
-use crate::options::OptionValues;
+use crate::experiment::ProgressFn;
 use crate::outputs::OutDir;
 use crate::sim_options::sim_specs;
 use gentlegrip_core::registry::ParamSpec;
@@ -48,40 +47,17 @@ pub fn default_options() -> Options {
     Options::with_defaults(DEFAULT_TRIALS, DEFAULT_OUT)
 }
 
-/// The experiment, for [`crate::all`].
-pub struct MultiFinger;
-
-impl Experiment for MultiFinger {
-    fn name(&self) -> &'static str {
-        "multi-finger"
-    }
-    fn description(&self) -> &'static str {
-        "Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand"
-    }
-    fn options(&self) -> &'static [ParamSpec] {
-        &OPTIONS
-    }
-    fn run(
-        &self,
-        options: &OptionValues,
-        progress: &ProgressFn<'_>,
-    ) -> Result<Box<dyn ExperimentReport>> {
-        Ok(Box::new(run(&Options::from_values(options)?, progress)?))
-    }
-}
-
-impl ExperimentReport for Report {
-    fn to_json(&self) -> Result<serde_json::Value> {
-        json_of(self)
-    }
-    fn text(&self) -> String {
-        text(self)
-    }
-    fn files(&self) -> Vec<PathBuf> {
-        self.files.clone()
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+crate::experiment::experiment! {
+    /// The experiment, for [`crate::all`].
+    MultiFinger {
+        name: "multi-finger",
+        description: "Paper 004 §4.3: 8 objects × 10 trials pushed and shaken in the 3-finger torque hand",
+        options: OPTIONS,
+        typed: Options,
+        run: run,
+        report: Report,
+        text: text,
+        files: |r| r.files.clone(),
     }
 }
 

@@ -44,9 +44,7 @@ pub use metrics::{CellStats, TrialMetrics, trial_metrics};
 pub use protocol::run;
 pub use text::text;
 
-use crate::error::Result;
-use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
-use crate::options::OptionValues;
+
 use crate::sim_options::sim_specs;
 use gentlegrip_core::registry::ParamSpec;
 use serde::Serialize;
@@ -99,40 +97,17 @@ pub fn default_options() -> Options {
     Options::with_defaults(DEFAULT_TRIALS, DEFAULT_OUT)
 }
 
-/// The experiment, for [`crate::all`].
-pub struct DeformableCom;
-
-impl Experiment for DeformableCom {
-    fn name(&self) -> &'static str {
-        "deformable-com"
-    }
-    fn description(&self) -> &'static str {
-        "Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate, drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6)"
-    }
-    fn options(&self) -> &'static [ParamSpec] {
-        &OPTIONS
-    }
-    fn run(
-        &self,
-        options: &OptionValues,
-        progress: &ProgressFn<'_>,
-    ) -> Result<Box<dyn ExperimentReport>> {
-        Ok(Box::new(run(&Options::from_values(options)?, progress)?))
-    }
-}
-
-impl ExperimentReport for Report {
-    fn to_json(&self) -> Result<serde_json::Value> {
-        json_of(self)
-    }
-    fn text(&self) -> String {
-        text(self)
-    }
-    fn files(&self) -> Vec<PathBuf> {
-        self.files.clone()
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+crate::experiment::experiment! {
+    /// The experiment, for [`crate::all`].
+    DeformableCom {
+        name: "deformable-com",
+        description: "Paper 001: 10 objects × built-in / minimum force / Algorithm 1 × pour / rotate, drops, slips, deformation (Figs 5, 7); Algorithm 2 on the heavy jar (Fig 6)",
+        options: OPTIONS,
+        typed: Options,
+        run: run,
+        report: Report,
+        text: text,
+        files: |r| r.files.clone(),
     }
 }
 

@@ -25,8 +25,7 @@ pub use files::fig9_svg;
 pub use text::text;
 
 use crate::error::Result;
-use crate::experiment::{Experiment, ExperimentReport, ProgressFn, json_of};
-use crate::options::OptionValues;
+use crate::experiment::ProgressFn;
 use crate::sim_options::{sim_specs, start_of_last};
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_sim::batch::{self, mean_sd, trial_seed};
@@ -58,40 +57,17 @@ pub fn default_options() -> Options {
     Options::with_defaults(DEFAULT_TRIALS, DEFAULT_OUT)
 }
 
-/// The experiment, for [`crate::all`].
-pub struct GentleGrasping;
-
-impl Experiment for GentleGrasping {
-    fn name(&self) -> &'static str {
-        "gentle-grasping"
-    }
-    fn description(&self) -> &'static str {
-        "Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9"
-    }
-    fn options(&self) -> &'static [ParamSpec] {
-        &OPTIONS
-    }
-    fn run(
-        &self,
-        options: &OptionValues,
-        progress: &ProgressFn<'_>,
-    ) -> Result<Box<dyn ExperimentReport>> {
-        Ok(Box::new(run(&Options::from_values(options)?, progress)?))
-    }
-}
-
-impl ExperimentReport for Report {
-    fn to_json(&self) -> Result<serde_json::Value> {
-        json_of(self)
-    }
-    fn text(&self) -> String {
-        text(self)
-    }
-    fn files(&self) -> Vec<PathBuf> {
-        self.files.clone()
-    }
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+crate::experiment::experiment! {
+    /// The experiment, for [`crate::all`].
+    GentleGrasping {
+        name: "gentle-grasping",
+        description: "Paper 000: 28 objects × 15 trials × G1/G2/G3, s_r, f_g, t_g, Wilcoxon, Fig 9",
+        options: OPTIONS,
+        typed: Options,
+        run: run,
+        report: Report,
+        text: text,
+        files: |r| r.files.clone(),
     }
 }
 
