@@ -44,7 +44,6 @@ pub use metrics::{CellStats, TrialMetrics, trial_metrics};
 pub use protocol::run;
 pub use text::text;
 
-
 use crate::sim_options::sim_specs;
 use gentlegrip_core::registry::ParamSpec;
 use serde::Serialize;
