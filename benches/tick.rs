@@ -52,8 +52,9 @@ fn tick_latency(c: &mut Criterion) {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         group.bench_function(&name, |b| {
-            // A fresh, long run per sample: warm up past the grasp, then time ticks.
-            b.iter_custom(|iters| time_ticks(new_run(&path, 1.0e5), 300, iters));
+            // A fresh, long run per sample (3000 s of hold, within the 3600 s a scenario may
+            // last): warm up past the grasp, then time ticks.
+            b.iter_custom(|iters| time_ticks(new_run(&path, 3000.0), 300, iters));
         });
     }
     group.finish();
@@ -182,7 +183,7 @@ fn tick_latency_paper000(c: &mut Criterion) {
             .detector(Box::new(ForceRatioDetector::default()));
             let scenario = Scenario::builtin("gentle-grasping")
                 .expect("built in")
-                .with_hold_s(1.0e5);
+                .with_hold_s(3000.0);
             let run = SimRun::from_builder(builder, ObjectSpec::default_apple(), scenario, 1)
                 .expect("attaches")
                 .without_trace();
