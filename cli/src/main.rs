@@ -35,13 +35,13 @@ enum Command {
     },
     /// Validate a pipeline file and print it resolved, defaults filled in.
     Check {
-        /// The pipeline file (TOML).
-        pipeline: PathBuf,
+        /// The pipeline file (TOML), or a built-in preset by name (`gentle-g3`).
+        pipeline: String,
     },
     /// Run one grasp of a pipeline in the simulator and print its outcome.
     Run {
-        /// The pipeline file (TOML).
-        pipeline: PathBuf,
+        /// The pipeline file (TOML), or a built-in preset by name (`gentle-g3`).
+        pipeline: String,
         /// The object to grasp, by name in the catalog.
         #[arg(long, default_value = "apple")]
         object: String,
@@ -373,7 +373,7 @@ fn dispatch(command: Command) -> Result<()> {
             for path in csv.iter().chain(&plot) {
                 outputs::ready_file(path)?;
             }
-            tracing::info!(pipeline = %pipeline.display(), object = %object.name, seed, "running one grasp in the simulator");
+            tracing::info!(pipeline = %pipeline, object = %object.name, seed, "running one grasp in the simulator");
             let report = commands::run::run(&pipeline, object, scenario, seed, true)?;
             emit!("{}", report.summary);
             if let Some(path) = csv {

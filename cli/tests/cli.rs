@@ -361,6 +361,42 @@ fn an_experiment_runs_from_any_folder_on_the_built_in_presets() {
 }
 
 #[test]
+fn run_and_check_take_a_built_in_preset_by_name_from_any_folder() {
+    let cwd = std::env::temp_dir().join(format!("gentlegrip-preset-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(&cwd).unwrap();
+    let at = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gentlegrip"))
+            .current_dir(&cwd)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    // gentle-g3 names its calibration file: it comes built in too.
+    let o = at(&["check", "gentle-g3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("built-in preset `gentle-g3`: ok"),
+        "{}",
+        stdout(&o)
+    );
+    let o = at(&["run", "gentle-g3", "--hold-s", "0.5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("pipeline `gentle-g3`"),
+        "{}",
+        stdout(&o)
+    );
+    let o = at(&["check", "gentle-g9"]);
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("`gentle-g9` is neither a pipeline file") && err.contains("gentle-g3"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&cwd).unwrap();
+}
+
+#[test]
 fn deformable_com_experiment_reports_paper_001s_measures_and_figures() {
     let dir = std::env::temp_dir().join(format!("gentlegrip-exp001-{}", std::process::id()));
     let o = gentlegrip(&[

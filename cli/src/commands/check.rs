@@ -1,22 +1,21 @@
 //! `gentlegrip check`: validate a pipeline file, start its stages as `run` does,
 //! and print it resolved.
 
-use gentlegrip_core::PipelineConfig;
-use gentlegrip_sim::{SimError, StartCheck, start_check};
+use gentlegrip_sim::{StartCheck, start_check};
 use std::fmt::Write;
-use std::path::Path;
 
-/// Load and check `path`, then build and start its stages as `gentlegrip run` does
-/// and stop them ([`start_check`]); return a report of the resolved pipeline with
-/// every default filled in, and of what was started.
-pub fn check(path: &Path) -> Result<String, SimError> {
-    let config = PipelineConfig::load(path)?;
+/// Load and check the pipeline `arg` (a file or a built-in preset's name), then
+/// build and start its stages as `gentlegrip run` does and stop them
+/// ([`start_check`]); return a report of the resolved pipeline with every default
+/// filled in, and of what was started.
+pub fn check(arg: &str) -> anyhow::Result<String> {
+    let (config, label) = super::inputs::pipeline(arg)?;
     let resolved = toml::to_string(&config);
     let mut out = String::new();
     let (sensor, gripper) = config
         .into_builder(&gentlegrip_core::BuildContext::new(&config.files))?
         .specs();
-    let _ = writeln!(out, "{}: ok — pipeline `{}`", path.display(), config.name);
+    let _ = writeln!(out, "{label}: ok — pipeline `{}`", config.name);
     let _ = writeln!(out, "  control rate  {} Hz", config.control_rate_hz);
     let _ = writeln!(
         out,

@@ -1,11 +1,32 @@
-//! Resolving `--catalog`, `--object` and `--scenario` arguments: a file path or a built-in name.
+//! Resolving pipeline, `--catalog`, `--object` and `--scenario` arguments: a file
+//! path or a built-in name.
 
 use anyhow::{Result, bail};
+use gentlegrip_core::PipelineConfig;
 use gentlegrip_sim::{Catalog, MAX_SCENARIO_DURATION_S, Scenario};
 use std::path::Path;
 
 fn is_file_arg(arg: &str) -> bool {
     arg.ends_with(".toml") || Path::new(arg).exists()
+}
+
+/// A pipeline file, or a built-in preset by name (`gentle-g3`), with how messages
+/// name it: built-in presets carry the files they name, so they run from any folder.
+pub fn pipeline(arg: &str) -> Result<(PipelineConfig, String)> {
+    if is_file_arg(arg) {
+        return Ok((PipelineConfig::load(arg)?, arg.to_string()));
+    }
+    let Ok(preset) = gentlegrip_experiments::presets::get(arg) else {
+        let known: Vec<&str> = gentlegrip_experiments::presets::all()
+            .iter()
+            .map(|p| p.name)
+            .collect();
+        bail!(
+            "`{arg}` is neither a pipeline file (no such file) nor a built-in preset; the built-in presets: {}",
+            known.join(", ")
+        );
+    };
+    Ok((preset.config()?, preset.origin()))
 }
 
 /// A catalog file, or a built-in catalog by name.

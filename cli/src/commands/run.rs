@@ -1,7 +1,6 @@
 //! `gentlegrip run`: one grasp of the pipeline in the simulator.
 
 use anyhow::{Context, Result};
-use gentlegrip_core::PipelineConfig;
 use gentlegrip_experiments::csv_rows::{self, display};
 use gentlegrip_sim::{GRAVITY_M_PER_S2, ObjectSpec, Scenario, SimRun, TraceRow, TrialOutcome};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -20,19 +19,20 @@ pub struct RunReport {
     pub summary: String,
 }
 
-/// Run the pipeline at `path` once on `object` through `scenario`, with a progress bar
-/// when `progress` is set (it draws only on a terminal).
+/// Run the pipeline `arg` (a file or a built-in preset's name) once on `object`
+/// through `scenario`, with a progress bar when `progress` is set (it draws only on
+/// a terminal).
 pub fn run(
-    path: &Path,
+    arg: &str,
     object: ObjectSpec,
     scenario: Scenario,
     seed: u64,
     progress: bool,
 ) -> Result<RunReport> {
-    let config = PipelineConfig::load(path)?;
+    let (config, label) = super::inputs::pipeline(arg)?;
     let pipeline_name = config.name.clone();
     let mut sim = SimRun::new(&config, object.clone(), scenario.clone(), seed)
-        .with_context(|| format!("cannot attach {} to the simulator", path.display()))?;
+        .with_context(|| format!("cannot attach {label} to the simulator"))?;
     let total_ms = scenario.duration().as_nanos() / 1_000_000;
     let bar = if progress {
         ProgressBar::new(total_ms)
