@@ -2,7 +2,7 @@
 //!
 //! A plugin's parameters are plain data apart from its runtime state: a struct that
 //! serde reads from the pipeline file, that is `Clone` and `Debug`, and whose
-//! [`ParamSpec`](crate::ParamSpec)s (unit, default, range, one-line doc) the
+//! [`ParamSpec`]s (unit, default, range, one-line doc) the
 //! registry lists. [`params!`](crate::params!) writes all of that from one
 //! declaration per field, so a default is written once:
 //!
@@ -96,7 +96,7 @@ pub const fn first_sentence(doc: &'static str) -> &'static str {
 
 /// Declare a plugin's parameters once: the struct, its `Default`, its
 /// [`ParamSpec`](crate::ParamSpec) list `PARAMS` and `check_ranges`. See the
-/// [module docs](crate::params) for the syntax.
+/// [module docs](mod@crate::params) for the syntax.
 #[macro_export]
 macro_rules! params {
     (
