@@ -134,10 +134,33 @@ impl Supervisor {
         self.set_last_safe_limits();
     }
 
+    /// Give the command to hold on the supervisor's limits, and make it one the
+    /// supervisor would let through: a force or torque command within its cap, and a
+    /// non-finite value replaced by 0 (no force, no torque, the open end), so even a
+    /// hold on the very first tick never sends what no later tick could.
     fn set_last_safe_limits(&mut self) {
         let (force, speed) = self.limits(self.last_safe.mode);
         self.last_safe.force_limit_n = force;
         self.last_safe.speed_limit_per_s = speed;
+        let cap = match self.last_safe.mode {
+            CommandMode::ForceN => self.config.max_force_n,
+            CommandMode::TorqueNm => self.config.max_torque_nm,
+            CommandMode::PositionM | CommandMode::PositionCounts => f64::INFINITY,
+        };
+        for v in &mut self.last_safe.fingers {
+            *v = if v.is_finite() {
+                v.clamp(-cap, cap)
+            } else {
+                0.0
+            };
+        }
+        if self
+            .last_safe
+            .wrist_angle_rad
+            .is_some_and(|w| !w.is_finite())
+        {
+            self.last_safe.wrist_angle_rad = None;
+        }
     }
 
     /// The force limit and the speed limit (in `mode`'s unit per second) every command carries.
@@ -170,6 +193,11 @@ impl Supervisor {
     ) {
         if gripper.force_limited {
             counts.device_force_limit += 1;
+        }
+        // The command held on is always inside the gripper's range: only the first,
+        // built before the supervisor knew the gripper, can be outside it.
+        for v in &mut self.last_safe.fingers {
+            *v = v.clamp(spec.command_min, spec.command_max);
         }
         if let Some(reason) = hold {
             match reason {
@@ -370,6 +398,15 @@ mod tests {
         let out = c.run(None, [300.0, -3.0]);
         assert_eq!(out, [255.0, 0.0]);
         assert_eq!(c.counts.range_clamp, 2);
+    }
+
+    #[test]
+    fn the_first_hold_is_within_the_cap_too() {
+        let mut c = Case::new(CommandMode::ForceN, 100.0, [35.0, f64::NAN]);
+        assert_eq!(
+            c.run(Some(HoldReason::StaleSensor), [1.0, 1.0]),
+            [20.0, 0.0]
+        );
     }
 
     #[test]
