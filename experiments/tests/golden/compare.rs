@@ -173,26 +173,7 @@ pub fn check_csv(name: &str, file: &Path) {
 
 /// A synthetic BTS3 file: half of the thumb's electrodes drop on the grasps that slip.
 pub fn synthetic_bts3(path: &Path) {
-    let mut s = String::from("object,slipped");
-    for p in ["ff", "mf", "th"] {
-        for e in 1..=24 {
-            s.push_str(&format!(",{p}_biotac_{e}"));
-        }
-    }
-    for g in 0..120 {
-        let slipped = g % 3 == 0;
-        s.push_str(&format!("\nobj{},{}", g % 10, u8::from(slipped)));
-        for k in 0..72 {
-            let v = 2000 + (k * 7 + g * 13) % 300
-                - if slipped && (48..60).contains(&k) {
-                    900
-                } else {
-                    0
-                };
-            s.push_str(&format!(",{v}"));
-        }
-    }
-    std::fs::write(path, s).unwrap();
+    std::fs::write(path, gentlegrip_datasets::bts3::synthetic_text()).unwrap();
 }
 
 #[test]

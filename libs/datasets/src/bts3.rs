@@ -48,6 +48,26 @@ pub fn header() -> Vec<String> {
     h
 }
 
+/// A small synthetic BTS3 file's text, for tests and examples that need one
+/// without the recorded data: 120 grasps of 10 objects, every third one slipping,
+/// on which half of the thumb's electrodes drop by 900 counts.
+pub fn synthetic_text() -> String {
+    let mut s = header().join(",");
+    for g in 0..120 {
+        let slipped = g % 3 == 0;
+        s.push_str(&format!("\nobj{},{}", g % 10, u8::from(slipped)));
+        for k in 0..FINGERS * ELECTRODES {
+            let drop = if slipped && (48..60).contains(&k) {
+                900
+            } else {
+                0
+            };
+            s.push_str(&format!(",{}", 2000 + (k * 7 + g * 13) % 300 - drop));
+        }
+    }
+    s
+}
+
 impl Bts3 {
     /// Read a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]).
     pub fn load(path: &Path) -> Result<Self, DatasetError> {
@@ -161,6 +181,12 @@ impl Bts3 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_synthetic_file_parses() {
+        let d = super::Bts3::parse(&super::synthetic_text(), "synthetic").unwrap();
+        assert_eq!(d.grasps.len(), 120);
+    }
+
     use super::*;
 
     fn row(object: &str, slipped: &str, value: &str) -> String {
