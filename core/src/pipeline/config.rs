@@ -293,76 +293,68 @@ impl PipelineConfig {
                 },
             ));
         }
-        // (key path, the declared parameters if registered, the values as serialized)
-        type Values<'a> = (Vec<Seg>, Option<&'a [ParamSpec]>, toml::Value);
-        let mut tables: Vec<Values<'_>> = vec![(
+        // One table's serialised values against its declared parameters; a table that
+        // is not registered or does not serialise to a table has nothing to check.
+        let check = |mut path: Vec<Seg>,
+                     params: Option<&[ParamSpec]>,
+                     value: Result<toml::Value, toml::ser::Error>| {
+            let (Some(params), Ok(toml::Value::Table(values))) = (params, value) else {
+                return Ok(());
+            };
+            match registry::out_of_range(params, &values) {
+                Some((p, value)) => {
+                    path.push(key(p.name));
+                    Err((
+                        path,
+                        ConfigErrorKind::OutOfRange {
+                            value,
+                            range: p.range_text(),
+                        },
+                    ))
+                }
+                None => Ok(()),
+            }
+        };
+        let declared = |kind: PluginKind, name: &str| registry::find(kind, name).map(|d| d.params);
+        check(
             vec![key("supervisor")],
             Some(SupervisorConfig::PARAMS),
-            toml::Value::try_from(&self.supervisor).unwrap_or(toml::Value::Boolean(false)),
-        )];
-        let mut stage =
-            |path: Vec<Seg>, kind: PluginKind, name: &str, value: Option<toml::Value>| {
-                tables.push((
-                    path,
-                    registry::find(kind, name).map(|d| d.params),
-                    value.unwrap_or(toml::Value::Boolean(false)),
-                ));
-            };
-        stage(
+            toml::Value::try_from(&self.supervisor),
+        )?;
+        check(
             vec![key("sensor")],
-            PluginKind::Sensor,
-            self.sensor.typetag_name(),
-            toml::Value::try_from(&self.sensor).ok(),
-        );
+            declared(PluginKind::Sensor, self.sensor.typetag_name()),
+            toml::Value::try_from(&self.sensor),
+        )?;
         for (i, e) in self.estimators.iter().enumerate() {
-            stage(
+            check(
                 vec![key("estimators"), Seg::Index(i)],
-                PluginKind::Estimator,
-                e.typetag_name(),
-                toml::Value::try_from(e).ok(),
-            );
+                declared(PluginKind::Estimator, e.typetag_name()),
+                toml::Value::try_from(e),
+            )?;
         }
         if let Some(d) = &self.detector {
-            stage(
+            check(
                 vec![key("detector")],
-                PluginKind::Detector,
-                d.typetag_name(),
-                toml::Value::try_from(d).ok(),
-            );
+                declared(PluginKind::Detector, d.typetag_name()),
+                toml::Value::try_from(d),
+            )?;
         }
-        stage(
+        check(
             vec![key("target")],
-            PluginKind::Target,
-            self.target.typetag_name(),
-            toml::Value::try_from(&self.target).ok(),
-        );
-        stage(
+            declared(PluginKind::Target, self.target.typetag_name()),
+            toml::Value::try_from(&self.target),
+        )?;
+        check(
             vec![key("controller")],
-            PluginKind::Controller,
-            self.controller.typetag_name(),
-            toml::Value::try_from(&self.controller).ok(),
-        );
-        stage(
+            declared(PluginKind::Controller, self.controller.typetag_name()),
+            toml::Value::try_from(&self.controller),
+        )?;
+        check(
             vec![key("actuator")],
-            PluginKind::Actuator,
-            self.actuator.typetag_name(),
-            toml::Value::try_from(&self.actuator).ok(),
-        );
-        for (mut path, params, value) in tables {
-            let (Some(params), toml::Value::Table(values)) = (params, value) else {
-                continue;
-            };
-            if let Some((p, value)) = registry::out_of_range(params, &values) {
-                path.push(key(p.name));
-                return Err((
-                    path,
-                    ConfigErrorKind::OutOfRange {
-                        value,
-                        range: p.range_text(),
-                    },
-                ));
-            }
-        }
+            declared(PluginKind::Actuator, self.actuator.typetag_name()),
+            toml::Value::try_from(&self.actuator),
+        )?;
         Ok(())
     }
 
