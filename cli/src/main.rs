@@ -130,6 +130,74 @@ enum Command {
     /// Train a model on data generated in the simulator.
     #[command(subcommand)]
     Train(Train),
+    /// Render what a simulated sensor sees during a grasp.
+    #[command(subcommand)]
+    Render(Render),
+    /// Track markers on recorded sensor frames and write their features.
+    #[command(subcommand)]
+    Track(Track),
+}
+
+#[derive(Subcommand)]
+enum Track {
+    /// GelSight frames in a folder of PNGs (file-name order; the first shows the
+    /// gel untouched): marker tracking and paper 002's marker features per frame,
+    /// written as CSV in LSDS's column order.
+    Gelsight {
+        /// The folder of frames.
+        #[arg(long)]
+        frames: PathBuf,
+        /// Frame rate of the recording, Hz.
+        #[arg(long, default_value_t = 25.0)]
+        rate_hz: f64,
+        /// Width of the gel the frames show, metres (GelSight Mini: 0.0186).
+        #[arg(long, default_value_t = 0.0186)]
+        gel_width_m: f64,
+        /// The CSV to write.
+        #[arg(long, default_value = "gelsight-features.csv")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum Render {
+    /// GelSight Mini frames (320 × 240 RGB, 7 × 9 markers) of one finger during a
+    /// simulated grasp, as PNG: one instant, several side by side, or a video folder.
+    Gelsight {
+        /// The pipeline that grasps (file or preset name); the frames show the
+        /// world's contact whatever sensor it reads.
+        #[arg(long, default_value = "baseline-constant-force")]
+        pipeline: String,
+        /// The object, by name in the catalog.
+        #[arg(long, default_value = "apple")]
+        object: String,
+        /// A catalog file, or a built-in catalog name.
+        #[arg(long, default_value = "default")]
+        catalog: String,
+        /// A scenario file, or a built-in scenario name.
+        #[arg(long, default_value = "grasp-lift-hold")]
+        scenario: String,
+        /// Instants to render (`2.5s`, `2500ms`, `2.5`), comma-separated; several
+        /// are drawn side by side in one image.
+        #[arg(long, value_delimiter = ',', default_value = "2.5s")]
+        at: Vec<String>,
+        /// The PNG to write.
+        #[arg(long, default_value = "gelsight.png")]
+        out: PathBuf,
+        /// Instead of --out: a folder of every frame at 25 fps over the whole
+        /// scenario, with frames.csv (contact state and tracking per frame).
+        #[arg(long)]
+        video: Option<PathBuf>,
+        /// The finger carrying the sensor.
+        #[arg(long, default_value_t = 0)]
+        finger: usize,
+        /// A TOML file of GelSight parameters (see `gentlegrip plugins`, `sim_gelsight`).
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Seed of the simulation and the camera noise.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 #[derive(Subcommand)]
@@ -505,6 +573,53 @@ fn dispatch(command: Command) -> Result<()> {
                     );
                 }
             }
+        }
+        Command::Render(Render::Gelsight {
+            pipeline,
+            object,
+            catalog,
+            scenario,
+            at,
+            out,
+            video,
+            finger,
+            model,
+            seed,
+        }) => {
+            use commands::render;
+            let catalog = commands::inputs::catalog(&catalog)?;
+            let object = catalog.get(&object)?.clone();
+            let scenario = commands::inputs::scenario(&scenario)?;
+            let times = at
+                .iter()
+                .map(|t| render::parse_time(t))
+                .collect::<Result<Vec<_>>>()
+                .context("--at")?;
+            let request = gentlegrip_experiments::gelsight_frames::GelSightRequest {
+                model: render::model(model.as_deref())?,
+                finger,
+                times,
+                seed,
+            };
+            let output = match video {
+                Some(dir) => render::Output::Video(dir),
+                None => render::Output::Image(out),
+            };
+            let report = with_bars(|progress| {
+                render::render(&pipeline, &object, &scenario, request, &output, progress)
+            })?;
+            emit!("{report}");
+        }
+        Command::Track(Track::Gelsight {
+            frames,
+            rate_hz,
+            gel_width_m,
+            out,
+        }) => {
+            emit!(
+                "{}",
+                commands::track::track(&frames, rate_hz, gel_width_m, &out)?
+            );
         }
         Command::Scenarios => {
             for name in gentlegrip_sim::Scenario::builtin_names() {

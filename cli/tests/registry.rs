@@ -66,6 +66,8 @@ fn the_expected_plugins_are_listed() {
         (PluginKind::Target, "constant_force"),
         (PluginKind::Controller, "force_to_position"),
         (PluginKind::Actuator, "sim_parallel_jaw"),
+        (PluginKind::Sensor, "sim_gelsight"),
+        (PluginKind::Estimator, "marker_features"),
     ] {
         assert!(
             names.contains(&expected),

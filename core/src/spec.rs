@@ -297,6 +297,8 @@ pub enum Provision {
     ObjectClass,
     /// Elastic modulus and shear strength of the object.
     MaterialProperties,
+    /// Per-finger marker features of an optical tactile sensor (paper 002's LSDS features).
+    MarkerFeatures,
 }
 
 impl fmt::Display for Provision {
@@ -308,6 +310,7 @@ impl fmt::Display for Provision {
             Provision::Weight => "object weight",
             Provision::ObjectClass => "object class",
             Provision::MaterialProperties => "material properties",
+            Provision::MarkerFeatures => "marker features",
         })
     }
 }

@@ -412,6 +412,11 @@ impl SimRun {
         self.world.truth()
     }
 
+    /// Every pad's contact as the last step published it (see [`World::contacts`]).
+    pub fn contacts(&self) -> &gentlegrip_core::ContactState {
+        self.world.contacts()
+    }
+
     /// Advance one physics step and tick the pipeline when a tick is due.
     /// Returns whether it ticked. Real-time safe (no allocation).
     pub fn step(&mut self) -> bool {

@@ -247,6 +247,8 @@ pub struct World {
     skin: SkinShear,
     support: SupportModel,
     truth: Truth,
+    /// The contact state last published to the sensor (kept for renderers and tools).
+    contacts: ContactState,
 }
 
 impl World {
@@ -334,6 +336,7 @@ impl World {
             law,
             skin,
             support,
+            contacts: ContactState::new(n),
             truth: Truth {
                 fingers: n,
                 stuck: true,
@@ -424,6 +427,11 @@ impl World {
     /// Ground truth of the last step.
     pub fn truth(&self) -> &Truth {
         &self.truth
+    }
+    /// Every pad's contact as the last step published it to the sensor: what a
+    /// sensor model renders (the GelSight renderer of `gentlegrip render`).
+    pub fn contacts(&self) -> &ContactState {
+        &self.contacts
     }
     /// Total gross-slip distance of the object over the pads, metres.
     pub fn slip_distance_m(&self) -> f64 {

@@ -6,4 +6,6 @@ pub mod check;
 pub mod experiment;
 pub mod inputs;
 pub mod plugins;
+pub mod render;
 pub mod run;
+pub mod track;

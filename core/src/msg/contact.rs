@@ -53,4 +53,11 @@ impl ContactState {
             fingers: vec![FingerContact::default(); fingers],
         }
     }
+
+    /// Copy `other` into this state; allocation-free when both have as many
+    /// fingers (the derived `clone_from` would allocate a new vector).
+    pub fn copy_from(&mut self, other: &ContactState) {
+        self.stamp = other.stamp;
+        self.fingers.clone_from(&other.fingers);
+    }
 }

@@ -1,3 +1,4 @@
+use crate::msg::MarkerFeatures;
 use crate::time::Time;
 use nalgebra::{Vector2, Vector3};
 
@@ -119,11 +120,14 @@ impl ObjectBelief {
     }
 }
 
-/// Estimator outputs: per-finger contacts (cleared each tick) and the object belief (persistent).
+/// Estimator outputs: per-finger contacts and marker features (cleared each tick)
+/// and the object belief (persistent).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimates {
     /// One entry per finger.
     pub contacts: Vec<ContactEstimate>,
+    /// Marker features of an optical tactile sensor, one entry per finger.
+    pub marker_features: Vec<MarkerFeatures>,
     /// Beliefs about the object.
     pub belief: ObjectBelief,
 }
@@ -133,6 +137,7 @@ impl Estimates {
     pub fn new(fingers: usize) -> Self {
         Estimates {
             contacts: vec![ContactEstimate::default(); fingers],
+            marker_features: vec![MarkerFeatures::default(); fingers],
             belief: ObjectBelief::new(fingers),
         }
     }

@@ -18,6 +18,10 @@ pub struct MarkerSample {
     pub position_m: Vector2<f64>,
     /// Displacement from rest in metres.
     pub displacement_m: Vector2<f64>,
+    /// Whether the marker was found this frame. `false` when the tracker lost it or
+    /// merged it with a neighbour; the displacement is then the last one found, and
+    /// features should leave the marker out.
+    pub tracked: bool,
 }
 
 /// One raw sample of a tactile sensor, all fingers, in the sensor's own units.
@@ -116,10 +120,29 @@ impl TactileFrame {
         let n = self.markers_per_finger;
         &self.markers[finger * n..(finger + 1) * n]
     }
+    /// Mutable markers of one finger.
+    pub fn markers_of_mut(&mut self, finger: usize) -> &mut [MarkerSample] {
+        let n = self.markers_per_finger;
+        &mut self.markers[finger * n..(finger + 1) * n]
+    }
     /// Image bytes of one finger.
     pub fn image_of(&self, finger: usize) -> &[u8] {
         let n = self.image_bytes_per_finger;
         &self.images[finger * n..(finger + 1) * n]
+    }
+    /// One finger's image (read) and markers (written) at once: for a sensor
+    /// that tracks the markers of the image it has just put in the frame.
+    pub fn image_and_markers_mut(&mut self, finger: usize) -> (&[u8], &mut [MarkerSample]) {
+        let (ni, nm) = (self.image_bytes_per_finger, self.markers_per_finger);
+        (
+            &self.images[finger * ni..(finger + 1) * ni],
+            &mut self.markers[finger * nm..(finger + 1) * nm],
+        )
+    }
+    /// Mutable image bytes of one finger.
+    pub fn image_of_mut(&mut self, finger: usize) -> &mut [u8] {
+        let n = self.image_bytes_per_finger;
+        &mut self.images[finger * n..(finger + 1) * n]
     }
 
     /// Whether every numeric channel is finite (images are bytes and always are). Real-time safe.

@@ -7,6 +7,7 @@
 mod command;
 mod contact;
 mod estimate;
+mod features;
 mod frame;
 mod task;
 
@@ -15,5 +16,6 @@ pub use contact::{ContactState, FingerContact};
 pub use estimate::{
     BeliefValue, ContactEstimate, Estimates, ObjectBelief, SlipEstimate, SlipState,
 };
+pub use features::MarkerFeatures;
 pub use frame::{MarkerSample, ReadStatus, TactileFrame};
 pub use task::{TaskContext, TaskPhase};

@@ -1,7 +1,7 @@
 use crate::error::StageError;
 use crate::msg::{
-    ActuatorCommand, ContactEstimate, Estimates, GripperState, ReadStatus, Setpoints, SlipEstimate,
-    TactileFrame, TaskContext,
+    ActuatorCommand, ContactEstimate, Estimates, GripperState, MarkerFeatures, ReadStatus,
+    Setpoints, SlipEstimate, TactileFrame, TaskContext,
 };
 use crate::pipeline::StageRole;
 use crate::pipeline::builder::{BuildError, hold_measured_positions, read_gripper};
@@ -162,6 +162,9 @@ impl Pipeline {
         };
         // Per-tick outputs start cleared so no stage sees last tick's values as new.
         self.estimates.contacts.fill(ContactEstimate::default());
+        self.estimates
+            .marker_features
+            .fill(MarkerFeatures::default());
         self.slip.fill(SlipEstimate::default());
         for (i, e) in self.estimators.iter_mut().enumerate() {
             e.process(&ctx, &self.frame, &mut self.estimates)

@@ -88,6 +88,15 @@ impl AffineField {
     pub fn curl(&self) -> f64 {
         self.gradient[1][0] - self.gradient[0][1]
     }
+
+    /// The rotation of the deformation x ↦ x + d(x), radians, image axes: the
+    /// angle of the rotation nearest to I + J in its antisymmetric part,
+    /// atan2(J_yx − J_xy, 2 + J_xx + J_yy). Equals half the curl for small
+    /// gradients and stays exact for a rigid rotation of any angle.
+    pub fn rotation_rad(&self) -> f64 {
+        let j = &self.gradient;
+        (j[1][0] - j[0][1]).atan2(2.0 + j[0][0] + j[1][1])
+    }
 }
 
 #[cfg(test)]
@@ -126,6 +135,13 @@ mod tests {
         let g = 0.03;
         let f = fit_of(|x| [g * x[1], g * x[0]]);
         assert!(f.curl().abs() < eps && f.divergence().abs() < eps, "{f:?}");
+        // A rigid rotation by 0.3 rad: the rotation comes back exactly.
+        let (c, s) = (0.3f64.cos(), 0.3f64.sin());
+        let f = fit_of(|x| {
+            let (u, v) = (x[0] - 160.0, x[1] - 120.0);
+            [c * u - s * v - u, s * u + c * v - v]
+        });
+        assert!((f.rotation_rad() - 0.3).abs() < eps, "{f:?}");
         // Translation: only the mean moves.
         let f = fit_of(|_| [1.5, -2.0]);
         assert!((f.mean_displacement[0] - 1.5).abs() < eps);

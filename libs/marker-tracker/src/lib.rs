@@ -24,21 +24,30 @@
 //! - [`AffineField`]: the least-squares affine fit of the displacement field,
 //!   with its divergence and curl (∂d_y/∂x − ∂d_x/∂y), both exact on affine
 //!   fields.
+//! - [`MarkerNeighbours`]: each marker's grid neighbours, and the means of the
+//!   local divergence's and curl's magnitudes ([`LocalStrain`]), the thesis's
+//!   "per marker, then net".
+//! - [`ContactImage`]: the fraction of the frame in contact and the entropy of
+//!   its difference from the reference, from the image alone.
 //! - [`synthetic`]: frames of known markers, for tests and benchmarks.
 //!
 //! Settings, with units and defaults: [`TrackerConfig`].
 
 mod config;
+mod contact_image;
 mod detect;
 mod error;
 mod field;
 mod frame;
+mod strain;
 pub mod synthetic;
 mod tracker;
 
 pub use config::TrackerConfig;
+pub use contact_image::{ContactImage, ContactImageConfig};
 pub use detect::Blob;
 pub use error::TrackError;
 pub use field::AffineField;
 pub use frame::{GreyFrame, luma_from_rgb};
+pub use strain::{LocalStrain, MAX_NEIGHBOURS, MarkerNeighbours};
 pub use tracker::{MarkerField, MarkerState, MarkerTracker, TrackSummary};

@@ -52,7 +52,8 @@ impl World {
         let twist_rim_speed = self.tilt_speed_rad_per_s;
         let pads = &self.pads;
         let skin = self.skin;
-        self.ports.contacts.publish_with(s.now, |state| {
+        let state = &mut self.contacts;
+        {
             state.stamp = s.now;
             for (i, c) in state.fingers.iter_mut().enumerate() {
                 let (f, load) = (s.f[i], &s.loads[i]);
@@ -82,7 +83,11 @@ impl World {
                 c.load_ratio = if f > 0.0 { s.load_ratio[i] } else { 0.0 };
                 c.thermal_effusivity = effusivity;
             }
-        });
+        }
+        let state = &self.contacts;
+        self.ports
+            .contacts
+            .publish_with(s.now, |out| out.copy_from(state));
     }
 
     /// Publish the hand's state: finger positions in its unit, the wrist, the

@@ -1,0 +1,175 @@
+//! The simulated GelSight Mini as a pipeline sensor (`sim_gelsight`): at 25 Hz
+//! it renders each finger's frame from the simulator's contact state, runs the
+//! marker tracker on it, and hands the pipeline the RGB images and the markers.
+
+use crate::frame_tracker::FrameTracker;
+use crate::model::{GelSightModel, MarkerSource};
+use crate::render::{GelRenderer, RenderError};
+use gentlegrip_core::{
+    BuildContext, ContactFeed, ErrorKind, FeedSampler, ImageSpec, Lifecycle, MarkerSample,
+    ParamsError, ReadStatus, SensorParams, SensorSpec, StageError, StartContext, TactileFrame,
+    TactileSensor, Time,
+};
+use gentlegrip_marker_tracker::{TrackError, TrackerConfig};
+
+/// The simulated GelSight Mini sensors (`sim_gelsight`): parameters, and once
+/// started the contact feed, the renderer and one tracker per finger.
+pub struct SimGelSight {
+    model: GelSightModel,
+    live: Option<Live>,
+}
+
+struct Live {
+    sampler: FeedSampler,
+    renderer: GelRenderer,
+    trackers: Vec<FrameTracker>,
+    markers_px: Vec<[f64; 2]>,
+}
+
+impl SimGelSight {
+    /// Sensors with these parameters (not yet attached to a world; what `build` makes).
+    pub fn new(model: GelSightModel) -> Self {
+        SimGelSight { model, live: None }
+    }
+}
+
+#[typetag::serde(name = "sim_gelsight")]
+impl SensorParams for GelSightModel {
+    fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
+        self.check_ranges()?;
+        Ok(Box::new(SimGelSight::new(self.clone())))
+    }
+}
+
+/// The tracker settings for a model's frames: the defaults, with the match
+/// radius kept under half the marker pitch.
+pub fn tracker_config(model: &GelSightModel) -> TrackerConfig {
+    let pitch_px = model.marker_pitch_m / model.pixel_m();
+    let cfg = TrackerConfig::default();
+    TrackerConfig {
+        match_radius_px: cfg.match_radius_px.min(0.45 * pitch_px),
+        ..cfg
+    }
+}
+
+/// A tracker error as a stage error (a fixed message, so the tick allocates nothing).
+fn track_error(e: TrackError) -> StageError {
+    let message = match e {
+        TrackError::WrongSize { .. } => "frame size differs from the tracker's",
+        TrackError::Empty { .. } => "frame of zero width or height",
+        TrackError::NoReference => "marker tracker has no reference frame",
+        TrackError::NoMarkersInReference => "no marker in the untouched gel's frame",
+        TrackError::AllMarkersLost { .. } => "every marker lost",
+        _ => "marker tracking failed",
+    };
+    StageError::new(ErrorKind::InvalidData, message)
+}
+
+/// A render error as a stage error.
+fn render_error(e: RenderError) -> StageError {
+    let message = match e {
+        RenderError::WrongSize { .. } => "image buffer size differs from the spec's",
+        RenderError::InvalidContact { .. } => "contact state with a non-finite or negative value",
+    };
+    StageError::new(ErrorKind::InvalidData, message)
+}
+
+impl Lifecycle for SimGelSight {
+    fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
+        let feed = ContactFeed::take_from(ctx)?;
+        let m = &self.model;
+        let mut renderer = GelRenderer::new(m, feed.noise_seed);
+        let mut rgb = vec![0; renderer.frame_bytes()];
+        let mut markers_px = vec![[0.0; 2]; m.markers_per_finger()];
+        let mut trackers = Vec::with_capacity(m.fingers);
+        // The reference is each finger's frame at no contact.
+        for _ in 0..m.fingers {
+            renderer
+                .render(&Default::default(), &mut rgb, &mut markers_px)
+                .map_err(render_error)?;
+            let mut t = FrameTracker::new(m.width_px, m.height_px, m.pixel_m(), tracker_config(m))
+                .map_err(track_error)?;
+            let found = t.set_reference(&rgb).map_err(track_error)?;
+            if found != m.markers_per_finger() {
+                return Err(StageError::new(
+                    ErrorKind::OutOfRange,
+                    "the tracker does not find every marker of the untouched gel: marker size, \
+                     darkness or pitch out of the tracker's reach",
+                ));
+            }
+            trackers.push(t);
+        }
+        self.live = Some(Live {
+            sampler: FeedSampler::new(feed.contacts, m.rate_hz),
+            renderer,
+            trackers,
+            markers_px,
+        });
+        Ok(())
+    }
+}
+
+impl TactileSensor for SimGelSight {
+    fn spec(&self) -> SensorSpec {
+        SensorSpec::new(
+            "GelSight Mini (simulated)",
+            self.model.fingers,
+            self.model.rate_hz,
+        )
+        .with_markers(self.model.markers_per_finger())
+        .with_image(ImageSpec {
+            width: self.model.width_px,
+            height: self.model.height_px,
+            channels: 3,
+        })
+    }
+
+    fn read(&mut self, now: Time, frame: &mut TactileFrame) -> Result<ReadStatus, StageError> {
+        let live = self
+            .live
+            .as_mut()
+            .ok_or(StageError::new(ErrorKind::NotStarted, "sensor not started"))?;
+        let Some(sample) = live.sampler.sample(now) else {
+            return Ok(ReadStatus::NoNewData);
+        };
+        let m = &self.model;
+        if sample.state.fingers.len() < m.fingers {
+            return Err(StageError::new(
+                ErrorKind::InvalidData,
+                "world has fewer fingers than sensors",
+            ));
+        }
+        frame.stamp = sample.stamp;
+        frame.sequence = sample.sequence;
+        for (i, contact) in sample.state.fingers.iter().take(m.fingers).enumerate() {
+            live.renderer
+                .render(contact, frame.image_of_mut(i), &mut live.markers_px)
+                .map_err(render_error)?;
+            let tracker = &mut live.trackers[i];
+            match m.markers {
+                MarkerSource::True => {
+                    let rest = live.renderer.rest_markers_px();
+                    for ((out, now_px), rest) in frame
+                        .markers_of_mut(i)
+                        .iter_mut()
+                        .zip(&live.markers_px)
+                        .zip(rest)
+                    {
+                        let (r, n) = (tracker.to_pad(*rest), tracker.to_pad(*now_px));
+                        *out = MarkerSample {
+                            position_m: r,
+                            displacement_m: n - r,
+                            tracked: true,
+                        };
+                    }
+                }
+                MarkerSource::Tracked => {
+                    // Split borrows: the image is read while the markers are written.
+                    let (images, markers) = frame.image_and_markers_mut(i);
+                    tracker.track(images, markers).map_err(track_error)?;
+                }
+            }
+        }
+        Ok(ReadStatus::Fresh)
+    }
+}
