@@ -197,6 +197,9 @@ enum Render {
         /// Seed of the simulation and the camera noise.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Draw each marker's true displacement, magnified by this gain, in red.
+        #[arg(long)]
+        arrows: Option<f64>,
     },
 }
 
@@ -585,6 +588,7 @@ fn dispatch(command: Command) -> Result<()> {
             finger,
             model,
             seed,
+            arrows,
         }) => {
             use commands::render;
             let catalog = commands::inputs::catalog(&catalog)?;
@@ -606,7 +610,7 @@ fn dispatch(command: Command) -> Result<()> {
                 None => render::Output::Image(out),
             };
             let report = with_bars(|progress| {
-                render::render(&pipeline, &object, &scenario, request, &output, progress)
+                render::render(&pipeline, &object, &scenario, request, &output, arrows, progress)
             })?;
             emit!("{report}");
         }

@@ -38,6 +38,8 @@ pub struct GelSightMoment {
     pub tracking_rms_px: f64,
     /// Largest true marker displacement from rest, pixels.
     pub max_displacement_px: f64,
+    /// The markers' rest positions, pixels.
+    pub rest_markers_px: Vec<[f64; 2]>,
 }
 
 /// What to render.
@@ -200,6 +202,7 @@ fn moment(
             f64::NAN
         },
         max_displacement_px,
+        rest_markers_px: rest.to_vec(),
     }
 }
 
@@ -391,4 +394,30 @@ pub fn camera_features(
         next = camera.next_frame(&mut rgb).map_err(camera_error)?;
     }
     Ok(out)
+}
+
+/// Draw each marker's displacement into `rgb` (`width` pixels wide) as a line
+/// from its rest position to rest + `gain` × displacement, in `colour`: marker
+/// motion of a few pixels made visible in a picture.
+pub fn draw_displacements(
+    rgb: &mut [u8],
+    width: usize,
+    rest: &[[f64; 2]],
+    now: &[[f64; 2]],
+    gain: f64,
+    colour: [u8; 3],
+) {
+    let height = rgb.len() / (3 * width.max(1));
+    for (r, n) in rest.iter().zip(now) {
+        let (dx, dy) = ((n[0] - r[0]) * gain, (n[1] - r[1]) * gain);
+        let steps = dx.abs().max(dy.abs()).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            let f = k as f64 / steps as f64;
+            let (x, y) = ((r[0] + f * dx).round(), (r[1] + f * dy).round());
+            if x >= 0.0 && y >= 0.0 && (x as usize) < width && (y as usize) < height {
+                let at = 3 * (y as usize * width + x as usize);
+                rgb[at..at + 3].copy_from_slice(&colour);
+            }
+        }
+    }
 }

@@ -63,6 +63,7 @@ pub fn render(
     scenario: &gentlegrip_sim::Scenario,
     mut request: GelSightRequest,
     output: &Output,
+    arrows: Option<f64>,
     progress: &gentlegrip_experiments::ProgressFn<'_>,
 ) -> Result<String> {
     let (config, label) = super::inputs::pipeline(pipeline)?;
@@ -76,8 +77,19 @@ pub fn render(
         Output::Image(path) => outputs::ready_file(path)?,
         Output::Video(dir) => outputs::ready_dir(dir)?,
     }
-    let moments = gelsight_frames::render(&config, object, scenario, &request, progress)
+    if let Some(g) = arrows
+        && !(g.is_finite() && g > 0.0)
+    {
+        bail!("--arrows {g} is not a positive gain");
+    }
+    let mut moments = gelsight_frames::render(&config, object, scenario, &request, progress)
         .with_context(|| format!("rendering {label} on `{}`", object.name))?;
+    if let Some(gain) = arrows {
+        for x in &mut moments {
+            let (rest, now) = (x.rest_markers_px.clone(), x.true_markers_px.clone());
+            gelsight_frames::draw_displacements(&mut x.rgb, request.model.width_px, &rest, &now, gain, [255, 40, 40]);
+        }
+    }
     let m = &request.model;
     let mut s = String::new();
     let _ = writeln!(
@@ -87,8 +99,8 @@ pub fn render(
     );
     let _ = writeln!(
         s,
-        "  {:>7}  {:>8}  {:>8}  {:>8}  {:>7}  {:>10}  {:>9}  {:>10}",
-        "t [s]", "F_N [N]", "a [mm]", "d [mm]", "Q/T", "slip [mm/s]", "tracked", "RMS [px]"
+        "  {:>7}  {:>8}  {:>8}  {:>8}  {:>7}  {:>10}  {:>9}  {:>10}  {:>11}",
+        "t [s]", "F_N [N]", "a [mm]", "d [mm]", "Q/T", "slip [mm/s]", "tracked", "RMS [px]", "shift [px]"
     );
     for moment in &moments {
         let _ = writeln!(s, "{}", row(moment, m.markers_per_finger()));
@@ -148,7 +160,7 @@ pub fn render(
 fn row(moment: &GelSightMoment, markers: usize) -> String {
     let c = &moment.contact;
     format!(
-        "  {:>7.3}  {:>8.3}  {:>8.3}  {:>8.3}  {:>7.3}  {:>10.2}  {:>4}/{:<4}  {:>10.3}",
+        "  {:>7.3}  {:>8.3}  {:>8.3}  {:>8.3}  {:>7.3}  {:>10.2}  {:>4}/{:<4}  {:>10.3}  {:>11.2}",
         moment.time.as_secs_f64(),
         c.normal_force_n,
         c.contact_radius_m * 1e3,
@@ -157,6 +169,7 @@ fn row(moment: &GelSightMoment, markers: usize) -> String {
         c.slip_velocity_m_per_s.norm() * 1e3,
         moment.tracked,
         markers,
-        moment.tracking_rms_px
+        moment.tracking_rms_px,
+        moment.max_displacement_px
     )
 }

@@ -252,3 +252,80 @@ impl FingerState {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gentlegrip_core::{
+        CommandMode, GripperSpec, GripperState, ImageSpec, Resources, SensorSpec, TaskContext,
+    };
+
+    /// A 3 × 3 grid 2 mm apart, rotated by `angle` and shifted up by `shift_m`.
+    fn markers(angle: f64, shift_m: f64) -> Vec<MarkerSample> {
+        (0..9)
+            .map(|k| {
+                let p = Vector2::new((k % 3) as f64 - 1.0, (k / 3) as f64 - 1.0) * 2e-3;
+                let (c, s) = (angle.cos(), angle.sin());
+                let turned = Vector2::new(c * p.x - s * p.y, s * p.x + c * p.y);
+                MarkerSample {
+                    position_m: p,
+                    displacement_m: turned - p + Vector2::new(0.0, shift_m),
+                    tracked: true,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rotation_curl_and_velocity_of_a_hand_made_field() {
+        let spec = SensorSpec::new("grid", 1, 25.0)
+            .with_markers(9)
+            .with_image(ImageSpec {
+                width: 16,
+                height: 16,
+                channels: 1,
+            });
+        let gripper_spec = GripperSpec::stand_in(1, CommandMode::ForceN, 0.0, 1.0);
+        let mut e = MarkerFeaturesEstimator::new(MarkerFeaturesParams::default());
+        e.start(&mut StartContext {
+            sensor: &spec,
+            gripper: &gripper_spec,
+            control_period: Time::from_millis(40),
+            resources: &mut Resources::new(),
+        })
+        .unwrap();
+        let (task, gripper) = (TaskContext::default(), GripperState::new(1));
+        let mut frame = TactileFrame::for_spec(&spec);
+        let mut estimates = Estimates::new(1);
+        let mut step = |seq: u64, m: &[MarkerSample]| {
+            frame.sequence = seq;
+            frame.stamp = Time::from_millis(40 * seq);
+            frame.markers_of_mut(0).copy_from_slice(m);
+            let ctx = TickContext {
+                now: frame.stamp,
+                period: Time::from_millis(40),
+                frame_fresh: true,
+                task: &task,
+                gripper: &gripper,
+                sensor: &spec,
+                gripper_spec: &gripper_spec,
+            };
+            e.process(&ctx, &frame, &mut estimates).unwrap();
+            estimates.marker_features[0]
+        };
+        let first = step(0, &markers(0.0, 0.0));
+        assert!(first.valid && first.net_velocity_m_per_s == 0.0);
+        let f = step(1, &markers(0.01, 0.2e-3));
+        // Rigid rotation by 0.01 rad: curl 2 sin θ in every neighbourhood, no divergence beyond cos θ − 1.
+        assert!((f.rotation_rad - 0.01).abs() < 1e-12, "{f:?}");
+        assert!((f.curl - 2.0 * 0.01f64.sin()).abs() < 1e-9, "{f:?}");
+        assert!(f.divergence < 1e-4, "{f:?}");
+        // The grid's mean moved 0.2 mm up in 40 ms: 5 mm/s (the rotation's mean is zero).
+        assert!((f.velocity_m_per_s - Vector2::new(0.0, 5e-3)).norm() < 1e-9, "{f:?}");
+        assert!((f.frame_interval_s - 0.04).abs() < 1e-12);
+        assert!((f.curl_rate_per_s - f.curl / 0.04).abs() < 1e-6);
+        // The same frame again (no new sequence): the same features, still valid.
+        let again = step(1, &markers(0.5, 0.0));
+        assert_eq!(again, f);
+    }
+}

@@ -29,7 +29,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-/// Entries of the noise table (more than one 320 × 240 RGB frame's channels).
+/// Entries of the noise table (more than one 320 × 240 RGB frame's channels; a
+/// power of two, so the index wraps with a mask).
 const NOISE_TABLE: usize = 1 << 18;
 /// Entries of the per-frame radial slope table.
 const SLOPE_TABLE: usize = 2048;
@@ -193,7 +194,7 @@ impl GelRenderer {
         let offset = self.rng.random_range(0..NOISE_TABLE);
         let sd = self.model.noise_std as f32;
         for (k, (out, v)) in rgb.iter_mut().zip(&self.blurred).enumerate() {
-            let n = self.noise[(offset + k) % NOISE_TABLE];
+            let n = self.noise[(offset + k) & (NOISE_TABLE - 1)];
             *out = (v + sd * n).round().clamp(0.0, 255.0) as u8;
         }
         Ok(())

@@ -1,6 +1,8 @@
-//! The marker features on simulated GelSight frames: tracked markers give the
-//! features the true markers give; a press spreads, a shear turns, motion
-//! shows as velocity; the estimator allocates nothing per tick.
+//! The `marker_features` estimator on simulated GelSight frames: tracked
+//! markers give the features the true markers give; a press spreads, a shear
+//! turns, motion shows as velocity; the estimator allocates nothing per tick.
+//! (Here rather than in the estimator's crate: a plugin crate may not depend
+//! on another plugin, even for its tests.)
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use gentlegrip_alloc_count::{CountingAllocator, counted};
