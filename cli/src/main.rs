@@ -610,7 +610,9 @@ fn dispatch(command: Command) -> Result<()> {
                 None => render::Output::Image(out),
             };
             let report = with_bars(|progress| {
-                render::render(&pipeline, &object, &scenario, request, &output, arrows, progress)
+                render::render(
+                    &pipeline, &object, &scenario, request, &output, arrows, progress,
+                )
             })?;
             emit!("{report}");
         }

@@ -87,7 +87,14 @@ pub fn render(
     if let Some(gain) = arrows {
         for x in &mut moments {
             let (rest, now) = (x.rest_markers_px.clone(), x.true_markers_px.clone());
-            gelsight_frames::draw_displacements(&mut x.rgb, request.model.width_px, &rest, &now, gain, [255, 40, 40]);
+            gelsight_frames::draw_displacements(
+                &mut x.rgb,
+                request.model.width_px,
+                &rest,
+                &now,
+                gain,
+                [255, 40, 40],
+            );
         }
     }
     let m = &request.model;
@@ -100,7 +107,15 @@ pub fn render(
     let _ = writeln!(
         s,
         "  {:>7}  {:>8}  {:>8}  {:>8}  {:>7}  {:>10}  {:>9}  {:>10}  {:>11}",
-        "t [s]", "F_N [N]", "a [mm]", "d [mm]", "Q/T", "slip [mm/s]", "tracked", "RMS [px]", "shift [px]"
+        "t [s]",
+        "F_N [N]",
+        "a [mm]",
+        "d [mm]",
+        "Q/T",
+        "slip [mm/s]",
+        "tracked",
+        "RMS [px]",
+        "shift [px]"
     );
     for moment in &moments {
         let _ = writeln!(s, "{}", row(moment, m.markers_per_finger()));

@@ -321,7 +321,10 @@ mod tests {
         assert!((f.curl - 2.0 * 0.01f64.sin()).abs() < 1e-9, "{f:?}");
         assert!(f.divergence < 1e-4, "{f:?}");
         // The grid's mean moved 0.2 mm up in 40 ms: 5 mm/s (the rotation's mean is zero).
-        assert!((f.velocity_m_per_s - Vector2::new(0.0, 5e-3)).norm() < 1e-9, "{f:?}");
+        assert!(
+            (f.velocity_m_per_s - Vector2::new(0.0, 5e-3)).norm() < 1e-9,
+            "{f:?}"
+        );
         assert!((f.frame_interval_s - 0.04).abs() < 1e-12);
         assert!((f.curl_rate_per_s - f.curl / 0.04).abs() < 1e-6);
         // The same frame again (no new sequence): the same features, still valid.
