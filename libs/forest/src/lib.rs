@@ -14,6 +14,7 @@
 //! | `trees` | 300 | trees in the forest |
 //! | `max_features` | √p | features tried per split |
 //! | `min_samples_leaf` | 1 | smallest leaf |
+//! | `min_samples_split` | 2 | smallest node that is split |
 //! | `max_depth` | none | deepest tree |
 //! | `seed` | 0 | bootstrap and feature draws |
 
@@ -77,6 +78,10 @@ pub struct ForestParams {
     pub max_features: Option<usize>,
     /// Smallest number of samples in a leaf (default 1).
     pub min_samples_leaf: usize,
+    /// Smallest number of samples a node needs to be split (default 2). Like
+    /// `min_samples_leaf`, it counts a tree's bootstrap draws, repeats included
+    /// (scikit-learn counts distinct samples).
+    pub min_samples_split: usize,
     /// Deepest tree (default: unlimited).
     pub max_depth: Option<usize>,
     /// Seed of the bootstrap and feature draws (default 0).
@@ -89,6 +94,7 @@ impl Default for ForestParams {
             trees: 300,
             max_features: None,
             min_samples_leaf: 1,
+            min_samples_split: 2,
             max_depth: None,
             seed: 0,
         }
@@ -153,6 +159,7 @@ impl RandomForest {
             classes,
             max_features,
             min_samples_leaf: params.min_samples_leaf.max(1),
+            min_samples_split: params.min_samples_split.max(2),
             max_depth: params.max_depth.unwrap_or(usize::MAX),
         };
         let trees = (0..params.trees)

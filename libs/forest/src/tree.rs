@@ -9,6 +9,7 @@ pub(crate) struct Growth {
     pub classes: usize,
     pub max_features: usize,
     pub min_samples_leaf: usize,
+    pub min_samples_split: usize,
     pub max_depth: usize,
 }
 
@@ -109,7 +110,11 @@ impl Tree {
     ) -> usize {
         let first = labels[sample[0]];
         let pure = sample.iter().all(|&s| labels[s] == first);
-        if pure || depth >= growth.max_depth || sample.len() < 2 * growth.min_samples_leaf {
+        if pure
+            || depth >= growth.max_depth
+            || sample.len() < growth.min_samples_split
+            || sample.len() < 2 * growth.min_samples_leaf
+        {
             return self.push_leaf(labels, sample);
         }
         let Some((feature, threshold)) = best_split(rows, labels, growth, rng, sample, features)
