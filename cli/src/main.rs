@@ -260,6 +260,20 @@ enum Eval {
         #[arg(long, default_value_t = 10, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
         every: usize,
     },
+    /// LSDS (paper 002's GelSight Mini marker features): slip vs no slip from one
+    /// frame's 13 features, random and blocked splits, a random forest and gradient
+    /// boosting with the authors' settings, beside scikit-learn's figures.
+    Lsds {
+        /// The LSDS folder (holding slip_detection/) or its slip_detection folder.
+        #[arg(long)]
+        data: PathBuf,
+        /// Seed of the random split and of the models.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Folder for report.json.
+        #[arg(long, default_value = "results/lsds")]
+        out: PathBuf,
+    },
     /// BTS3 (BioTac SP, Shadow hand): grasp stability from the electrodes, random and
     /// objects-out splits, beside the reference figures.
     Bts3 {
@@ -684,6 +698,17 @@ fn dispatch(command: Command) -> Result<()> {
             let evaluation =
                 with_bars(|progress| t::eval_detector(&options, progress)).map_err(cli_error)?;
             emit!("{}", evaluation.text());
+        }
+        Command::Eval(Eval::Lsds { data, seed, out }) => {
+            let options = gentlegrip_experiments::evals::lsds::Options {
+                data,
+                seed,
+                out: Some(out),
+            };
+            let report =
+                with_bars(|progress| gentlegrip_experiments::evals::lsds::run(&options, progress))
+                    .map_err(cli_error)?;
+            emit!("{}", gentlegrip_experiments::evals::lsds::text(&report));
         }
         Command::Eval(Eval::Bts3 {
             data,

@@ -2,3 +2,4 @@
 //! model on a dataset file the user points to.
 
 pub mod bts3;
+pub mod lsds;

@@ -7,8 +7,11 @@
 //!
 //! - [`bts3`]: BioTac SP grasps on a Shadow hand, palm down (BTS3): one row per
 //!   grasp with the object, whether it slipped, and 3 fingers × 24 electrodes.
+//! - [`lsds`]: GelSight Mini marker features per frame (paper 002's LSDS),
+//!   slip-detection files by class folder.
 
 pub mod bts3;
+pub mod lsds;
 
 /// Why a dataset file cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

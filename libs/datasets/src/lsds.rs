@@ -1,0 +1,211 @@
+//! LSDS (paper 002's authors' public GelSight Mini dataset): marker features
+//! per camera frame.
+//!
+//! The slip-detection files (`slip_detection/{Grasp,NoSlip,Slip}/*.csv`) have
+//! the columns `c, time` and the 13 features of [`FEATURES`]. `c` is the
+//! frame number, and `time` is the interval since the previous row, in seconds
+//! (read off the data: `libs/marker-tracker/tests/lsds_columns.rs`). A file's
+//! folder is its class: `Grasp` and `NoSlip` hold no slip, `Slip` holds slip.
+
+use crate::DatasetError;
+use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
+use std::path::{Path, PathBuf};
+
+/// The 13 feature columns of a slip-detection file, in file order.
+pub const FEATURES: [&str; 13] = [
+    "vx",
+    "vy",
+    "V_net",
+    "ent",
+    "delta_entropy",
+    "div",
+    "delta_div",
+    "curl",
+    "delta_curl",
+    "theta",
+    "delta_theta",
+    "area",
+    "delta_area",
+];
+
+/// The class folders of the slip-detection set and whether each holds slip.
+pub const CLASS_FOLDERS: [(&str, bool); 3] = [("Grasp", false), ("NoSlip", false), ("Slip", true)];
+
+/// One slip-detection file: its rows' features, in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlipDetectionFile {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The class folder it sits in (`Grasp`, `NoSlip`, `Slip`).
+    pub folder: String,
+    /// Whether its rows are slip.
+    pub slip: bool,
+    /// Frame numbers (`c`).
+    pub frames: Vec<f64>,
+    /// Each row's 13 features, in [`FEATURES`] order.
+    pub rows: Vec<[f64; 13]>,
+}
+
+impl SlipDetectionFile {
+    /// Parse a slip-detection CSV; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<Vec<(f64, [f64; 13])>, DatasetError> {
+        let file = origin.to_string();
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let expected: Vec<&str> = ["c", "time"].into_iter().chain(FEATURES).collect();
+        let found: Vec<&str> = lines
+            .next()
+            .map(|(_, l)| l.split(',').map(str::trim).collect())
+            .unwrap_or_default();
+        for (c, want) in expected.iter().enumerate() {
+            let got = found.get(c).copied().unwrap_or("");
+            if got != *want {
+                return Err(DatasetError::Header {
+                    file,
+                    column: c + 1,
+                    expected: (*want).into(),
+                    found: got.into(),
+                });
+            }
+        }
+        if found.len() != expected.len() {
+            return Err(DatasetError::Header {
+                file,
+                column: expected.len() + 1,
+                expected: "end of line".into(),
+                found: found.get(expected.len()).copied().unwrap_or("").into(),
+            });
+        }
+        let mut rows = Vec::new();
+        for (i, line) in lines {
+            let row = i + 1;
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            if fields.len() != expected.len() {
+                return Err(DatasetError::Width {
+                    file,
+                    row,
+                    got: fields.len(),
+                    expected: expected.len(),
+                });
+            }
+            let mut values = [0.0; 15];
+            for (k, (v, out)) in fields.iter().zip(values.iter_mut()).enumerate() {
+                *out = v
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| DatasetError::NotANumber {
+                        file: file.clone(),
+                        row,
+                        column: k + 1,
+                        name: expected[k].into(),
+                        value: (*v).into(),
+                    })?;
+            }
+            let mut features = [0.0; 13];
+            features.copy_from_slice(&values[2..]);
+            rows.push((values[0], features));
+        }
+        if rows.is_empty() {
+            return Err(DatasetError::Empty { file });
+        }
+        Ok(rows)
+    }
+
+    /// Read one file (at most [`DATA_FILE_MAX_BYTES`]) of class folder `folder`.
+    pub fn load(path: &Path, folder: &str, slip: bool) -> Result<Self, DatasetError> {
+        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
+            file: path.display().to_string(),
+            why: e.to_string(),
+        })?;
+        let parsed = Self::parse(&text, &path.display().to_string())?;
+        Ok(SlipDetectionFile {
+            path: path.to_path_buf(),
+            folder: folder.into(),
+            slip,
+            frames: parsed.iter().map(|(c, _)| *c).collect(),
+            rows: parsed.into_iter().map(|(_, f)| f).collect(),
+        })
+    }
+
+    /// Every `*.csv` under `root/slip_detection/{Grasp,NoSlip,Slip}` (or
+    /// `root/{Grasp,…}` when `root` is the `slip_detection` folder itself), in
+    /// folder then file-name order.
+    pub fn load_all(root: &Path) -> Result<Vec<Self>, DatasetError> {
+        let base = if root.join("slip_detection").is_dir() {
+            root.join("slip_detection")
+        } else {
+            root.to_path_buf()
+        };
+        let mut out = Vec::new();
+        for (folder, slip) in CLASS_FOLDERS {
+            let dir = base.join(folder);
+            let entries = std::fs::read_dir(&dir).map_err(|e| DatasetError::Io {
+                file: dir.display().to_string(),
+                why: format!("{e} (LSDS's slip_detection has Grasp, NoSlip and Slip folders)"),
+            })?;
+            let mut files: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")))
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(DatasetError::Empty {
+                    file: dir.display().to_string(),
+                });
+            }
+            for f in files {
+                out.push(Self::load(&f, folder, slip)?);
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header() -> String {
+        format!("c,time,{}", FEATURES.join(","))
+    }
+
+    #[test]
+    fn rows_parse_and_bad_files_name_the_place() {
+        let ok = format!(
+            "{}\n1,0.08,{}\n2,0.09,{}\n",
+            header(),
+            ["1"; 13].join(","),
+            ["2"; 13].join(",")
+        );
+        let rows = SlipDetectionFile::parse(&ok, "t.csv").unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[1].0, 2.0);
+        assert_eq!(rows[1].1[12], 2.0);
+        let bad_header = ok.replace("V_net", "Vnet");
+        assert!(matches!(
+            SlipDetectionFile::parse(&bad_header, "t.csv"),
+            Err(DatasetError::Header { column: 5, .. })
+        ));
+        let bad_value = ok.replace("2,0.09,2", "2,0.09,x");
+        assert!(matches!(
+            SlipDetectionFile::parse(&bad_value, "t.csv"),
+            Err(DatasetError::NotANumber {
+                row: 3,
+                column: 3,
+                ..
+            })
+        ));
+        let short = format!("{}\n1,0.08,1\n", header());
+        assert!(matches!(
+            SlipDetectionFile::parse(&short, "t.csv"),
+            Err(DatasetError::Width { row: 2, .. })
+        ));
+        assert!(matches!(
+            SlipDetectionFile::parse(&header(), "t.csv"),
+            Err(DatasetError::Empty { .. })
+        ));
+    }
+}
