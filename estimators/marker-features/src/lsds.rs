@@ -12,21 +12,7 @@ pub struct LsdsRow(pub [f64; 13]);
 
 impl LsdsRow {
     /// Column names, in order.
-    pub const COLUMNS: [&'static str; 13] = [
-        "vx",
-        "vy",
-        "V_net",
-        "ent",
-        "delta_entropy",
-        "div",
-        "delta_div",
-        "curl",
-        "delta_curl",
-        "theta",
-        "delta_theta",
-        "area",
-        "delta_area",
-    ];
+    pub const COLUMNS: [&'static str; 13] = gentlegrip_datasets::lsds::FEATURES;
 
     /// The row of `f`, with velocities converted at `pixels_per_m` (image x
     /// right, y down: the pad's y, up, is negated).

@@ -95,25 +95,7 @@ impl Bts3 {
             .next()
             .map(|(_, l)| l.split(',').map(str::trim).collect())
             .unwrap_or_default();
-        for (c, want) in expected.iter().enumerate() {
-            let got = found.get(c).copied().unwrap_or("");
-            if got != want {
-                return Err(DatasetError::Header {
-                    file,
-                    column: c + 1,
-                    expected: want.clone(),
-                    found: got.to_string(),
-                });
-            }
-        }
-        if found.len() != expected.len() {
-            return Err(DatasetError::Header {
-                file,
-                column: expected.len() + 1,
-                expected: "end of line".into(),
-                found: found.get(expected.len()).copied().unwrap_or("").into(),
-            });
-        }
+        crate::check_header(&file, &found, &expected)?;
         let mut grasps = Vec::new();
         for (i, line) in lines {
             let row = i + 1;

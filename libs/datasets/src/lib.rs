@@ -88,3 +88,32 @@ pub enum DatasetError {
         file: String,
     },
 }
+
+/// Check that the header line `found` is exactly `expected`, naming the first
+/// column that differs (or the first extra one).
+pub(crate) fn check_header<S: AsRef<str>>(
+    file: &str,
+    found: &[&str],
+    expected: &[S],
+) -> Result<(), DatasetError> {
+    for (c, want) in expected.iter().enumerate() {
+        let got = found.get(c).copied().unwrap_or("");
+        if got != want.as_ref() {
+            return Err(DatasetError::Header {
+                file: file.into(),
+                column: c + 1,
+                expected: want.as_ref().into(),
+                found: got.into(),
+            });
+        }
+    }
+    if found.len() != expected.len() {
+        return Err(DatasetError::Header {
+            file: file.into(),
+            column: expected.len() + 1,
+            expected: "end of line".into(),
+            found: found.get(expected.len()).copied().unwrap_or("").into(),
+        });
+    }
+    Ok(())
+}

@@ -59,25 +59,7 @@ impl SlipDetectionFile {
             .next()
             .map(|(_, l)| l.split(',').map(str::trim).collect())
             .unwrap_or_default();
-        for (c, want) in expected.iter().enumerate() {
-            let got = found.get(c).copied().unwrap_or("");
-            if got != *want {
-                return Err(DatasetError::Header {
-                    file,
-                    column: c + 1,
-                    expected: (*want).into(),
-                    found: got.into(),
-                });
-            }
-        }
-        if found.len() != expected.len() {
-            return Err(DatasetError::Header {
-                file,
-                column: expected.len() + 1,
-                expected: "end of line".into(),
-                found: found.get(expected.len()).copied().unwrap_or("").into(),
-            });
-        }
+        crate::check_header(&file, &found, &expected)?;
         let mut rows = Vec::new();
         for (i, line) in lines {
             let row = i + 1;
