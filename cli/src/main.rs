@@ -205,6 +205,25 @@ enum Render {
 
 #[derive(Subcommand)]
 enum Train {
+    /// Paper 002's slip severity (slip velocity from 5 frames of marker features)
+    /// on LSDS severity runs.
+    LsdsSeverity {
+        /// The training runs (comma-separated), e.g. v1.csv,v2.csv.
+        #[arg(long, value_delimiter = ',', required = true)]
+        train: Vec<PathBuf>,
+        /// The network.
+        #[arg(long, value_enum, default_value = "lstm")]
+        kind: SeverityKind,
+        /// Epochs (at most 100,000).
+        #[arg(long, default_value_t = 150, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        epochs: u64,
+        /// Seed of the initial weights and the batches.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The weights file to write (its .json header beside it).
+        #[arg(long, default_value = "models/lsds-severity.bpk")]
+        out: PathBuf,
+    },
     /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
     /// BioTac episodes of the 12 `biotac-materials` objects.
     BiotacDetector {
@@ -242,8 +261,27 @@ enum Train {
     },
 }
 
+/// Networks `train lsds-severity` knows.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SeverityKind {
+    /// 3 × 30 LSTM over a window of 5 frames.
+    Lstm,
+    /// MLP over the flattened window.
+    Mlp,
+}
+
 #[derive(Subcommand)]
 enum Eval {
+    /// Score a slip-severity model (`train lsds-severity`) on LSDS severity runs:
+    /// MAE, RMSE and R² after the paper's 5-sample moving average.
+    LsdsSeverity {
+        /// The weights file.
+        #[arg(long, default_value = "models/lsds-severity.bpk")]
+        model: PathBuf,
+        /// The test runs (comma-separated), e.g. ../shared/data/lsds/slip_severity/v3.csv.
+        #[arg(long, value_delimiter = ',', required = true)]
+        test: Vec<PathBuf>,
+    },
     /// Score a trained BioTac detector on fresh simulated episodes: accuracy and
     /// both confusion matrices.
     BiotacDetector {
@@ -698,6 +736,54 @@ fn dispatch(command: Command) -> Result<()> {
             let evaluation =
                 with_bars(|progress| t::eval_detector(&options, progress)).map_err(cli_error)?;
             emit!("{}", evaluation.text());
+        }
+        Command::Train(Train::LsdsSeverity {
+            train,
+            kind,
+            epochs,
+            seed,
+            out,
+        }) => {
+            use gentlegrip_experiments::training::lsds_severity as sev;
+            let settings = gentlegrip_slip_severity::train::Settings {
+                kind: match kind {
+                    SeverityKind::Lstm => gentlegrip_slip_severity::train::Kind::Lstm,
+                    SeverityKind::Mlp => gentlegrip_slip_severity::train::Kind::Mlp,
+                },
+                epochs: epochs as usize,
+                seed,
+                ..Default::default()
+            };
+            let options = sev::TrainOptions {
+                runs: train,
+                settings,
+                out,
+            };
+            let report =
+                with_bars(|progress| sev::train_severity(&options, progress)).map_err(cli_error)?;
+            let s = &report.train_scores;
+            emitln!(
+                "{:?} trained on {} windows: on the training runs MAE {:.3}, RMSE {:.3}, R² {:.3}",
+                report.kind,
+                report.windows,
+                s.mae,
+                s.rmse,
+                s.r2
+            );
+            for f in &report.files {
+                emitln!("  wrote {}", f.display());
+            }
+        }
+        Command::Eval(Eval::LsdsSeverity { model, test }) => {
+            let s = gentlegrip_experiments::training::lsds_severity::eval_severity(&model, &test)
+                .map_err(cli_error)?;
+            emitln!(
+                "{} windows: MAE {:.3}, RMSE {:.3}, R² {:.3} (after the 5-sample moving average; the dataset's authors report MAE 0.6 cm/s on unseen runs)",
+                s.windows,
+                s.mae,
+                s.rmse,
+                s.r2
+            );
         }
         Command::Eval(Eval::Lsds { data, seed, out }) => {
             let options = gentlegrip_experiments::evals::lsds::Options {

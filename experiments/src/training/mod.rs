@@ -3,3 +3,4 @@
 
 pub mod biotac_data;
 pub mod biotac_detector;
+pub mod lsds_severity;

@@ -191,3 +191,118 @@ mod tests {
         ));
     }
 }
+
+/// The severity files' input columns we read: the slip-detection features,
+/// with `percent_contact` as the area (LSDS names it so in these files).
+pub const SEVERITY_INPUTS: [&str; 13] = [
+    "vx",
+    "vy",
+    "V_net",
+    "ent",
+    "delta_entropy",
+    "div",
+    "delta_div",
+    "curl",
+    "delta_curl",
+    "theta",
+    "delta_theta",
+    "percent_contact",
+    "delta_area",
+];
+
+/// The severity files' target column: the slip velocity as stored (the
+/// authors report its error in cm/s).
+pub const SEVERITY_TARGET: &str = "ground_truth";
+
+/// One slip-severity run (`slip_severity/v*.csv`): per row the 13 inputs of
+/// [`SEVERITY_INPUTS`] and the slip velocity, columns found by name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeverityRun {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// Each row's inputs.
+    pub inputs: Vec<[f64; 13]>,
+    /// Each row's slip velocity (`ground_truth`).
+    pub target: Vec<f64>,
+}
+
+impl SeverityRun {
+    /// Parse a severity CSV; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<(Vec<[f64; 13]>, Vec<f64>), DatasetError> {
+        let file = origin.to_string();
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let header: Vec<&str> = lines
+            .next()
+            .map(|(_, l)| l.split(',').map(str::trim).collect())
+            .unwrap_or_default();
+        let find = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .ok_or_else(|| DatasetError::Header {
+                    file: file.clone(),
+                    column: header.len() + 1,
+                    expected: name.into(),
+                    found: "no such column".into(),
+                })
+        };
+        let cols: Vec<usize> = SEVERITY_INPUTS
+            .iter()
+            .map(|n| find(n))
+            .collect::<Result<_, _>>()?;
+        let target_col = find(SEVERITY_TARGET)?;
+        let (mut inputs, mut target) = (Vec::new(), Vec::new());
+        for (i, line) in lines {
+            let row = i + 1;
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            if fields.len() != header.len() {
+                return Err(DatasetError::Width {
+                    file,
+                    row,
+                    got: fields.len(),
+                    expected: header.len(),
+                });
+            }
+            let number = |c: usize| {
+                fields[c]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| DatasetError::NotANumber {
+                        file: file.clone(),
+                        row,
+                        column: c + 1,
+                        name: header[c].into(),
+                        value: fields[c].into(),
+                    })
+            };
+            let mut x = [0.0; 13];
+            for (o, &c) in x.iter_mut().zip(&cols) {
+                *o = number(c)?;
+            }
+            inputs.push(x);
+            target.push(number(target_col)?);
+        }
+        if inputs.is_empty() {
+            return Err(DatasetError::Empty { file });
+        }
+        Ok((inputs, target))
+    }
+
+    /// Read one severity file (at most [`DATA_FILE_MAX_BYTES`]).
+    pub fn load(path: &Path) -> Result<Self, DatasetError> {
+        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
+            file: path.display().to_string(),
+            why: e.to_string(),
+        })?;
+        let (inputs, target) = Self::parse(&text, &path.display().to_string())?;
+        Ok(SeverityRun {
+            path: path.to_path_buf(),
+            inputs,
+            target,
+        })
+    }
+}
