@@ -7,7 +7,6 @@
 //! the sensor's raw 12-bit readings (counts).
 
 use crate::DatasetError;
-use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
 use std::path::Path;
 
 /// Fingers per grasp.
@@ -69,18 +68,15 @@ pub fn synthetic_text() -> String {
 }
 
 impl Bts3 {
-    /// Read a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]).
+    /// Read a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`](gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES)).
     pub fn load(path: &Path) -> Result<Self, DatasetError> {
         Self::parse(&Self::load_text(path)?, &path.display().to_string())
     }
 
-    /// The text of a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`]), for a caller
+    /// The text of a BTS3 CSV file (at most [`DATA_FILE_MAX_BYTES`](gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES)), for a caller
     /// that needs the bytes as well as the grasps ([`Self::parse`] them).
     pub fn load_text(path: &Path) -> Result<String, DatasetError> {
-        read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
-            file: path.display().to_string(),
-            why: e.to_string(),
-        })
+        crate::read_data_file(path)
     }
 
     /// Parse BTS3 CSV text; `origin` names it in errors.

@@ -117,3 +117,13 @@ pub(crate) fn check_header<S: AsRef<str>>(
     }
     Ok(())
 }
+
+/// A data file's text, read with the data-file cap
+/// ([`gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES`]).
+pub(crate) fn read_data_file(path: &std::path::Path) -> Result<String, DatasetError> {
+    gentlegrip_core::read_capped::read_text(path, gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES)
+        .map_err(|e| DatasetError::Io {
+            file: path.display().to_string(),
+            why: e.to_string(),
+        })
+}

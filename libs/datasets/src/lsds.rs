@@ -8,7 +8,6 @@
 //! folder is its class: `Grasp` and `NoSlip` hold no slip, `Slip` holds slip.
 
 use crate::DatasetError;
-use gentlegrip_core::read_capped::{DATA_FILE_MAX_BYTES, read_text};
 use std::path::{Path, PathBuf};
 
 /// The 13 feature columns of a slip-detection file, in file order.
@@ -96,12 +95,9 @@ impl SlipDetectionFile {
         Ok(rows)
     }
 
-    /// Read one file (at most [`DATA_FILE_MAX_BYTES`]) of class folder `folder`.
+    /// Read one file (at most [`DATA_FILE_MAX_BYTES`](gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES)) of class folder `folder`.
     pub fn load(path: &Path, folder: &str, slip: bool) -> Result<Self, DatasetError> {
-        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
-            file: path.display().to_string(),
-            why: e.to_string(),
-        })?;
+        let text = crate::read_data_file(path)?;
         let parsed = Self::parse(&text, &path.display().to_string())?;
         Ok(SlipDetectionFile {
             path: path.to_path_buf(),
@@ -194,21 +190,11 @@ mod tests {
 
 /// The severity files' input columns we read: the slip-detection features,
 /// with `percent_contact` as the area (LSDS names it so in these files).
-pub const SEVERITY_INPUTS: [&str; 13] = [
-    "vx",
-    "vy",
-    "V_net",
-    "ent",
-    "delta_entropy",
-    "div",
-    "delta_div",
-    "curl",
-    "delta_curl",
-    "theta",
-    "delta_theta",
-    "percent_contact",
-    "delta_area",
-];
+pub const SEVERITY_INPUTS: [&str; 13] = {
+    let mut names = FEATURES;
+    names[11] = "percent_contact";
+    names
+};
 
 /// The severity files' target column: the slip velocity as stored (the
 /// authors report its error in cm/s).
@@ -292,12 +278,9 @@ impl SeverityRun {
         Ok((inputs, target))
     }
 
-    /// Read one severity file (at most [`DATA_FILE_MAX_BYTES`]).
+    /// Read one severity file (at most [`DATA_FILE_MAX_BYTES`](gentlegrip_core::read_capped::DATA_FILE_MAX_BYTES)).
     pub fn load(path: &Path) -> Result<Self, DatasetError> {
-        let text = read_text(path, DATA_FILE_MAX_BYTES).map_err(|e| DatasetError::Io {
-            file: path.display().to_string(),
-            why: e.to_string(),
-        })?;
+        let text = crate::read_data_file(path)?;
         let (inputs, target) = Self::parse(&text, &path.display().to_string())?;
         Ok(SeverityRun {
             path: path.to_path_buf(),
