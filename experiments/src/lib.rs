@@ -44,6 +44,7 @@ use gentlegrip_gelsight as _;
 use gentlegrip_gmm_contact as _;
 use gentlegrip_kaboli_regulation as _;
 use gentlegrip_lstm_slip_material as _;
+use gentlegrip_lstm_slip_severity as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_marker_features as _;
 use gentlegrip_material_slip_update as _;

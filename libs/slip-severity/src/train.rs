@@ -412,27 +412,18 @@ impl Trained {
     /// Read a model [`Trained::save`] wrote.
     pub fn load(path: &std::path::Path) -> Result<Self, crate::FileError> {
         let hp = header_path(path);
-        let bad = |why: String| crate::FileError::Header {
-            file: hp.display().to_string(),
-            why,
-        };
-        let text = gentlegrip_core::read_capped::read_text(
+        let header = gentlegrip_core::read_capped::read_bytes(
             &hp,
             gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES,
         )
-        .map_err(|e| bad(e.to_string()))?;
-        let header: Header = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-        let s = &header.scaling;
-        if s.mean.len() != INPUTS
-            || s.std.len() != INPUTS
-            || !s.mean.iter().chain(&s.std).all(|v| v.is_finite())
-            || !s.std.iter().all(|v| *v > 0.0)
-            || !(s.target_std.is_finite() && s.target_std > 0.0 && s.target_mean.is_finite())
-        {
-            return Err(bad(format!(
-                "the scaling needs {INPUTS} finite means and positive deviations"
-            )));
-        }
+        .map_err(|e| crate::FileError::Header {
+            file: hp.display().to_string(),
+            why: e.to_string(),
+        })?;
+        let header = parse_header(&header).map_err(|why| crate::FileError::Header {
+            file: hp.display().to_string(),
+            why,
+        })?;
         let device = gentlegrip_burn::device();
         Ok(match header.kind {
             Kind::Lstm => Trained::Lstm(
@@ -445,4 +436,49 @@ impl Trained {
             ),
         })
     }
+
+    /// A model from a header and the weights' bytes (`name` for messages):
+    /// what a plugin loads through its build context.
+    pub fn from_bytes(
+        header: &Header,
+        weights: Vec<u8>,
+        name: &str,
+    ) -> Result<Self, crate::FileError> {
+        let device = gentlegrip_burn::device();
+        Ok(match header.kind {
+            Kind::Lstm => Trained::Lstm(
+                Box::new(gentlegrip_burn::load_bytes(
+                    SeverityLstm::new(&device),
+                    weights,
+                    name,
+                )?),
+                header.scaling.clone(),
+            ),
+            Kind::Mlp => Trained::Mlp(
+                Box::new(gentlegrip_burn::load_bytes(
+                    SeverityMlp::new(&device),
+                    weights,
+                    name,
+                )?),
+                header.scaling.clone(),
+            ),
+        })
+    }
+}
+
+/// A header's JSON, checked: 13 finite means and positive deviations.
+pub fn parse_header(bytes: &[u8]) -> Result<Header, String> {
+    let header: Header = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
+    let s = &header.scaling;
+    if s.mean.len() != INPUTS
+        || s.std.len() != INPUTS
+        || !s.mean.iter().chain(&s.std).all(|v| v.is_finite())
+        || !s.std.iter().all(|v| *v > 0.0)
+        || !(s.target_std.is_finite() && s.target_std > 0.0 && s.target_mean.is_finite())
+    {
+        return Err(format!(
+            "the scaling needs {INPUTS} finite means and positive deviations"
+        ));
+    }
+    Ok(header)
 }
