@@ -266,7 +266,7 @@ pub fn feature_series(
         if sensor.read(now, &mut frame)? == ReadStatus::Fresh {
             out.push(FeatureSample {
                 time: now,
-                features: features.process(now, &frame)?.to_vec(),
+                features: features.process(now, true, &frame)?.to_vec(),
                 truth: *sim.truth(),
             });
         }
@@ -276,8 +276,8 @@ pub fn feature_series(
 }
 
 /// The `marker_features` estimator run outside a pipeline, on frames a caller
-/// reads itself (a simulated sensor beside a grasp, a camera recording).
-struct FeatureStage {
+/// reads itself (a simulated sensor beside a grasp, a camera recording, a test).
+pub struct FeatureStage {
     estimator: MarkerFeaturesEstimator,
     spec: SensorSpec,
     gripper_spec: GripperSpec,
@@ -287,7 +287,8 @@ struct FeatureStage {
 }
 
 impl FeatureStage {
-    fn start(spec: &SensorSpec, params: &MarkerFeaturesParams) -> Result<Self> {
+    /// The estimator with `params`, started for frames of `spec`.
+    pub fn start(spec: &SensorSpec, params: &MarkerFeaturesParams) -> Result<Self> {
         let fingers = spec.fingers;
         let gripper_spec = GripperSpec::stand_in(fingers, CommandMode::ForceN, 0.0, 1.0);
         let mut estimator = MarkerFeaturesEstimator::new(params.clone());
@@ -307,11 +308,18 @@ impl FeatureStage {
         })
     }
 
-    fn process(&mut self, now: Time, frame: &TactileFrame) -> Result<&[MarkerFeatures]> {
+    /// One tick on `frame` at `now` (`frame_fresh`: whether it is new this
+    /// tick); every finger's features. Allocation-free.
+    pub fn process(
+        &mut self,
+        now: Time,
+        frame_fresh: bool,
+        frame: &TactileFrame,
+    ) -> Result<&[MarkerFeatures]> {
         let ctx = TickContext {
             now,
             period: Time::from_millis(1),
-            frame_fresh: true,
+            frame_fresh,
             task: &self.task,
             gripper: &self.gripper,
             sensor: &self.spec,
@@ -385,7 +393,7 @@ pub fn camera_features(
         let track = tracker.track(img, marks).map_err(track_error)?;
         out.push(CameraSample {
             frame: info,
-            features: features.process(info.stamp, &frame)?[0],
+            features: features.process(info.stamp, true, &frame)?[0],
             track,
         });
         if out.len() >= max_frames {

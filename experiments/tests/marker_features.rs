@@ -11,6 +11,7 @@ use gentlegrip_core::{
     Lifecycle, MarkerFeatures, ReadStatus, Resources, SensorSpec, StartContext, TactileFrame,
     TactileSensor, TaskContext, TickContext, Time, attach_feed,
 };
+use gentlegrip_experiments::gelsight_frames::FeatureStage;
 use gentlegrip_gelsight::{GelSightModel, MarkerSource, SimGelSight};
 use gentlegrip_marker_features::{LsdsRow, MarkerFeaturesEstimator, MarkerFeaturesParams};
 use nalgebra::Vector2;
@@ -40,13 +41,8 @@ fn contact_at(ms: u64) -> FingerContact {
 struct Run {
     sensor: SimGelSight,
     feed: gentlegrip_core::handoff::Publisher<gentlegrip_core::ContactState>,
-    spec: SensorSpec,
     frame: TactileFrame,
-    estimator: MarkerFeaturesEstimator,
-    estimates: Estimates,
-    gripper_spec: GripperSpec,
-    task: TaskContext,
-    gripper: GripperState,
+    features: FeatureStage,
 }
 
 impl Run {
@@ -58,26 +54,11 @@ impl Run {
         });
         let feed = attach_feed(&mut sensor, 1, 4).unwrap();
         let spec = sensor.spec();
-        let gripper_spec = GripperSpec::stand_in(1, CommandMode::ForceN, 0.0, 1.0);
-        let mut estimator = MarkerFeaturesEstimator::new(MarkerFeaturesParams::default());
-        estimator
-            .start(&mut StartContext {
-                sensor: &spec,
-                gripper: &gripper_spec,
-                control_period: Time::from_millis(1),
-                resources: &mut Resources::new(),
-            })
-            .unwrap();
         Run {
             sensor,
             feed,
             frame: TactileFrame::for_spec(&spec),
-            spec,
-            estimator,
-            estimates: Estimates::new(1),
-            gripper_spec,
-            task: TaskContext::default(),
-            gripper: GripperState::new(1),
+            features: FeatureStage::start(&spec, &MarkerFeaturesParams::default()).unwrap(),
         }
     }
 
@@ -89,19 +70,8 @@ impl Run {
             s.fingers[0] = contact_at(ms);
         });
         let fresh = self.sensor.read(t, &mut self.frame).unwrap() == ReadStatus::Fresh;
-        let ctx = TickContext {
-            now: t,
-            period: Time::from_millis(1),
-            frame_fresh: fresh,
-            task: &self.task,
-            gripper: &self.gripper,
-            sensor: &self.spec,
-            gripper_spec: &self.gripper_spec,
-        };
-        self.estimator
-            .process(&ctx, &self.frame, &mut self.estimates)
-            .unwrap();
-        fresh.then_some(self.estimates.marker_features[0])
+        let features = self.features.process(t, fresh, &self.frame).unwrap()[0];
+        fresh.then_some(features)
     }
 }
 

@@ -149,9 +149,6 @@ pub fn boosting_params(seed: u64) -> BoostingParams {
     }
 }
 
-/// A fitted model's class of one row of all 13 features.
-type Classifier<'a> = Box<dyn Fn(&[f64]) -> usize + 'a>;
-
 /// (file index, row index) of every row, split into train and test.
 type Split = (Vec<(usize, usize)>, Vec<(usize, usize)>);
 
@@ -184,7 +181,44 @@ fn fit_error(what: String, e: impl std::error::Error + Send + Sync + 'static) ->
     }
 }
 
-/// Score both models on one split.
+/// One model's score from its slip calls on the `test` rows, in their order.
+fn model_score(
+    files: &[SlipDetectionFile],
+    split: &str,
+    test: &[(usize, usize)],
+    model: String,
+    says_slip: impl Iterator<Item = bool>,
+) -> ModelScore {
+    let mut per_file: Vec<FileScore> = files
+        .iter()
+        .map(|f| FileScore {
+            folder: f.folder.clone(),
+            file: f.path.clone(),
+            slip: f.slip,
+            test_rows: 0,
+            predicted_slip: 0,
+            correct: 0,
+        })
+        .collect();
+    for (&(f, _), slip) in test.iter().zip(says_slip) {
+        let s = &mut per_file[f];
+        s.test_rows += 1;
+        s.predicted_slip += usize::from(slip);
+        s.correct += usize::from(slip == files[f].slip);
+    }
+    let correct: usize = per_file.iter().map(|s| s.correct).sum();
+    ModelScore {
+        reference: REFERENCE
+            .iter()
+            .find(|(s, m, _)| *s == split && *m == model)
+            .map(|r| r.2),
+        model,
+        accuracy: correct as f64 / test.len().max(1) as f64,
+        files: per_file,
+    }
+}
+
+/// Score both models, on all features and on the rates, on one split.
 fn score(
     files: &[SlipDetectionFile],
     split: &str,
@@ -203,61 +237,30 @@ fn score(
     };
     let all: Vec<usize> = (0..13).collect();
     let y = labels(train);
-    let mut fitted: Vec<(String, Vec<usize>, RandomForest, GradientBoosting)> = Vec::new();
-    for (name, cols) in [("", all.as_slice()), (" (rates)", RATE_FEATURES.as_slice())] {
-        let x = rows(train, cols);
+    let mut models = Vec::new();
+    for (suffix, cols) in [("", all.as_slice()), (" (rates)", RATE_FEATURES.as_slice())] {
+        let (x, x_test) = (rows(train, cols), rows(test, cols));
         let forest = RandomForest::fit(&x, &y, 2, &forest_params(seed))
-            .map_err(|e| fit_error(format!("random forest{name}, {split} split"), e))?;
+            .map_err(|e| fit_error(format!("random forest{suffix}, {split} split"), e))?;
         let boosting = GradientBoosting::fit(&x, &y, &boosting_params(seed))
-            .map_err(|e| fit_error(format!("gradient boosting{name}, {split} split"), e))?;
-        fitted.push((name.into(), cols.to_vec(), forest, boosting));
-    }
-    let mut predictions: Vec<(String, Classifier<'_>)> = Vec::new();
-    for (suffix, cols, forest, boosting) in &fitted {
-        let pick = move |r: &[f64]| -> Vec<f64> { cols.iter().map(|&c| r[c]).collect() };
-        predictions.push((
+            .map_err(|e| fit_error(format!("gradient boosting{suffix}, {split} split"), e))?;
+        let forest_says = x_test.iter().map(|r| forest.predict(r) == 1);
+        models.push(model_score(
+            files,
+            split,
+            test,
             format!("random forest{suffix}"),
-            Box::new(move |r: &[f64]| forest.predict(&pick(r))),
+            forest_says,
         ));
-        let pick = move |r: &[f64]| -> Vec<f64> { cols.iter().map(|&c| r[c]).collect() };
-        predictions.push((
+        let boosting_says = x_test.iter().map(|r| boosting.predict(r) == 1);
+        models.push(model_score(
+            files,
+            split,
+            test,
             format!("gradient boosting{suffix}"),
-            Box::new(move |r: &[f64]| boosting.predict(&pick(r))),
+            boosting_says,
         ));
     }
-    let models = predictions
-        .iter()
-        .map(|(name, predict)| {
-            let mut per_file: Vec<FileScore> = files
-                .iter()
-                .map(|f| FileScore {
-                    folder: f.folder.clone(),
-                    file: f.path.clone(),
-                    slip: f.slip,
-                    test_rows: 0,
-                    predicted_slip: 0,
-                    correct: 0,
-                })
-                .collect();
-            for &(f, r) in test {
-                let slip = predict(&files[f].rows[r]) == 1;
-                let s = &mut per_file[f];
-                s.test_rows += 1;
-                s.predicted_slip += usize::from(slip);
-                s.correct += usize::from(slip == files[f].slip);
-            }
-            let correct: usize = per_file.iter().map(|s| s.correct).sum();
-            ModelScore {
-                model: name.clone(),
-                accuracy: correct as f64 / test.len().max(1) as f64,
-                reference: REFERENCE
-                    .iter()
-                    .find(|(s, m, _)| *s == split && m == name)
-                    .map(|r| r.2),
-                files: per_file,
-            }
-        })
-        .collect();
     Ok(SplitScore {
         split: split.into(),
         train_rows: train.len(),

@@ -7,6 +7,7 @@
 //! the sensor's raw 12-bit readings (counts).
 
 use crate::DatasetError;
+use crate::csv_text::CsvText;
 use std::path::Path;
 
 /// Fingers per grasp.
@@ -81,35 +82,17 @@ impl Bts3 {
 
     /// Parse BTS3 CSV text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Self, DatasetError> {
-        let file = origin.to_string();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let expected = header();
-        let found: Vec<&str> = lines
-            .next()
-            .map(|(_, l)| l.split(',').map(str::trim).collect())
-            .unwrap_or_default();
-        crate::check_header(&file, &found, &expected)?;
+        let csv = CsvText::new(text, origin);
+        crate::check_header(&csv.file, &csv.header, &header())?;
         let mut grasps = Vec::new();
-        for (i, line) in lines {
-            let row = i + 1;
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if fields.len() != expected.len() {
-                return Err(DatasetError::Width {
-                    file,
-                    row,
-                    got: fields.len(),
-                    expected: expected.len(),
-                });
-            }
+        for r in csv.rows() {
+            let (row, fields) = r?;
             let slipped = match fields[1] {
                 "0" => false,
                 "1" => true,
                 other => {
                     return Err(DatasetError::Label {
-                        file,
+                        file: csv.file.clone(),
                         row,
                         column: 2,
                         name: "slipped".into(),
@@ -120,18 +103,7 @@ impl Bts3 {
             };
             let mut electrodes = [[0.0; ELECTRODES]; FINGERS];
             for (k, v) in fields[2..].iter().enumerate() {
-                let value = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| DatasetError::NotANumber {
-                        file: file.clone(),
-                        row,
-                        column: k + 3,
-                        name: expected[k + 2].clone(),
-                        value: (*v).to_string(),
-                    })?;
-                electrodes[k / ELECTRODES][k % ELECTRODES] = value;
+                electrodes[k / ELECTRODES][k % ELECTRODES] = csv.number(row, k + 2, v)?;
             }
             grasps.push(Grasp {
                 object: fields[0].to_string(),
@@ -139,6 +111,7 @@ impl Bts3 {
                 electrodes,
             });
         }
+        let file = csv.file;
         if grasps.is_empty() {
             return Err(DatasetError::Empty { file });
         }

@@ -11,6 +11,7 @@
 //!   slip-detection files by class folder.
 
 pub mod bts3;
+mod csv_text;
 pub mod lsds;
 
 /// Why a dataset file cannot be read.

@@ -8,6 +8,7 @@
 //! folder is its class: `Grasp` and `NoSlip` hold no slip, `Slip` holds slip.
 
 use crate::DatasetError;
+use crate::csv_text::CsvText;
 use gentlegrip_core::MarkerFeatures;
 use std::path::{Path, PathBuf};
 
@@ -49,47 +50,21 @@ pub struct SlipDetectionFile {
 impl SlipDetectionFile {
     /// Parse a slip-detection CSV; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Vec<(f64, [f64; 13])>, DatasetError> {
-        let file = origin.to_string();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
+        let csv = CsvText::new(text, origin);
         let expected: Vec<&str> = ["c", "time"].into_iter().chain(FEATURES).collect();
-        let found: Vec<&str> = lines
-            .next()
-            .map(|(_, l)| l.split(',').map(str::trim).collect())
-            .unwrap_or_default();
-        crate::check_header(&file, &found, &expected)?;
+        crate::check_header(&csv.file, &csv.header, &expected)?;
         let mut rows = Vec::new();
-        for (i, line) in lines {
-            let row = i + 1;
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if fields.len() != expected.len() {
-                return Err(DatasetError::Width {
-                    file,
-                    row,
-                    got: fields.len(),
-                    expected: expected.len(),
-                });
-            }
+        for r in csv.rows() {
+            let (row, fields) = r?;
             let mut values = [0.0; 15];
             for (k, (v, out)) in fields.iter().zip(values.iter_mut()).enumerate() {
-                *out = v
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| DatasetError::NotANumber {
-                        file: file.clone(),
-                        row,
-                        column: k + 1,
-                        name: expected[k].into(),
-                        value: (*v).into(),
-                    })?;
+                *out = csv.number(row, k, v)?;
             }
             let mut features = [0.0; 13];
             features.copy_from_slice(&values[2..]);
             rows.push((values[0], features));
         }
+        let file = csv.file;
         if rows.is_empty() {
             return Err(DatasetError::Empty { file });
         }
@@ -253,22 +228,14 @@ pub struct SeverityRun {
 impl SeverityRun {
     /// Parse a severity CSV; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<(Vec<[f64; 13]>, Vec<f64>), DatasetError> {
-        let file = origin.to_string();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let header: Vec<&str> = lines
-            .next()
-            .map(|(_, l)| l.split(',').map(str::trim).collect())
-            .unwrap_or_default();
+        let csv = CsvText::new(text, origin);
         let find = |name: &str| {
-            header
+            csv.header
                 .iter()
                 .position(|h| *h == name)
                 .ok_or_else(|| DatasetError::Header {
-                    file: file.clone(),
-                    column: header.len() + 1,
+                    file: csv.file.clone(),
+                    column: csv.header.len() + 1,
                     expected: name.into(),
                     found: "no such column".into(),
                 })
@@ -279,37 +246,16 @@ impl SeverityRun {
             .collect::<Result<_, _>>()?;
         let target_col = find(SEVERITY_TARGET)?;
         let (mut inputs, mut target) = (Vec::new(), Vec::new());
-        for (i, line) in lines {
-            let row = i + 1;
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if fields.len() != header.len() {
-                return Err(DatasetError::Width {
-                    file,
-                    row,
-                    got: fields.len(),
-                    expected: header.len(),
-                });
-            }
-            let number = |c: usize| {
-                fields[c]
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| DatasetError::NotANumber {
-                        file: file.clone(),
-                        row,
-                        column: c + 1,
-                        name: header[c].into(),
-                        value: fields[c].into(),
-                    })
-            };
+        for r in csv.rows() {
+            let (row, fields) = r?;
             let mut x = [0.0; 13];
             for (o, &c) in x.iter_mut().zip(&cols) {
-                *o = number(c)?;
+                *o = csv.number(row, c, fields[c])?;
             }
             inputs.push(x);
-            target.push(number(target_col)?);
+            target.push(csv.number(row, target_col, fields[target_col])?);
         }
+        let file = csv.file;
         if inputs.is_empty() {
             return Err(DatasetError::Empty { file });
         }

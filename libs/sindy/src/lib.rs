@@ -145,17 +145,12 @@ impl SindyModel {
         })
     }
 
-    /// ẋ at state `x` and input `u`, into `out`. Allocation-free after the first call's
-    /// scratch (`scratch` must hold [`Self::terms`]`.len()` values).
+    /// ẋ at state `x` and input `u`, into `out`; `scratch` holds the terms
+    /// ([`Self::terms`]`.len()` values). Allocation-free.
     pub fn derivative(&self, x: &[f64], u: &[f64], scratch: &mut [f64], out: &mut [f64]) {
-        let vars = self.states.len() + self.inputs.len();
-        let library = PolynomialLibrary::new(vars);
-        let mut z = [0.0; 16];
-        let z = &mut z[..vars.min(16)];
-        for (o, v) in z.iter_mut().zip(x.iter().chain(u)) {
-            *o = *v;
-        }
-        library.evaluate(z, scratch);
+        let n = self.states.len();
+        PolynomialLibrary::new(n + self.inputs.len())
+            .evaluate_with(|i| if i < n { x[i] } else { u[i - n] }, scratch);
         for (i, o) in out.iter_mut().enumerate() {
             *o = self
                 .coefficients

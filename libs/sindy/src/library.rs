@@ -41,12 +41,20 @@ impl PolynomialLibrary {
 
     /// The terms at `z` into `out` ([`Self::len`] values). Allocation-free.
     pub fn evaluate(&self, z: &[f64], out: &mut [f64]) {
+        self.evaluate_with(|i| z[i], out);
+    }
+
+    /// The terms with variable `i` read from `var(i)` (states and inputs kept
+    /// apart by the caller) into `out`. Allocation-free.
+    pub fn evaluate_with(&self, var: impl Fn(usize) -> f64, out: &mut [f64]) {
         out[0] = 1.0;
-        out[1..=self.vars].copy_from_slice(&z[..self.vars]);
+        for i in 0..self.vars {
+            out[1 + i] = var(i);
+        }
         let mut k = 1 + self.vars;
         for i in 0..self.vars {
             for j in i..self.vars {
-                out[k] = z[i] * z[j];
+                out[k] = var(i) * var(j);
                 k += 1;
             }
         }
