@@ -1,9 +1,11 @@
 """Reference LQR gains for libs/lqr.
 
 Solves the continuous algebraic Riccati equation with SciPy for paper 002's
-eq 3.4 (A, B as printed in the thesis, §3.2) with Q = I and R = 1, and prints
-K = R⁻¹BᵀP and the closed-loop poles. The values are pasted into
-libs/lqr/tests/paper002_lqr.rs (SCIPY_K).
+eq 3.4 (A, B as printed in the thesis, §3.2) with Q = I and R = 1 (the
+thesis's stated weight) and R = 0.01 (the authors' script, main.mlx in
+github.com/macs-lab/ivslip-gripper-control), and prints K = R⁻¹BᵀP and the
+closed-loop poles. The values are pasted into libs/lqr/tests/paper002_lqr.rs
+(SCIPY_K_R1, SCIPY_K_R001).
 
     pip install scipy numpy
     python3 scripts/lqr_reference.py
@@ -24,8 +26,9 @@ A = np.array(
     ]
 )
 B = np.array([[0], [0], [-0.257], [0], [0], [0], [-0.456]])
-P = sl.solve_continuous_are(A, B, np.eye(7), np.eye(1))
-K = B.T @ P
 np.set_printoptions(precision=10)
-print("K =", repr(K.ravel()))
-print("closed-loop poles =", np.linalg.eigvals(A - B @ K))
+for r in (1.0, 0.01):
+    P = sl.solve_continuous_are(A, B, np.eye(7), np.array([[r]]))
+    K = B.T @ P / r
+    print(f"R = {r}: K =", repr(K.ravel()))
+    print("closed-loop poles =", np.linalg.eigvals(A - B @ K))

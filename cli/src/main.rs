@@ -136,6 +136,21 @@ enum Command {
     /// Track markers on recorded sensor frames and write their features.
     #[command(subcommand)]
     Track(Track),
+    /// The LQR gain of a slip-dynamics model (paper 002 §3.3) with its open-
+    /// and closed-loop poles and its zeros.
+    Lqr {
+        /// `paper` (eq 3.4), `paper-eq-3-3` (eq 3.3's linear part) or a SINDy
+        /// model file (JSON; the output is its first state).
+        #[arg(long, default_value = "paper")]
+        model: String,
+        /// State weight: one value (Q = qI) or one per state (diagonal).
+        #[arg(long, value_delimiter = ',', default_value = "1")]
+        q: Vec<f64>,
+        /// Input weight R (> 0). The thesis states 1; its authors' script uses
+        /// 0.01, which gives the thesis's printed gain.
+        #[arg(long, default_value_t = 0.01)]
+        r: f64,
+    },
 }
 
 #[derive(Subcommand)]
@@ -678,6 +693,12 @@ fn dispatch(command: Command) -> Result<()> {
                 "{}",
                 commands::track::track(&frames, rate_hz, gel_width_m, &out)?
             );
+        }
+        Command::Lqr { model, q, r } => {
+            use commands::lqr;
+            let model = lqr::model(&model)?;
+            let q = lqr::weight_q(&q, model.a.nrows())?;
+            emit!("{}", lqr::report(&model, &q, r)?);
         }
         Command::Scenarios => {
             for name in gentlegrip_sim::Scenario::builtin_names() {

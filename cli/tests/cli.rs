@@ -1045,3 +1045,51 @@ fn calibrate_rejects_a_bad_session_file() {
     let o = gentlegrip(&["calibrate", "magnetic", "--session", f.to_str().unwrap()]);
     assert_located_failure(&o, &f, &["taxel 0 has 1 sample(s)"]);
 }
+
+#[test]
+fn lqr_prints_the_theses_gain_poles_and_zeros_and_refuses_bad_weights() {
+    let o = gentlegrip(&["lqr", "--model", "paper"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "901.3289",
+        "-1059.1955",
+        "-3.6990 ± 2.3894i",
+        "1.2191",
+        "0.4769 ± 2.8228i",
+        "relative degree 2",
+    ] {
+        assert!(out.contains(needle), "{needle} in {out}");
+    }
+    // R = 1, the thesis's stated weight, gives another gain.
+    let out = stdout(&gentlegrip(&["lqr", "--r", "1"]));
+    assert!(out.contains("406.3130"), "{out}");
+    for (args, needle) in [
+        (&["lqr", "--q", "1,2"][..], "--q has 2 values"),
+        (&["lqr", "--r", "0"][..], "--r 0"),
+        (&["lqr", "--q=-1"][..], "≥ 0"),
+        (
+            &["lqr", "--model", "no-such-model.json"][..],
+            "no-such-model.json",
+        ),
+    ] {
+        let o = gentlegrip(args);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{needle} in {}", stderr(&o));
+    }
+    // A SINDy file with two inputs is refused with its shape.
+    let mut model = serde_json::json!({
+        "states": ["s"], "inputs": ["u", "w"], "terms": ["1", "s", "u", "w"],
+        "coefficients": [[0.0, -1.0, 1.0, 0.0], 1, 4]
+    });
+    let path = temp_file("two-inputs.json", &model.to_string());
+    let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap()]);
+    assert!(stderr(&o).contains("2 inputs"), "{}", stderr(&o));
+    // One input, a stable scalar model: it works.
+    model["inputs"] = serde_json::json!(["u"]);
+    model["terms"] = serde_json::json!(["1", "s", "u"]);
+    model["coefficients"] = serde_json::json!([[0.0, -1.0, 1.0], 1, 3]);
+    let path = temp_file("scalar.json", &model.to_string());
+    let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap(), "--r", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -5,6 +5,7 @@ pub mod calibrate;
 pub mod check;
 pub mod experiment;
 pub mod inputs;
+pub mod lqr;
 pub mod plugins;
 pub mod render;
 pub mod run;
