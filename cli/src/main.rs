@@ -220,6 +220,26 @@ enum Render {
 
 #[derive(Subcommand)]
 enum Train {
+    /// Paper 002's one-frame slip classifier (random forest or gradient boosting,
+    /// the authors' settings) on every LSDS slip-detection row, written as the
+    /// file the `forest_slip` and `boosted_slip` detectors read.
+    LsdsSlip {
+        /// The LSDS folder (holding slip_detection/) or its slip_detection folder.
+        #[arg(long)]
+        data: PathBuf,
+        /// The model.
+        #[arg(long, value_enum, default_value = "forest")]
+        model: SlipModelKind,
+        /// The features: all 13 (the authors') or the 8 rate features.
+        #[arg(long, value_enum, default_value = "all")]
+        features: SlipFeatureSet,
+        /// Seed of the bootstrap draws or the splitter.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The file to write.
+        #[arg(long, default_value = "models/lsds-slip-forest.json")]
+        out: PathBuf,
+    },
     /// Paper 002's slip severity (slip velocity from 5 frames of marker features)
     /// on LSDS severity runs.
     LsdsSeverity {
@@ -274,6 +294,24 @@ enum Train {
         #[arg(long, default_value_t = 1e-5)]
         learning_rate: f64,
     },
+}
+
+/// Models `train lsds-slip` knows.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SlipModelKind {
+    /// Random forest: 40 trees, depth 20, 3 features per split, leaf 5, split 10.
+    Forest,
+    /// Gradient boosting: 115 stages, depth 9, min split 450.
+    Boosting,
+}
+
+/// Feature sets `train lsds-slip` knows.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SlipFeatureSet {
+    /// All 13 LSDS features.
+    All,
+    /// The 8 rate features (mean velocity and every delta_ column).
+    Rates,
 }
 
 /// Networks `train lsds-severity` knows.
@@ -757,6 +795,30 @@ fn dispatch(command: Command) -> Result<()> {
             let evaluation =
                 with_bars(|progress| t::eval_detector(&options, progress)).map_err(cli_error)?;
             emit!("{}", evaluation.text());
+        }
+        Command::Train(Train::LsdsSlip {
+            data,
+            model,
+            features,
+            seed,
+            out,
+        }) => {
+            use gentlegrip_experiments::training::lsds_slip;
+            let options = lsds_slip::Options {
+                data,
+                model: match model {
+                    SlipModelKind::Forest => lsds_slip::Model::Forest,
+                    SlipModelKind::Boosting => lsds_slip::Model::Boosting,
+                },
+                features: match features {
+                    SlipFeatureSet::All => lsds_slip::FeatureSet::All,
+                    SlipFeatureSet::Rates => lsds_slip::FeatureSet::Rates,
+                },
+                seed,
+                out,
+            };
+            let (_, summary) = lsds_slip::train(&options).map_err(cli_error)?;
+            emit!("{summary}");
         }
         Command::Train(Train::LsdsSeverity {
             train,

@@ -68,6 +68,8 @@ fn the_expected_plugins_are_listed() {
         (PluginKind::Actuator, "sim_parallel_jaw"),
         (PluginKind::Sensor, "sim_gelsight"),
         (PluginKind::Estimator, "marker_features"),
+        (PluginKind::Detector, "forest_slip"),
+        (PluginKind::Detector, "boosted_slip"),
     ] {
         assert!(
             names.contains(&expected),

@@ -47,6 +47,7 @@ use gentlegrip_lstm_slip_material as _;
 use gentlegrip_lstm_slip_severity as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_marker_features as _;
+use gentlegrip_marker_slip_classifier as _;
 use gentlegrip_material_slip_update as _;
 use gentlegrip_optoforce as _;
 use gentlegrip_pid_force as _;

@@ -112,3 +112,55 @@ fn a_synthetic_set_is_separated_and_written_and_a_missing_folder_is_an_error() {
     .unwrap_err();
     assert!(e.to_string().contains("NoSlip"), "{e}");
 }
+
+#[test]
+fn train_lsds_slip_writes_a_file_the_detectors_read_and_regenerates_the_committed_models() {
+    use gentlegrip_experiments::training::lsds_slip::{FeatureSet, Model, Options, train};
+    use gentlegrip_slip_classifier::SlipClassifier;
+    // Synthetic: always.
+    let root = std::env::temp_dir().join(format!("gentlegrip-lsds-slip-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    write_synthetic(&root);
+    let out = root.join("forest.json");
+    let (c, summary) = train(&Options {
+        data: root.clone(),
+        model: Model::Forest,
+        features: FeatureSet::Rates,
+        seed: 0,
+        out: out.clone(),
+    })
+    .unwrap();
+    assert_eq!(c.features.len(), 8);
+    assert!(summary.contains("training accuracy 100.00 %"), "{summary}");
+    let back = SlipClassifier::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(back, c);
+    // Real: the committed files are what the command makes from LSDS.
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/lsds");
+    if !data.join("slip_detection").is_dir() {
+        println!(
+            "skipped the committed-model check: {} is absent (LSDS is not part of the repository)",
+            data.display()
+        );
+        return;
+    }
+    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    for (model, name) in [(Model::Forest, "forest"), (Model::Boosting, "boosting")] {
+        for (features, set) in [(FeatureSet::All, "all"), (FeatureSet::Rates, "rates")] {
+            let out = root.join(format!("{name}-{set}.json"));
+            train(&Options {
+                data: data.clone(),
+                model,
+                features,
+                seed: 0,
+                out: out.clone(),
+            })
+            .unwrap();
+            let committed = models.join(format!("lsds-slip-{name}-{set}.json"));
+            assert!(
+                std::fs::read(&out).unwrap() == std::fs::read(&committed).unwrap(),
+                "{} differs from a fresh `gentlegrip train lsds-slip --model {name} --features {set}`",
+                committed.display()
+            );
+        }
+    }
+}

@@ -4,3 +4,4 @@
 pub mod biotac_data;
 pub mod biotac_detector;
 pub mod lsds_severity;
+pub mod lsds_slip;

@@ -291,6 +291,27 @@ impl GradientBoosting {
         self.features
     }
 
+    /// Checks a model read from a file: features, initial score and learning
+    /// rate finite and sensible, every tree valid (see the tree's checks), so
+    /// that prediction cannot index out of bounds or loop.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.features == 0 || self.trees.is_empty() {
+            return Err(format!(
+                "{} features and {} stages: need at least one of each",
+                self.features,
+                self.trees.len()
+            ));
+        }
+        if !(self.initial.is_finite() && self.learning_rate.is_finite()) {
+            return Err("the initial score or the learning rate is not finite".into());
+        }
+        for (m, tree) in self.trees.iter().enumerate() {
+            tree.validate(self.features)
+                .map_err(|e| format!("stage {m}: {e}"))?;
+        }
+        Ok(())
+    }
+
     /// Stages (trees).
     pub fn stages(&self) -> usize {
         self.trees.len()

@@ -178,6 +178,49 @@ impl RegressionTree {
         self.values[leaf] = value;
     }
 
+    /// Checks a tree read from a file: splits read a feature below
+    /// `features`, thresholds are not NaN, children are later nodes (so every
+    /// path ends), leaves index finite values.
+    pub(crate) fn validate(&self, features: usize) -> Result<(), String> {
+        let n = self.nodes.len();
+        if n == 0 {
+            return Err("a tree without nodes".into());
+        }
+        if self.values.iter().any(|v| !v.is_finite()) {
+            return Err("a leaf value is not finite".into());
+        }
+        for (i, node) in self.nodes.iter().enumerate() {
+            match *node {
+                Node::Split {
+                    feature,
+                    threshold,
+                    left,
+                    right,
+                } => {
+                    if feature >= features || threshold.is_nan() {
+                        return Err(format!(
+                            "node {i} splits on feature {feature} (of {features}) at {threshold}"
+                        ));
+                    }
+                    if left <= i || right <= i || left >= n || right >= n {
+                        return Err(format!(
+                            "node {i}'s children {left} and {right} are not later nodes of {n}"
+                        ));
+                    }
+                }
+                Node::Leaf { leaf } => {
+                    if leaf >= self.values.len() {
+                        return Err(format!(
+                            "node {i} names leaf {leaf} of {}",
+                            self.values.len()
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     pub(crate) fn leaf_value(&self, leaf: usize) -> f64 {
         self.values[leaf]
     }

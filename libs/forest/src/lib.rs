@@ -177,6 +177,32 @@ impl RandomForest {
         })
     }
 
+    /// Checks a forest read from a file (see [`Tree::validate`]): at least
+    /// one tree, every tree over the forest's features and classes, so that
+    /// prediction cannot index out of bounds or loop.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.trees.is_empty() || self.classes == 0 || self.features == 0 {
+            return Err(format!(
+                "{} trees, {} classes, {} features: need at least one of each",
+                self.trees.len(),
+                self.classes,
+                self.features
+            ));
+        }
+        for (t, tree) in self.trees.iter().enumerate() {
+            if tree.classes() != self.classes {
+                return Err(format!(
+                    "tree {t} has {} classes, the forest {}",
+                    tree.classes(),
+                    self.classes
+                ));
+            }
+            tree.validate(self.features)
+                .map_err(|e| format!("tree {t}: {e}"))?;
+        }
+        Ok(())
+    }
+
     /// Number of classes.
     pub fn classes(&self) -> usize {
         self.classes

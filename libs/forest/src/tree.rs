@@ -84,6 +84,54 @@ impl Tree {
         }
     }
 
+    /// Checks a tree read from a file: every split reads a feature below
+    /// `features` with a threshold that is not NaN and points forward (so
+    /// every path ends), and every leaf's frequencies lie in the table.
+    pub fn validate(&self, features: usize) -> Result<(), String> {
+        let n = self.nodes.len();
+        if n == 0 {
+            return Err("a tree without nodes".into());
+        }
+        if self.leaves.iter().any(|v| !v.is_finite()) {
+            return Err("a leaf frequency is not finite".into());
+        }
+        for (i, node) in self.nodes.iter().enumerate() {
+            match *node {
+                Node::Split {
+                    feature,
+                    threshold,
+                    left,
+                    right,
+                } => {
+                    if feature >= features || threshold.is_nan() {
+                        return Err(format!(
+                            "node {i} splits on feature {feature} (of {features}) at {threshold}"
+                        ));
+                    }
+                    if left <= i || right <= i || left >= n || right >= n {
+                        return Err(format!(
+                            "node {i}'s children {left} and {right} are not later nodes of {n}"
+                        ));
+                    }
+                }
+                Node::Leaf { offset } => {
+                    if offset
+                        .checked_add(self.classes)
+                        .is_none_or(|end| end > self.leaves.len())
+                    {
+                        return Err(format!("leaf {i}'s frequencies lie outside the table"));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of classes the leaves hold.
+    pub fn classes(&self) -> usize {
+        self.classes
+    }
+
     fn push_leaf(&mut self, labels: &[usize], sample: &[usize]) -> usize {
         let offset = self.leaves.len();
         self.leaves.resize(offset + self.classes, 0.0);
