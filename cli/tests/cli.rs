@@ -1079,16 +1079,23 @@ fn lqr_prints_the_theses_gain_poles_and_zeros_and_refuses_bad_weights() {
     }
     // A SINDy file with two inputs is refused with its shape.
     let mut model = serde_json::json!({
-        "states": ["s"], "inputs": ["u", "w"], "terms": ["1", "s", "u", "w"],
-        "coefficients": [[0.0, -1.0, 1.0, 0.0], 1, 4]
+        "states": ["s"], "inputs": ["u", "w"],
+        "terms": ["1", "s", "u", "w", "s^2", "s u", "s w", "u^2", "u w", "w^2"],
+        "coefficients": [[0.0, -1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 1, 10]
     });
     let path = temp_file("two-inputs.json", &model.to_string());
     let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap()]);
     assert!(stderr(&o).contains("2 inputs"), "{}", stderr(&o));
     // One input, a stable scalar model: it works.
     model["inputs"] = serde_json::json!(["u"]);
-    model["terms"] = serde_json::json!(["1", "s", "u"]);
-    model["coefficients"] = serde_json::json!([[0.0, -1.0, 1.0], 1, 3]);
+    model["terms"] = serde_json::json!(["1", "s", "u", "s^2", "s u", "u^2"]);
+    model["coefficients"] = serde_json::json!([[0.0, -1.0, 1.0, 0.0, 0.0, 0.0], 1, 6]);
+    // Terms out of the library's order are refused.
+    let mut shuffled = model.clone();
+    shuffled["terms"] = serde_json::json!(["1", "u", "s", "s^2", "s u", "u^2"]);
+    let path = temp_file("shuffled.json", &shuffled.to_string());
+    let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap()]);
+    assert!(stderr(&o).contains("degree-2 library"), "{}", stderr(&o));
     let path = temp_file("scalar.json", &model.to_string());
     let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap(), "--r", "1"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -299,6 +299,8 @@ pub enum Provision {
     MaterialProperties,
     /// Per-finger marker features of an optical tactile sensor (paper 002's LSDS features).
     MarkerFeatures,
+    /// Per-finger slip velocity and severity from marker features (paper 002's LSTM).
+    SlipSeverity,
 }
 
 impl fmt::Display for Provision {
@@ -311,6 +313,7 @@ impl fmt::Display for Provision {
             Provision::ObjectClass => "object class",
             Provision::MaterialProperties => "material properties",
             Provision::MarkerFeatures => "marker features",
+            Provision::SlipSeverity => "slip severity",
         })
     }
 }

@@ -43,8 +43,8 @@ use gentlegrip_friction_weight as _;
 use gentlegrip_gelsight as _;
 use gentlegrip_gmm_contact as _;
 use gentlegrip_kaboli_regulation as _;
+use gentlegrip_lstm_severity as _;
 use gentlegrip_lstm_slip_material as _;
-use gentlegrip_lstm_slip_severity as _;
 use gentlegrip_magnetic as _;
 use gentlegrip_marker_features as _;
 use gentlegrip_marker_slip_classifier as _;
@@ -53,6 +53,7 @@ use gentlegrip_optoforce as _;
 use gentlegrip_pid_force as _;
 use gentlegrip_polynomial_calibration as _;
 use gentlegrip_sim as _;
+use gentlegrip_slip_lqr as _;
 use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 

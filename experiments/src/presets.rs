@@ -40,6 +40,22 @@ const DETECTOR: &[(&str, &[u8])] = &[
     ),
 ];
 
+/// Paper 002's models: the severity LSTM (weights and header) and the slip forest.
+const GELSIGHT_MODELS: &[(&str, &[u8])] = &[
+    (
+        "../models/lsds-severity.bpk",
+        include_bytes!("../../models/lsds-severity.bpk"),
+    ),
+    (
+        "../models/lsds-severity.json",
+        include_bytes!("../../models/lsds-severity.json"),
+    ),
+    (
+        "../models/lsds-slip-forest-rates.json",
+        include_bytes!("../../models/lsds-slip-forest-rates.json"),
+    ),
+];
+
 macro_rules! preset {
     ($name:literal) => {
         preset!($name, &[])
@@ -53,12 +69,13 @@ macro_rules! preset {
     };
 }
 
-static ALL: [Preset; 12] = [
+static ALL: [Preset; 13] = [
     preset!("baseline-constant-force"),
     preset!("baseline-magnetic", CALIBRATION),
     preset!("baseline-robotiq-optoforce"),
     preset!("biotac-gmm-pid"),
     preset!("biotac-lstm-pid", DETECTOR),
+    preset!("gelsight-slip-lqr", GELSIGHT_MODELS),
     preset!("gentle-g1", CALIBRATION),
     preset!("gentle-g2", CALIBRATION),
     preset!("gentle-g3", CALIBRATION),

@@ -57,28 +57,13 @@ pub fn model(name: &str) -> Result<LinearModel> {
                     path.display()
                 )
             })?;
-            let model: SindyModel = serde_json::from_str(&text)
-                .with_context(|| format!("{}: not a SINDy model (JSON)", path.display()))?;
-            let (n, m) = (model.states.len(), model.inputs.len());
-            if m != 1 || model.coefficients.shape() != (n, model.terms.len()) || n == 0 {
+            let model = SindyModel::from_json(&text)
+                .with_context(|| format!("{}: not a usable SINDy model", path.display()))?;
+            if model.inputs.len() != 1 {
                 bail!(
-                    "{}: {n} states, {m} inputs and a {:?} coefficient matrix for {} terms: \
-                     need one input and one row per state",
+                    "{}: {} inputs: the regulator needs one",
                     path.display(),
-                    model.coefficients.shape(),
-                    model.terms.len()
-                );
-            }
-            // The linear part is read by position: 1, the states, the input.
-            let want: Vec<&str> = std::iter::once("1")
-                .chain(model.states.iter().map(String::as_str))
-                .chain(model.inputs.iter().map(String::as_str))
-                .collect();
-            if model.terms.len() < want.len() || model.terms.iter().zip(&want).any(|(t, w)| t != w)
-            {
-                bail!(
-                    "{}: the terms must start with {want:?} (the constant, the states, the input)",
-                    path.display()
+                    model.inputs.len()
                 );
             }
             let (a, b) = model.linear_part();

@@ -1,4 +1,4 @@
-use crate::msg::MarkerFeatures;
+use crate::msg::{MarkerFeatures, SlipSeverity};
 use crate::time::Time;
 use nalgebra::{Vector2, Vector3};
 
@@ -120,14 +120,16 @@ impl ObjectBelief {
     }
 }
 
-/// Estimator outputs: per-finger contacts and marker features (cleared each tick)
-/// and the object belief (persistent).
+/// Estimator outputs: per-finger contacts, marker features and slip severity
+/// (cleared each tick) and the object belief (persistent).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimates {
     /// One entry per finger.
     pub contacts: Vec<ContactEstimate>,
     /// Marker features of an optical tactile sensor, one entry per finger.
     pub marker_features: Vec<MarkerFeatures>,
+    /// Slip velocity from marker features, one entry per finger.
+    pub slip_severity: Vec<SlipSeverity>,
     /// Beliefs about the object.
     pub belief: ObjectBelief,
 }
@@ -138,6 +140,7 @@ impl Estimates {
         Estimates {
             contacts: vec![ContactEstimate::default(); fingers],
             marker_features: vec![MarkerFeatures::default(); fingers],
+            slip_severity: vec![SlipSeverity::default(); fingers],
             belief: ObjectBelief::new(fingers),
         }
     }

@@ -58,3 +58,20 @@ impl MarkerFeatures {
         self.velocity_m_per_s
     }
 }
+
+/// One finger's slip velocity estimated from recent marker features (paper
+/// 002's slip-severity network), written when a new camera frame has come
+/// and repeated until the next.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SlipSeverity {
+    /// Whether an estimator wrote this entry during the current tick.
+    pub valid: bool,
+    /// When the newest camera frame behind the estimate was taken.
+    pub stamp: Time,
+    /// Estimated slip velocity in the model's target unit (LSDS: cm/s; the
+    /// estimator's docs name it), ≥ 0.
+    pub velocity: f64,
+    /// The velocity as a grade in [0, 1] against the estimator's full-severity
+    /// velocity.
+    pub severity: f64,
+}

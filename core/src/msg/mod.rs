@@ -16,6 +16,6 @@ pub use contact::{ContactState, FingerContact};
 pub use estimate::{
     BeliefValue, ContactEstimate, Estimates, ObjectBelief, SlipEstimate, SlipState,
 };
-pub use features::MarkerFeatures;
+pub use features::{MarkerFeatures, SlipSeverity};
 pub use frame::{MarkerSample, ReadStatus, TactileFrame};
 pub use task::{TaskContext, TaskPhase};

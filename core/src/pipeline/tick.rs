@@ -1,7 +1,7 @@
 use crate::error::StageError;
 use crate::msg::{
     ActuatorCommand, ContactEstimate, Estimates, GripperState, MarkerFeatures, ReadStatus,
-    Setpoints, SlipEstimate, TactileFrame, TaskContext,
+    Setpoints, SlipEstimate, SlipSeverity, TactileFrame, TaskContext,
 };
 use crate::pipeline::StageRole;
 use crate::pipeline::builder::{BuildError, hold_measured_positions, read_gripper};
@@ -165,6 +165,7 @@ impl Pipeline {
         self.estimates
             .marker_features
             .fill(MarkerFeatures::default());
+        self.estimates.slip_severity.fill(SlipSeverity::default());
         self.slip.fill(SlipEstimate::default());
         for (i, e) in self.estimators.iter_mut().enumerate() {
             e.process(&ctx, &self.frame, &mut self.estimates)

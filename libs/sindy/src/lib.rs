@@ -79,6 +79,60 @@ pub struct SindyModel {
 }
 
 impl SindyModel {
+    /// Read a model from JSON (as serde writes a [`SindyModel`]) and check it:
+    /// the terms must be the degree-2 library over its states then inputs, in
+    /// [`PolynomialLibrary::names`]' order (which [`Self::derivative`] and
+    /// [`Self::linear_part`] rely on), one coefficient row per state, every
+    /// coefficient finite.
+    pub fn from_json(text: &str) -> Result<Self, SindyError> {
+        let model: SindyModel = serde_json::from_str(text).map_err(|e| SindyError::Shape {
+            what: format!("not a SINDy model (JSON): {e}"),
+        })?;
+        model.check()?;
+        Ok(model)
+    }
+
+    /// The checks of [`Self::from_json`].
+    pub fn check(&self) -> Result<(), SindyError> {
+        let names: Vec<&str> = self
+            .states
+            .iter()
+            .chain(&self.inputs)
+            .map(String::as_str)
+            .collect();
+        if self.states.is_empty() {
+            return Err(SindyError::Shape {
+                what: "a model without states".into(),
+            });
+        }
+        let want = PolynomialLibrary::names(&names);
+        if self.terms != want {
+            return Err(SindyError::Shape {
+                what: format!(
+                    "terms {:?}: need the degree-2 library over {names:?} ({} terms, `1` first)",
+                    self.terms,
+                    want.len()
+                ),
+            });
+        }
+        if self.coefficients.shape() != (self.states.len(), want.len()) {
+            return Err(SindyError::Shape {
+                what: format!(
+                    "coefficients {:?}: need {} × {} (one row per state, one column per term)",
+                    self.coefficients.shape(),
+                    self.states.len(),
+                    want.len()
+                ),
+            });
+        }
+        if let Some(k) = self.coefficients.iter().position(|v| !v.is_finite()) {
+            return Err(SindyError::Shape {
+                what: format!("coefficient {k} (column-major) is not finite"),
+            });
+        }
+        Ok(())
+    }
+
     /// Fit on sample times `t` (s), states `x` (one vector per sample) and inputs
     /// `u` (one vector per sample, possibly empty), with derivatives from
     /// [`finite_difference`].

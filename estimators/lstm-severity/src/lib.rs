@@ -1,30 +1,32 @@
-//! # gentlegrip-lstm-slip-severity
+//! # gentlegrip-lstm-severity
 //!
 //! Paper 002's slip severity (*slip-aware-handling-gelsight-vit*, §2.3) in
-//! the control loop (`lstm_slip_severity`): per finger, the trained LSTM
+//! the control loop (estimator `lstm_severity`): per finger, the trained LSTM
 //! (`gentlegrip train lsds-severity`) reads the last 5 camera frames' marker
-//! features and estimates the slip velocity v.
+//! features and estimates the slip velocity v. It is an estimator, not a
+//! detector, because paper 002's slip controller feeds v back as the state s
+//! (§3.2), and controllers read estimates; a force target that wants a slip
+//! call can threshold it.
 //!
 //! - **Input.** The features come from an earlier `marker_features` estimator
 //!   (`Estimates::marker_features`), in LSDS's column order and units
 //!   (velocities converted at `pixels_per_m`).
-//! - **Output.** Each finger's [`SlipEstimate`]:
-//!   - `metric` = v, in the model's target unit (LSDS: cm/s);
+//! - **Output.** Each finger's [`SlipSeverity`] in `Estimates::slip_severity`:
+//!   - `velocity` = max(0, v), in the model's target unit (LSDS: cm/s);
 //!   - `severity` = min(1, v / `full_severity_velocity`);
-//!   - `state`: `Slipping` when v ≥ `slip_velocity`, `Stable` below it,
-//!     `NoContact` when the frame shows no contact, and `Unknown` until five
-//!     frames have come;
-//!   - `confidence` is not modelled and stays 0.
+//!   - not written (invalid) until five frames have come, or while the frame
+//!     shows no contact.
 //! - **Real time.** The forward runs only when a new camera frame's features
-//!   arrive, and allocates nothing (`LstmForward`, equal to burn's).
+//!   arrive, and allocates nothing (`LstmForward`, equal to burn's); between
+//!   frames the last estimate is repeated with its frame's stamp.
 //!
-//! Parameters, with units and defaults: [`LstmSlipSeverityParams`].
+//! Parameters, with units and defaults: [`LstmSeverityParams`].
 
 use gentlegrip_core::read_capped::{CONFIG_FILE_MAX_BYTES, WEIGHTS_FILE_MAX_BYTES};
 use gentlegrip_core::{
-    BuildContext, DetectorParams, ErrorKind, Estimates, Lifecycle, ParamsError, Provision,
-    Requirement, SlipDetector, SlipEstimate, SlipState, StageError, StartContext, TactileFrame,
-    TickContext, Time,
+    BuildContext, ContactEstimator, ErrorKind, Estimates, EstimatorParams, Lifecycle, ParamsError,
+    Provision, Requirement, SlipSeverity, StageError, StartContext, TactileFrame, TickContext,
+    Time,
 };
 use gentlegrip_datasets::lsds::LsdsRow;
 use gentlegrip_slip_severity::forward::LstmForward;
@@ -33,14 +35,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 gentlegrip_core::params! {
-    /// Parameters of [`LstmSlipSeverity`] (`lstm_slip_severity`).
-    pub struct LstmSlipSeverityParams {
+    /// Parameters of [`LstmSeverity`] (`lstm_severity`).
+    pub struct LstmSeverityParams {
         /// The trained LSTM's weights (`gentlegrip train lsds-severity`; its
         /// `.json` header beside it), relative to the pipeline file.
         pub weights: String = String::new() => text(""),
-        /// Slip velocity at and above which a finger is slipping, the model's
-        /// target unit (our assumption).
-        pub slip_velocity: f64 = 1.0 => float("target unit (LSDS: cm/s)", 0.0, 1e4),
         /// Slip velocity that counts as full severity (1), same unit (our assumption).
         pub full_severity_velocity: f64 = 10.0 => float("target unit (LSDS: cm/s)", 1e-6, 1e4),
         /// Image pixels per metre of the sensor (GelSight Mini: 320 px over 18.6 mm).
@@ -48,10 +47,10 @@ gentlegrip_core::params! {
     }
 }
 
-/// The detector: parameters, the shared forward, and each finger's last frames.
+/// The estimator: parameters, the shared forward, and each finger's last frames.
 #[derive(Debug, Clone)]
-pub struct LstmSlipSeverity {
-    params: LstmSlipSeverityParams,
+pub struct LstmSeverity {
+    params: LstmSeverityParams,
     forward: LstmForward,
     fingers: Vec<History>,
 }
@@ -62,7 +61,7 @@ struct History {
     rows: [[f64; INPUTS]; WINDOW],
     filled: usize,
     stamp: Option<Time>,
-    last: SlipEstimate,
+    last: SlipSeverity,
 }
 
 impl History {
@@ -77,9 +76,9 @@ impl History {
 const NO_WEIGHTS: &str =
     "`weights` names no file: train a model with `gentlegrip train lsds-severity`";
 
-#[typetag::serde(name = "lstm_slip_severity")]
-impl DetectorParams for LstmSlipSeverityParams {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn SlipDetector>, ParamsError> {
+#[typetag::serde(name = "lstm_severity")]
+impl EstimatorParams for LstmSeverityParams {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
         self.check_ranges()?;
         if self.weights.is_empty() {
             return Err(ParamsError::Invalid(NO_WEIGHTS.into()));
@@ -107,7 +106,7 @@ impl DetectorParams for LstmSlipSeverityParams {
                 Err(e) => Err(e.to_string()),
             },
         )?;
-        Ok(Box::new(LstmSlipSeverity {
+        Ok(Box::new(LstmSeverity {
             params: self.clone(),
             forward: (*forward).clone(),
             fingers: Vec::new(),
@@ -115,7 +114,7 @@ impl DetectorParams for LstmSlipSeverityParams {
     }
 }
 
-impl Lifecycle for LstmSlipSeverity {
+impl Lifecycle for LstmSeverity {
     fn start(&mut self, ctx: &mut StartContext<'_>) -> Result<(), StageError> {
         self.fingers = vec![History::default(); ctx.sensor.fingers];
         Ok(())
@@ -126,22 +125,25 @@ impl Lifecycle for LstmSlipSeverity {
     }
 }
 
-impl SlipDetector for LstmSlipSeverity {
+impl ContactEstimator for LstmSeverity {
     fn requirements(&self) -> Vec<Requirement> {
         vec![Requirement::Estimate(Provision::MarkerFeatures)]
+    }
+
+    fn provides(&self) -> Vec<Provision> {
+        vec![Provision::SlipSeverity]
     }
 
     fn process(
         &mut self,
         _ctx: &TickContext<'_>,
         _frame: &TactileFrame,
-        estimates: &Estimates,
-        slip: &mut [SlipEstimate],
+        estimates: &mut Estimates,
     ) -> Result<(), StageError> {
         if self.fingers.is_empty() {
             return Err(StageError::new(
                 ErrorKind::NotStarted,
-                "detector not started",
+                "estimator not started",
             ));
         }
         let p = &self.params;
@@ -149,29 +151,20 @@ impl SlipDetector for LstmSlipSeverity {
             .fingers
             .iter_mut()
             .zip(&estimates.marker_features)
-            .zip(slip.iter_mut())
+            .zip(estimates.slip_severity.iter_mut())
         {
             if features.valid && history.stamp != Some(features.stamp) {
                 history.stamp = Some(features.stamp);
                 history.push(LsdsRow::from_features(features, p.pixels_per_m).0);
-                history.last = if features.contact_fraction <= 0.0 {
-                    SlipEstimate {
-                        state: SlipState::NoContact,
-                        ..SlipEstimate::default()
-                    }
-                } else if history.filled < WINDOW {
-                    SlipEstimate::default()
+                history.last = if features.contact_fraction <= 0.0 || history.filled < WINDOW {
+                    SlipSeverity::default()
                 } else {
                     let v = self.forward.predict(&history.rows).max(0.0);
-                    SlipEstimate {
-                        state: if v >= p.slip_velocity {
-                            SlipState::Slipping
-                        } else {
-                            SlipState::Stable
-                        },
-                        metric: v,
+                    SlipSeverity {
+                        valid: true,
+                        stamp: features.stamp,
+                        velocity: v,
                         severity: (v / p.full_severity_velocity).min(1.0),
-                        confidence: 0.0,
                     }
                 };
             }
@@ -181,8 +174,8 @@ impl SlipDetector for LstmSlipSeverity {
     }
 }
 
-gentlegrip_core::register_plugin!(LstmSlipSeverityParams, kind: Detector, name: "lstm_slip_severity",
+gentlegrip_core::register_plugin!(LstmSeverityParams, kind: Estimator, name: "lstm_severity",
     paper: "slip-aware-handling-gelsight-vit (§2.3: LSTM slip severity from marker features)",
-    equation: "v = LSTM₃ₓ₃₀(last 5 frames of the 13 LSDS features); slipping when v ≥ v_s; severity = min(1, v / v_full)",
+    equation: "v = max(0, LSTM₃ₓ₃₀(last 5 frames of the 13 LSDS features)); severity = min(1, v / v_full)",
     summary: "slip velocity and severity from GelSight marker features by paper 002's LSTM",
-    params: LstmSlipSeverityParams::PARAMS);
+    params: LstmSeverityParams::PARAMS);

@@ -1,15 +1,15 @@
-//! The `lstm_slip_severity` detector: a trained model's velocity from the last
-//! five frames' features, Unknown before, no allocation per tick, typed build errors.
+//! The `lstm_severity` estimator: a trained model's velocity from the last
+//! five frames' features, nothing before, no allocation per tick, typed build errors.
 #![allow(clippy::unwrap_used)] // tests: a failed unwrap is a failed test
 
 use gentlegrip_alloc_count::{CountingAllocator, counted};
 use gentlegrip_core::{
-    BuildContext, CommandMode, DetectorParams, Estimates, FileBase, GripperSpec, GripperState,
-    ImageSpec, MarkerFeatures, ParamsError, Resources, SensorSpec, SlipEstimate, SlipState,
-    StartContext, TactileFrame, TaskContext, TickContext, Time,
+    BuildContext, CommandMode, Estimates, EstimatorParams, FileBase, GripperSpec, GripperState,
+    ImageSpec, MarkerFeatures, ParamsError, Resources, SensorSpec, StartContext, TactileFrame,
+    TaskContext, TickContext, Time,
 };
 use gentlegrip_datasets::lsds::{LsdsRow, SeverityRun};
-use gentlegrip_lstm_slip_severity::LstmSlipSeverityParams;
+use gentlegrip_lstm_severity::LstmSeverityParams;
 use gentlegrip_slip_severity::forward::LstmForward;
 use gentlegrip_slip_severity::train::{Kind, Settings, Trained, train};
 use nalgebra::Vector2;
@@ -67,11 +67,11 @@ fn features(k: u64) -> MarkerFeatures {
 #[test]
 fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
     let weights = saved(Kind::Lstm, "lstm.bpk");
-    let params = LstmSlipSeverityParams {
+    let params = LstmSeverityParams {
         weights: weights.display().to_string(),
-        ..LstmSlipSeverityParams::default()
+        ..LstmSeverityParams::default()
     };
-    let mut detector = params
+    let mut estimator = params
         .build(&BuildContext::new(&FileBase::WorkingDir))
         .unwrap();
     let spec = SensorSpec::new("gel", 1, 25.0)
@@ -82,7 +82,7 @@ fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
             channels: 3,
         });
     let gripper_spec = GripperSpec::stand_in(1, CommandMode::ForceN, 0.0, 1.0);
-    detector
+    estimator
         .start(&mut StartContext {
             sensor: &spec,
             gripper: &gripper_spec,
@@ -96,8 +96,7 @@ fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
         TactileFrame::for_spec(&spec),
     );
     let mut estimates = Estimates::new(1);
-    let mut slip = [SlipEstimate::default()];
-    let mut tick = |k: u64, estimates: &mut Estimates, slip: &mut [SlipEstimate]| {
+    let mut tick = |k: u64, estimates: &mut Estimates| {
         estimates.marker_features[0] = features(k);
         let ctx = TickContext {
             now: Time::from_millis(40 * k),
@@ -108,13 +107,14 @@ fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
             sensor: &spec,
             gripper_spec: &gripper_spec,
         };
-        detector.process(&ctx, &frame, estimates, slip).unwrap();
+        estimator.process(&ctx, &frame, estimates).unwrap();
     };
     for k in 0..4 {
-        tick(k, &mut estimates, &mut slip);
-        assert_eq!(slip[0].state, SlipState::Unknown, "frame {k}");
+        tick(k, &mut estimates);
+        assert!(!estimates.slip_severity[0].valid, "frame {k}");
     }
-    tick(4, &mut estimates, &mut slip);
+    tick(4, &mut estimates);
+    let out = estimates.slip_severity[0];
     let Trained::Lstm(net, scaling) = Trained::load(&weights).unwrap() else {
         unreachable!()
     };
@@ -124,19 +124,17 @@ fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
         *r = LsdsRow::from_features(&features(k as u64), 17_204.3).0;
     }
     let want = reference.predict(&rows).max(0.0);
+    assert!(out.valid && out.stamp == Time::from_millis(160));
     assert!(
-        (slip[0].metric - want).abs() < 1e-12,
+        (out.velocity - want).abs() < 1e-12,
         "{} vs {want}",
-        slip[0].metric
+        out.velocity
     );
-    assert!(matches!(
-        slip[0].state,
-        SlipState::Slipping | SlipState::Stable
-    ));
-    assert!((0.0..=1.0).contains(&slip[0].severity));
+    assert!((0.0..=1.0).contains(&out.severity));
+    assert!((out.severity - (want / 10.0).min(1.0)).abs() < 1e-12);
     let (allocs, bytes) = counted(|| {
         for k in 5..500 {
-            tick(k, &mut estimates, &mut slip);
+            tick(k, &mut estimates);
         }
     });
     assert_eq!((allocs, bytes), (0, 0));
@@ -146,18 +144,18 @@ fn five_frames_give_the_models_velocity_and_the_tick_allocates_nothing() {
 fn missing_or_unsuitable_weights_are_build_errors() {
     let ctx_files = FileBase::WorkingDir;
     let ctx = BuildContext::new(&ctx_files);
-    let none = LstmSlipSeverityParams::default().build(&ctx);
+    let none = LstmSeverityParams::default().build(&ctx);
     assert!(matches!(none, Err(ParamsError::Invalid(_))));
-    let missing = LstmSlipSeverityParams {
+    let missing = LstmSeverityParams {
         weights: "/nonexistent/severity.bpk".into(),
-        ..LstmSlipSeverityParams::default()
+        ..LstmSeverityParams::default()
     }
     .build(&ctx);
     assert!(missing.is_err());
     let mlp = saved(Kind::Mlp, "mlp.bpk");
-    let refused = LstmSlipSeverityParams {
+    let refused = LstmSeverityParams {
         weights: mlp.display().to_string(),
-        ..LstmSlipSeverityParams::default()
+        ..LstmSeverityParams::default()
     }
     .build(&ctx);
     assert!(matches!(refused, Err(ParamsError::Invalid(_))));
