@@ -237,7 +237,7 @@ impl GripController for SlipLqr {
         }
         let p = &self.params;
         let (lo, hi) = (ctx.gripper_spec.command_min, ctx.gripper_spec.command_max);
-        if target.fingers.iter().any(|s| *s == FingerSetpoint::Open) {
+        if target.fingers.contains(&FingerSetpoint::Open) {
             self.phase = Phase::Approach;
             self.origin.fill(None);
             out.fingers.fill(lo);

@@ -8,149 +8,11 @@
 //! at run time ([`Kernel`]): a library cannot assume the `target-cpu` its users
 //! build with, and the portable build only has 4-wide SSE2 on x86-64.
 
-use crate::kernels;
 use crate::model::{Architecture, DetectorNet, EVENTS, Head, MATERIALS};
-use gentlegrip_burn::burn::nn::{Linear, Lstm};
+use gentlegrip_lstm_step::{Dense, FusedLstm, LstmState};
 use std::sync::Arc;
 
-/// y = x W + b for a burn `Linear` (W stored [in][out], row-major).
-#[derive(Debug, Clone, PartialEq)]
-struct Dense {
-    input: usize,
-    output: usize,
-    w: Vec<f32>,
-    b: Vec<f32>,
-}
-
-fn values(t: gentlegrip_burn::burn::tensor::Tensor<2>) -> Vec<f32> {
-    t.to_data().try_to_vec::<f32>().unwrap_or_default()
-}
-
-impl Dense {
-    fn of(l: &Linear) -> Self {
-        let [input, output] = l.weight.val().dims();
-        let b = l
-            .bias
-            .as_ref()
-            .map(|b| b.val().to_data().try_to_vec::<f32>().unwrap_or_default())
-            .unwrap_or_else(|| vec![0.0; output]);
-        Dense {
-            input,
-            output,
-            w: values(l.weight.val()),
-            b,
-        }
-    }
-
-    /// y ← x W + b (`y` has `output` values).
-    fn apply(&self, x: &[f32], y: &mut [f32]) {
-        y.copy_from_slice(&self.b);
-        self.accumulate(x, y);
-    }
-
-    /// y ← y + x W.
-    fn accumulate(&self, x: &[f32], y: &mut [f32]) {
-        kernels::accumulate::<false>(x, &self.w, y);
-    }
-}
-
-/// An LSTM's four gates fused into one [in][4H] and one [H][4H] matrix (order i, f, g, o).
-#[derive(Debug, Clone, PartialEq)]
-struct FusedLstm {
-    hidden: usize,
-    wx: Dense,
-    wh: Dense,
-}
-
-impl FusedLstm {
-    fn of(l: &Lstm) -> Option<Self> {
-        let forget = l.forget_gate.as_ref()?;
-        let gates = [&l.input_gate, forget, &l.cell_gate, &l.output_gate];
-        let hidden = l.d_hidden;
-        let fuse = |pick: &dyn Fn(&gentlegrip_burn::burn::nn::GateController) -> &Linear| {
-            let parts: Vec<Dense> = gates.iter().map(|g| Dense::of(pick(g))).collect();
-            let input = parts[0].input;
-            let mut w = vec![0.0; input * 4 * hidden];
-            let mut b = vec![0.0; 4 * hidden];
-            for (k, p) in parts.iter().enumerate() {
-                for i in 0..input {
-                    w[i * 4 * hidden + k * hidden..i * 4 * hidden + (k + 1) * hidden]
-                        .copy_from_slice(&p.w[i * hidden..(i + 1) * hidden]);
-                }
-                b[k * hidden..(k + 1) * hidden].copy_from_slice(&p.b);
-            }
-            Dense {
-                input,
-                output: 4 * hidden,
-                w,
-                b,
-            }
-        };
-        let wx = fuse(&|g| &g.input_transform);
-        let mut wh = fuse(&|g| &g.hidden_transform);
-        // One bias: both transforms' biases add up in every gate.
-        for (bh, bx) in wh.b.iter_mut().zip(&wx.b) {
-            *bh += bx;
-        }
-        let wx = Dense {
-            b: vec![0.0; 4 * hidden],
-            ..wx
-        };
-        Some(FusedLstm { hidden, wx, wh })
-    }
-}
-
-/// One encoder step: gate pre-activations from h and x, then the cell update.
-#[inline(always)]
-fn step<const FMA: bool>(lstm: &FusedLstm, x: &[f32], state: &mut State) {
-    state.gates.copy_from_slice(&lstm.wh.b);
-    kernels::accumulate::<FMA>(&state.h, &lstm.wh.w, &mut state.gates);
-    kernels::accumulate::<FMA>(x, &lstm.wx.w, &mut state.gates);
-    kernels::cell::<FMA>(&state.gates, &mut state.c, &mut state.h);
-}
-
-/// [`step`] compiled for AVX2 with fused multiply–add.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn step_avx2_fma(lstm: &FusedLstm, x: &[f32], state: &mut State) {
-    step::<true>(lstm, x, state);
-}
-
-/// The instruction set the encoder's step runs on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum Kernel {
-    /// Whatever the crate was compiled for (SSE2 on a default x86-64 build).
-    Portable,
-    /// x86-64 AVX2 with fused multiply–add, 8 lanes.
-    Avx2Fma,
-}
-
-impl Kernel {
-    /// The fastest kernel this CPU supports (checked at run time).
-    pub fn detect() -> Self {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            return Kernel::Avx2Fma;
-        }
-        Kernel::Portable
-    }
-
-    fn supported(self) -> bool {
-        match self {
-            Kernel::Portable => true,
-            Kernel::Avx2Fma => Kernel::detect() == Kernel::Avx2Fma,
-        }
-    }
-}
-
-/// The encoder's recurrent state and gate buffer.
-#[derive(Debug, Clone, PartialEq)]
-struct State {
-    h: Vec<f32>,
-    c: Vec<f32>,
-    gates: Vec<f32>,
-}
+pub use gentlegrip_lstm_step::Kernel;
 
 /// The classifier heads' three layers.
 #[derive(Debug, Clone, PartialEq)]
@@ -197,7 +59,7 @@ impl Weights {
 pub struct Inference {
     weights: Arc<Weights>,
     kernel: Kernel,
-    state: State,
+    state: LstmState,
     x: Vec<f32>,
     a1: Vec<f32>,
     a2: Vec<f32>,
@@ -224,15 +86,10 @@ impl Inference {
     /// not for the tick.
     pub fn with_weights(weights: Arc<Weights>) -> Self {
         let arch = &weights.arch;
-        let hidden = weights.encoder.hidden;
         let widest = arch.head_hidden[0].max(arch.head_hidden[1]);
         Inference {
             kernel: Kernel::detect(),
-            state: State {
-                h: vec![0.0; hidden],
-                c: vec![0.0; hidden],
-                gates: vec![0.0; 4 * hidden],
-            },
+            state: weights.encoder.state(),
             x: vec![0.0; arch.features],
             a1: vec![0.0; widest],
             a2: vec![0.0; widest],
@@ -268,7 +125,7 @@ impl Inference {
     /// The encoder's last hidden state (the latent h the heads read) of the
     /// window classified last; zeros before the first.
     pub fn latent(&self) -> &[f32] {
-        &self.state.h
+        self.state.h()
     }
 
     /// Classify one window: `sample(t, out)` writes the raw features of step t
@@ -276,8 +133,7 @@ impl Inference {
     /// both heads on its last hidden state. Real-time safe.
     pub fn classify(&mut self, mut sample: impl FnMut(usize, &mut [f32])) -> Classes {
         let w = &*self.weights;
-        self.state.h.fill(0.0);
-        self.state.c.fill(0.0);
+        self.state.reset();
         for t in 0..w.arch.window {
             sample(t, &mut self.x);
             for ((x, m), s) in self
@@ -288,16 +144,10 @@ impl Inference {
             {
                 *x = (*x - m) / s;
             }
-            match self.kernel {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `kernel` is only ever `Avx2Fma` after `Kernel::detect`
-                // found AVX2 and FMA on this CPU (`new`, `use_kernel`).
-                Kernel::Avx2Fma => unsafe { step_avx2_fma(&w.encoder, &self.x, &mut self.state) },
-                _ => step::<{ cfg!(target_feature = "fma") }>(&w.encoder, &self.x, &mut self.state),
-            }
+            w.encoder.step(self.kernel, &self.x, &mut self.state);
         }
         let mut out = Classes::default();
-        let (h, a1, a2) = (&self.state.h, &mut self.a1, &mut self.a2);
+        let (h, a1, a2) = (self.state.h(), &mut self.a1, &mut self.a2);
         head(&w.slip, h, a1, a2, &mut out.events);
         head(&w.material, h, a1, a2, &mut out.materials);
         out
@@ -306,8 +156,8 @@ impl Inference {
 
 fn head(m: &Mlp, h: &[f32], a1: &mut [f32], a2: &mut [f32], out: &mut [f32]) {
     let [l1, l2, l3] = &m.0;
-    let a1 = &mut a1[..l1.output];
-    let a2 = &mut a2[..l2.output];
+    let a1 = &mut a1[..l1.output()];
+    let a2 = &mut a2[..l2.output()];
     l1.apply(h, a1);
     a1.iter_mut().for_each(|v| *v = v.max(0.0));
     l2.apply(a1, a2);

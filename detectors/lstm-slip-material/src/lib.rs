@@ -34,7 +34,6 @@
 
 pub mod files;
 pub mod forward;
-mod kernels;
 pub mod model;
 pub mod runtime;
 pub mod train;

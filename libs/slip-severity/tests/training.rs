@@ -112,12 +112,16 @@ fn the_allocation_free_forward_equals_burns_and_allocates_nothing() {
     };
     let mut fast = LstmForward::of(net, scaling).unwrap();
     let w = windows(&test);
-    let mut worst = 0.0f64;
-    for (window, want) in w.x.iter().zip(&burn) {
-        worst = worst.max((fast.predict(window) - want).abs() / want.abs().max(1.0));
+    // The kernel this CPU offers, then the portable one.
+    for kernel in [fast.kernel(), gentlegrip_lstm_step::Kernel::Portable] {
+        fast.use_kernel(kernel);
+        let mut worst = 0.0f64;
+        for (window, want) in w.x.iter().zip(&burn) {
+            worst = worst.max((fast.predict(window) - want).abs() / want.abs().max(1.0));
+        }
+        println!("{kernel:?}: largest relative difference from burn's forward: {worst:.1e}");
+        assert!(worst < 1e-4, "{kernel:?}: {worst}");
     }
-    println!("largest relative difference from burn's forward: {worst:.1e}");
-    assert!(worst < 1e-4, "{worst}");
     let (allocs, bytes) = counted(|| {
         for window in &w.x {
             std::hint::black_box(fast.predict(window));

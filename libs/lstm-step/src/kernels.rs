@@ -19,7 +19,7 @@ fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
 
 /// y ← y + x W, with W row-major `[x.len()][y.len()]`.
 #[inline(always)]
-pub(crate) fn accumulate<const FMA: bool>(x: &[f32], w: &[f32], y: &mut [f32]) {
+pub fn accumulate<const FMA: bool>(x: &[f32], w: &[f32], y: &mut [f32]) {
     let n = y.len();
     if n == 0 {
         return;
@@ -52,7 +52,7 @@ pub(crate) fn accumulate<const FMA: bool>(x: &[f32], w: &[f32], y: &mut [f32]) {
 /// is exact), a degree-6 polynomial for e^r (Cephes `expf` coefficients), and
 /// 2^n built in the exponent bits. No branches, so it vectorises.
 #[inline(always)]
-pub(crate) fn exp<const FMA: bool>(x: f32) -> f32 {
+pub fn exp<const FMA: bool>(x: f32) -> f32 {
     // Adding 1.5·2^23 rounds to the nearest integer in the low mantissa bits.
     const ROUND: f32 = 12_582_912.0;
     const LN2_HI: f32 = 0.693_359_4;
@@ -79,7 +79,7 @@ pub(crate) fn exp<const FMA: bool>(x: f32) -> f32 {
 /// path on x86 (a saturated network ran 2–7× slower); the clamp keeps even the
 /// discarded quotient normal. libm's version reaches 0 through e^x = ∞.
 #[inline(always)]
-pub(crate) fn sigmoid<const FMA: bool>(x: f32) -> f32 {
+pub fn sigmoid<const FMA: bool>(x: f32) -> f32 {
     let s = 1.0 / (1.0 + exp::<FMA>((-x).min(30.0)));
     if x < -30.0 { 0.0 } else { s }
 }
@@ -87,14 +87,14 @@ pub(crate) fn sigmoid<const FMA: bool>(x: f32) -> f32 {
 /// tanh x = 2 σ(2x) − 1 (absolute error below 3e-7; near 0 the relative error
 /// grows, which no later step amplifies: every use multiplies or adds it).
 #[inline(always)]
-pub(crate) fn tanh<const FMA: bool>(x: f32) -> f32 {
+pub fn tanh<const FMA: bool>(x: f32) -> f32 {
     2.0 * sigmoid::<FMA>(2.0 * x) - 1.0
 }
 
 /// One LSTM cell update from the gate pre-activations `gates` = [i | f | g | o]
 /// (each `c.len()` wide): c ← σ(f) c + σ(i) tanh(g), h ← σ(o) tanh(c).
 #[inline(always)]
-pub(crate) fn cell<const FMA: bool>(gates: &[f32], c: &mut [f32], h: &mut [f32]) {
+pub fn cell<const FMA: bool>(gates: &[f32], c: &mut [f32], h: &mut [f32]) {
     let n = c.len();
     let (i, rest) = gates.split_at(n);
     let (f, rest) = rest.split_at(n);
