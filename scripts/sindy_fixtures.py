@@ -2,8 +2,8 @@
 
 Simulates a small controlled quadratic system (RK4), differentiates it with
 pysindy's FiniteDifference (order 2), and fits pysindy's SINDy with a degree-2
-PolynomialLibrary over the state and the input and its STLSQ (threshold 0.1,
-alpha 0.05, unbias). Writes the time, states, input, derivatives, the
+PolynomialLibrary over the state and the input, with and without the cross
+products, and its STLSQ (threshold 0.1, alpha 0.05, unbias). Writes the time, states, input, derivatives, the
 library's feature names and the coefficients to
 libs/sindy/tests/fixtures/sindy_pysindy.json.
 
@@ -50,6 +50,13 @@ def main():
         feature_library=ps.PolynomialLibrary(degree=2),
     )
     model.fit(x, t=t, x_dot=x_dot, u=u.reshape(-1, 1), feature_names=["a", "b", "c", "u"])
+    # Without the cross products, as paper 002's authors fitted (their
+    # model_fit_sindy.ipynb: PolynomialLibrary(include_interaction=False)).
+    squares = ps.SINDy(
+        optimizer=ps.STLSQ(threshold=0.1, alpha=0.05),
+        feature_library=ps.PolynomialLibrary(degree=2, include_interaction=False),
+    )
+    squares.fit(x, t=t, x_dot=x_dot, u=u.reshape(-1, 1), feature_names=["a", "b", "c", "u"])
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(
         json.dumps(
@@ -61,10 +68,13 @@ def main():
                 "x_dot": np.asarray(x_dot).tolist(),
                 "features": model.get_feature_names(),
                 "coefficients": model.coefficients().tolist(),
+                "features_without_interactions": squares.get_feature_names(),
+                "coefficients_without_interactions": squares.coefficients().tolist(),
             }
         )
     )
     model.print()
+    squares.print()
     print(f"wrote {OUT}")
 
 

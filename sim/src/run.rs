@@ -450,14 +450,37 @@ impl SimRun {
         self.now >= self.next_tick
     }
 
+    /// [`SimRun::step`], showing each tick's record and the world's truth to
+    /// `observe` (an experiment's recorder) as it happens.
+    pub fn step_observed(
+        &mut self,
+        observe: &mut dyn FnMut(&gentlegrip_core::TickRecord<'_>, &Truth),
+    ) -> bool {
+        let due = self.advance_world();
+        if due {
+            self.tick_observed(Some(observe));
+        }
+        due
+    }
+
     /// Run one control tick of the pipeline at the current time and record it.
     /// Call when [`SimRun::advance_world`] says one is due. Real-time safe.
     pub fn tick(&mut self) {
+        self.tick_observed(None);
+    }
+
+    fn tick_observed(
+        &mut self,
+        observe: Option<&mut dyn FnMut(&gentlegrip_core::TickRecord<'_>, &Truth)>,
+    ) {
         self.next_tick += self.pipeline.period();
         let task = self.scenario.task_at(self.now);
         let truth = *self.world.truth();
         let record = self.trace_this_tick();
         let r = self.pipeline.tick(self.now, &task);
+        if let Some(observe) = observe {
+            observe(&r, &truth);
+        }
         self.faulted_ticks += u64::from(r.fault.is_some());
         self.slip_scorer
             .on_tick(self.now, r.slip.iter().any(|s| s.is_slipping()));

@@ -76,6 +76,13 @@ pub struct SindyModel {
     pub terms: Vec<String>,
     /// Ξ: one row per state, one column per term.
     pub coefficients: DMatrix<f64>,
+    /// Whether the library has the cross products (absent in a file: yes).
+    #[serde(default = "with_interactions")]
+    pub interactions: bool,
+}
+
+fn with_interactions() -> bool {
+    true
 }
 
 impl SindyModel {
@@ -105,12 +112,17 @@ impl SindyModel {
                 what: "a model without states".into(),
             });
         }
-        let want = PolynomialLibrary::names(&names);
+        let want = self.library().term_names(&names);
         if self.terms != want {
             return Err(SindyError::Shape {
                 what: format!(
-                    "terms {:?}: need the degree-2 library over {names:?} ({} terms, `1` first)",
+                    "terms {:?}: need the degree-2 library{} over {names:?} ({} terms, `1` first)",
                     self.terms,
+                    if self.interactions {
+                        ""
+                    } else {
+                        " without interactions"
+                    },
                     want.len()
                 ),
             });
@@ -133,9 +145,17 @@ impl SindyModel {
         Ok(())
     }
 
+    /// The library the model's terms come from.
+    pub fn library(&self) -> PolynomialLibrary {
+        PolynomialLibrary::with_interactions(
+            self.states.len() + self.inputs.len(),
+            self.interactions,
+        )
+    }
+
     /// Fit on sample times `t` (s), states `x` (one vector per sample) and inputs
     /// `u` (one vector per sample, possibly empty), with derivatives from
-    /// [`finite_difference`].
+    /// [`finite_difference`], over the full degree-2 library.
     pub fn fit(
         t: &[f64],
         x: &[Vec<f64>],
@@ -148,13 +168,27 @@ impl SindyModel {
         Self::fit_with_derivatives(x, u, &x_dot, states, inputs, optimizer)
     }
 
-    /// Fit with derivatives given.
+    /// Fit with derivatives given, over the full degree-2 library.
     pub fn fit_with_derivatives(
         x: &[Vec<f64>],
         u: &[Vec<f64>],
         x_dot: &[Vec<f64>],
         states: &[&str],
         inputs: &[&str],
+        optimizer: &Stlsq,
+    ) -> Result<Self, SindyError> {
+        Self::fit_library(x, u, x_dot, states, inputs, true, optimizer)
+    }
+
+    /// Fit with derivatives given, over the degree-2 library with or without
+    /// its cross products.
+    pub fn fit_library(
+        x: &[Vec<f64>],
+        u: &[Vec<f64>],
+        x_dot: &[Vec<f64>],
+        states: &[&str],
+        inputs: &[&str],
+        interactions: bool,
         optimizer: &Stlsq,
     ) -> Result<Self, SindyError> {
         let n = x.len();
@@ -168,7 +202,7 @@ impl SindyModel {
             });
         }
         let vars = states.len() + inputs.len();
-        let library = PolynomialLibrary::new(vars);
+        let library = PolynomialLibrary::with_interactions(vars, interactions);
         let mut theta = DMatrix::zeros(n, library.len());
         let mut z = vec![0.0; vars];
         let mut row = vec![0.0; library.len()];
@@ -194,8 +228,9 @@ impl SindyModel {
         Ok(SindyModel {
             states: states.iter().map(|s| s.to_string()).collect(),
             inputs: inputs.iter().map(|s| s.to_string()).collect(),
-            terms: PolynomialLibrary::names(&names),
+            terms: library.term_names(&names),
             coefficients,
+            interactions,
         })
     }
 
@@ -203,7 +238,7 @@ impl SindyModel {
     /// ([`Self::terms`]`.len()` values). Allocation-free.
     pub fn derivative(&self, x: &[f64], u: &[f64], scratch: &mut [f64], out: &mut [f64]) {
         let n = self.states.len();
-        PolynomialLibrary::new(n + self.inputs.len())
+        self.library()
             .evaluate_with(|i| if i < n { x[i] } else { u[i - n] }, scratch);
         for (i, o) in out.iter_mut().enumerate() {
             *o = self

@@ -113,6 +113,7 @@ pub fn eq_3_3() -> SindyModel {
         inputs: vec![INPUT.to_string()],
         terms,
         coefficients: xi,
+        interactions: true,
     }
 }
 

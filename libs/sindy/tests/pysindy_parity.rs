@@ -13,6 +13,8 @@ struct Fixture {
     x_dot: Vec<Vec<f64>>,
     features: Vec<String>,
     coefficients: Vec<Vec<f64>>,
+    features_without_interactions: Vec<String>,
+    coefficients_without_interactions: Vec<Vec<f64>>,
 }
 
 fn fixture() -> Fixture {
@@ -49,6 +51,45 @@ fn derivatives_terms_and_coefficients_equal_pysindys() {
         m.equations()
     );
     assert!(worst < 1e-8, "{worst}");
+}
+
+#[test]
+fn without_interactions_the_fit_equals_pysindys_too() {
+    // The library paper 002's authors used (include_interaction=False).
+    let f = fixture();
+    let dx = finite_difference(&f.t, &f.x).unwrap();
+    let u: Vec<Vec<f64>> = f.u.iter().map(|&v| vec![v]).collect();
+    let m = SindyModel::fit_library(
+        &f.x,
+        &u,
+        &dx,
+        &["a", "b", "c"],
+        &["u"],
+        false,
+        &Stlsq::default(),
+    )
+    .unwrap();
+    assert_eq!(m.terms, f.features_without_interactions);
+    let mut worst = 0.0f64;
+    for (i, row) in f.coefficients_without_interactions.iter().enumerate() {
+        for (k, want) in row.iter().enumerate() {
+            let got = m.coefficients[(i, k)];
+            assert_eq!(
+                got == 0.0,
+                *want == 0.0,
+                "support of ({i}, {k}): {got} vs {want}"
+            );
+            worst = worst.max((got - want).abs());
+        }
+    }
+    assert!(worst < 1e-8, "{worst}");
+    // It reads back from JSON with its library, and a file whose terms are the
+    // other library's is refused.
+    let text = serde_json::to_string(&m).unwrap();
+    assert_eq!(SindyModel::from_json(&text).unwrap(), m);
+    let mut wrong: serde_json::Value = serde_json::from_str(&text).unwrap();
+    wrong["interactions"] = true.into();
+    assert!(SindyModel::from_json(&wrong.to_string()).is_err());
 }
 
 #[test]
