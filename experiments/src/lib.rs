@@ -72,6 +72,7 @@ pub mod outputs;
 pub mod plot;
 pub mod presets;
 pub mod sim_options;
+pub mod slip_control;
 pub mod text;
 pub mod training;
 pub mod trials;
@@ -83,13 +84,14 @@ pub use options::{OptionValue, OptionValues};
 /// Every experiment, in the order `gentlegrip experiment list` prints them. A new
 /// experiment is its own module plus one entry here.
 pub fn all() -> &'static [&'static dyn Experiment] {
-    static ALL: [&dyn Experiment; 6] = [
+    static ALL: [&dyn Experiment; 7] = [
         &gentle_grasping::GentleGrasping,
         &gentle_grasping::ablations::GentleGraspingAblations,
         &multi_finger::MultiFinger,
         &biotac_detector_grid::BiotacDetectorGrid,
         &deformable_com::DeformableCom,
         &friction_sensitivity::FrictionSensitivity,
+        &slip_control::SlipControl,
     ];
     &ALL
 }

@@ -56,7 +56,7 @@ mod plan;
 mod state;
 
 pub use plan::SlipPlan;
-pub use state::{STATE_NAMES, slip_state};
+pub use state::{LEVEL_STATES, STATE_NAMES, from_origin, slip_state};
 
 use gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES;
 use gentlegrip_core::{
@@ -295,9 +295,7 @@ impl GripController for SlipLqr {
             let mut x = slip_state(features, severity);
             if p.from_engagement {
                 let origin = *self.origin[i].get_or_insert(x);
-                for k in LEVELS {
-                    x[k] -= origin[k];
-                }
+                x = from_origin(x, &origin);
             }
             let u = self.plan.input(t, &x);
             let offset = (-u * p.input_scale_m).clamp(-p.max_offset_m, p.max_offset_m);
@@ -306,10 +304,6 @@ impl GripController for SlipLqr {
         Ok(())
     }
 }
-
-/// The level states measured from engagement: d, c, a (s and the rates are
-/// zero in a still grasp).
-const LEVELS: [usize; 3] = [1, 3, 5];
 
 gentlegrip_core::register_plugin!(SlipLqrParams, kind: Controller, name: "slip_lqr",
     paper: "slip-aware-handling-gelsight-vit (§3.3–3.4: LQR on the SINDy slip model with stable-inversion feedforward)",

@@ -25,3 +25,15 @@ pub fn slip_state(features: &MarkerFeatures, severity: &SlipSeverity) -> [f64; 7
         features.contact_fraction_rate_per_s,
     ]
 }
+
+/// The level states measured from an operating point: d, c, a (s and the
+/// rates are zero in a still grasp, so they are not offset).
+pub const LEVEL_STATES: [usize; 3] = [1, 3, 5];
+
+/// `x` with its levels ([`LEVEL_STATES`]) measured from `origin`'s. Real-time safe.
+pub fn from_origin(mut x: [f64; 7], origin: &[f64; 7]) -> [f64; 7] {
+    for k in LEVEL_STATES {
+        x[k] -= origin[k];
+    }
+    x
+}
