@@ -56,7 +56,7 @@ pub use object::{
 };
 pub use run::{
     FIRST_CONTACT_WINDOW, PHYSICS_STEP, SIMULATED_HANDS, SimRun, TRACE_FINGERS, TRACE_MAX_ROWS,
-    TraceRow, TrialOutcome,
+    TickObserver, TraceRow, TrialOutcome,
 };
 pub use scenario::{MAX_SCENARIO_DURATION_S, Phase, PhaseKind, Scenario};
 pub use slip_score::{SlipScore, SlipScorer};

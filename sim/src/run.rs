@@ -151,6 +151,10 @@ pub struct TrialOutcome {
     pub sim_time_s: f64,
 }
 
+/// What [`SimRun::step_observed`] shows each tick: the pipeline's record and
+/// the world's truth.
+pub type TickObserver<'a> = dyn FnMut(&gentlegrip_core::TickRecord<'_>, &Truth) + 'a;
+
 /// A world, a pipeline and a scenario, ready to step.
 pub struct SimRun {
     world: World,
@@ -452,10 +456,7 @@ impl SimRun {
 
     /// [`SimRun::step`], showing each tick's record and the world's truth to
     /// `observe` (an experiment's recorder) as it happens.
-    pub fn step_observed(
-        &mut self,
-        observe: &mut dyn FnMut(&gentlegrip_core::TickRecord<'_>, &Truth),
-    ) -> bool {
+    pub fn step_observed(&mut self, observe: &mut TickObserver<'_>) -> bool {
         let due = self.advance_world();
         if due {
             self.tick_observed(Some(observe));
@@ -469,10 +470,7 @@ impl SimRun {
         self.tick_observed(None);
     }
 
-    fn tick_observed(
-        &mut self,
-        observe: Option<&mut dyn FnMut(&gentlegrip_core::TickRecord<'_>, &Truth)>,
-    ) {
+    fn tick_observed(&mut self, observe: Option<&mut TickObserver<'_>>) {
         self.next_tick += self.pipeline.period();
         let task = self.scenario.task_at(self.now);
         let truth = *self.world.truth();

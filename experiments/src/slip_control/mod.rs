@@ -386,7 +386,16 @@ fn plot(lines: &[(String, Series)]) -> String {
     let panels: Vec<Panel<'_>> = lines
         .iter()
         .map(|(name, s)| {
-            let pts = |v: &[f64]| s.t_s.iter().copied().zip(v.iter().copied()).collect();
+            // At most ~1,500 points a line: the model runs are sampled every 2 ms.
+            let every = (s.t_s.len() / 1500).max(1);
+            let pts = |v: &[f64]| {
+                s.t_s
+                    .iter()
+                    .copied()
+                    .zip(v.iter().copied())
+                    .step_by(every)
+                    .collect()
+            };
             let mut series = vec![
                 Line {
                     name: "reference y_d",
@@ -489,13 +498,14 @@ pub fn text(r: &Report) -> String {
             (None, Some(e)) => {
                 let _ = writeln!(
                     s,
-                    "  {:<48} RMS {:>7.3}  true slip {:>6.3} cm/s  slid {:>5.1} mm{}  max grip {:.1} N",
+                    "  {:<48} RMS {:>7.3}  true slip {:>6.3} cm/s  slid {:>5.1} mm{}  max grip {:.1} N  offset at its limit {:.0} %",
                     t.name,
                     t.rms_error,
                     t.mean_true_slip_cm_per_s,
                     1e3 * e.slid_m,
                     if e.dropped { " (slid out)" } else { "" },
-                    e.max_grip_force_n
+                    e.max_grip_force_n,
+                    100.0 * e.saturated_share
                 );
             }
             (None, None) => {

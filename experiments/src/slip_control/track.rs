@@ -106,6 +106,8 @@ pub struct SimEnd {
     pub dropped: bool,
     /// Largest grip force on finger 0, N.
     pub max_grip_force_n: f64,
+    /// Share of engaged ticks with finger 0's offset at `max_offset_m`.
+    pub saturated_share: f64,
 }
 
 /// `config` with `controller` on `object` in `scenario`; the series from
@@ -138,7 +140,11 @@ pub fn in_the_simulator(
         slid_m: 0.0,
         dropped: false,
         max_grip_force_n: 0.0,
+        saturated_share: 0.0,
     };
+    let mut base: Option<f64> = None;
+    let mut last_command = 0.0;
+    let mut saturated = 0usize;
     let length = object.height_m.unwrap_or(object.width_m);
     while !run.finished() {
         run.step_observed(&mut |r, truth| {
@@ -154,10 +160,17 @@ pub fn in_the_simulator(
                 (Some(at), None) if now - at >= controller.settle_s - 1e-9 => {
                     engaged = Some(now);
                     start_offset = Some(truth.arm_height_m - truth.object_height_m);
+                    // The settle position, held until this tick.
+                    base = Some(last_command);
                 }
                 _ => {}
             }
+            last_command = r.requested.fingers[0];
             let Some(t0) = engaged else { return };
+            if let Some(b) = base {
+                let offset = (r.requested.fingers[0] - b).abs();
+                saturated += usize::from(offset >= controller.max_offset_m - 1e-9);
+            }
             let t = now - t0;
             let mut y = [0.0];
             reference.derivatives(t, &mut y);
@@ -180,6 +193,7 @@ pub fn in_the_simulator(
         });
     }
     end.engaged_at_s = engaged.unwrap_or(f64::NAN);
+    end.saturated_share = saturated as f64 / series.t_s.len().max(1) as f64;
     end.dropped = end.slid_m > length / 2.0;
     Ok((series, end))
 }

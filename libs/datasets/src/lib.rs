@@ -64,6 +64,20 @@ pub enum DatasetError {
         /// The field's text.
         value: String,
     },
+    /// Frame numbers that do not strictly increase (rows out of order or repeated).
+    #[error(
+        "{file}:{row}: frame {frame} after frame {previous}: frames must strictly increase (unsorted or duplicate rows)"
+    )]
+    Order {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        row: usize,
+        /// This row's frame number.
+        frame: f64,
+        /// The previous row's.
+        previous: f64,
+    },
     /// A label is not one the format knows.
     #[error(
         "{file}:{row}: column {column} (`{name}`): unknown label `{value}` (expected {expected})"

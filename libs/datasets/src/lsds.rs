@@ -53,13 +53,14 @@ impl SlipDetectionFile {
         let csv = CsvText::new(text, origin);
         let expected: Vec<&str> = ["c", "time"].into_iter().chain(FEATURES).collect();
         crate::check_header(&csv.file, &csv.header, &expected)?;
-        let mut rows = Vec::new();
+        let mut rows: Vec<(f64, [f64; 13])> = Vec::new();
         for r in csv.rows() {
             let (row, fields) = r?;
             let mut values = [0.0; 15];
             for (k, (v, out)) in fields.iter().zip(values.iter_mut()).enumerate() {
                 *out = csv.number(row, k, v)?;
             }
+            check_order(&csv.file, row, values[0], rows.last().map(|r| r.0))?;
             let mut features = [0.0; 13];
             features.copy_from_slice(&values[2..]);
             rows.push((values[0], features));
@@ -198,6 +199,58 @@ mod tests {
             SlipDetectionFile::parse(&header(), "t.csv"),
             Err(DatasetError::Empty { .. })
         ));
+        let nan = ok.replace("2,0.09,2", "2,0.09,NaN");
+        assert!(matches!(
+            SlipDetectionFile::parse(&nan, "t.csv"),
+            Err(DatasetError::NotANumber {
+                row: 3,
+                column: 3,
+                ..
+            })
+        ));
+        // Frames out of order (3 then 2), and a frame repeated (1 then 1).
+        let unsorted = ok.replacen("\n1,0.08,", "\n3,0.08,", 1);
+        let repeated = ok.replacen("\n2,0.09,", "\n1,0.09,", 1);
+        for (bad, previous) in [(unsorted, 3.0), (repeated, 1.0)] {
+            match SlipDetectionFile::parse(&bad, "t.csv") {
+                Err(DatasetError::Order {
+                    row: 3,
+                    previous: p,
+                    ..
+                }) => assert_eq!(p, previous),
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+
+    fn severity_header() -> String {
+        let mut cols = vec!["c".to_string(), "time".into()];
+        cols.extend(SEVERITY_INPUTS.iter().map(|s| s.to_string()));
+        cols.push(SEVERITY_TARGET.into());
+        cols.join(",")
+    }
+
+    #[test]
+    fn severity_runs_need_ground_truth_and_ordered_frames() {
+        let row = |c: u32| format!("{c},0.04,{},3.5", ["0.5"; 13].join(","));
+        let ok = format!("{}\n{}\n{}\n", severity_header(), row(1), row(2));
+        let (x, y) = SeverityRun::parse(&ok, "v.csv").unwrap();
+        assert_eq!((x.len(), y), (2, vec![3.5, 3.5]));
+        let no_truth = ok.replace(",ground_truth", ",speed");
+        match SeverityRun::parse(&no_truth, "v.csv") {
+            Err(DatasetError::Header { expected, .. }) => assert_eq!(expected, "ground_truth"),
+            other => panic!("{other:?}"),
+        }
+        let repeated = format!("{}\n{}\n{}\n", severity_header(), row(2), row(2));
+        assert!(matches!(
+            SeverityRun::parse(&repeated, "v.csv"),
+            Err(DatasetError::Order { row: 3, .. })
+        ));
+        let missing = ok.replace("delta_div", "delta_dv");
+        assert!(matches!(
+            SeverityRun::parse(&missing, "v.csv"),
+            Err(DatasetError::Header { .. })
+        ));
     }
 }
 
@@ -208,6 +261,27 @@ pub const SEVERITY_INPUTS: [&str; 13] = {
     names[11] = "percent_contact";
     names
 };
+
+/// Both formats' frame-number column.
+pub const FRAME: &str = "c";
+
+/// `frame` must come after `previous`.
+fn check_order(
+    file: &str,
+    row: usize,
+    frame: f64,
+    previous: Option<f64>,
+) -> Result<(), DatasetError> {
+    match previous {
+        Some(p) if frame <= p => Err(DatasetError::Order {
+            file: file.to_string(),
+            row,
+            frame,
+            previous: p,
+        }),
+        _ => Ok(()),
+    }
+}
 
 /// The severity files' target column: the slip velocity as stored (the
 /// authors report its error in cm/s).
@@ -245,9 +319,14 @@ impl SeverityRun {
             .map(|n| find(n))
             .collect::<Result<_, _>>()?;
         let target_col = find(SEVERITY_TARGET)?;
+        let frame_col = find(FRAME)?;
         let (mut inputs, mut target) = (Vec::new(), Vec::new());
+        let mut previous = None;
         for r in csv.rows() {
             let (row, fields) = r?;
+            let frame = csv.number(row, frame_col, fields[frame_col])?;
+            check_order(&csv.file, row, frame, previous)?;
+            previous = Some(frame);
             let mut x = [0.0; 13];
             for (o, &c) in x.iter_mut().zip(&cols) {
                 *o = csv.number(row, c, fields[c])?;
