@@ -21,6 +21,24 @@ fn fixture() -> Fixture {
     serde_json::from_str(include_str!("fixtures/sindy_pysindy.json")).unwrap()
 }
 
+/// The largest |ours − pysindy's| over the coefficients, after checking
+/// both have the same support.
+fn largest_difference(m: &SindyModel, want: &[Vec<f64>]) -> f64 {
+    let mut worst = 0.0f64;
+    for (i, row) in want.iter().enumerate() {
+        for (k, want) in row.iter().enumerate() {
+            let got = m.coefficients[(i, k)];
+            assert_eq!(
+                got == 0.0,
+                *want == 0.0,
+                "support of ({i}, {k}): {got} vs {want}"
+            );
+            worst = worst.max((got - want).abs());
+        }
+    }
+    worst
+}
+
 #[test]
 fn derivatives_terms_and_coefficients_equal_pysindys() {
     let f = fixture();
@@ -34,18 +52,7 @@ fn derivatives_terms_and_coefficients_equal_pysindys() {
     let u: Vec<Vec<f64>> = f.u.iter().map(|&v| vec![v]).collect();
     let m = SindyModel::fit(&f.t, &f.x, &u, &["a", "b", "c"], &["u"], &Stlsq::default()).unwrap();
     assert_eq!(m.terms, f.features);
-    let mut worst = 0.0f64;
-    for (i, row) in f.coefficients.iter().enumerate() {
-        for (k, want) in row.iter().enumerate() {
-            let got = m.coefficients[(i, k)];
-            assert_eq!(
-                got == 0.0,
-                *want == 0.0,
-                "support of ({i}, {k}): {got} vs {want}"
-            );
-            worst = worst.max((got - want).abs());
-        }
-    }
+    let worst = largest_difference(&m, &f.coefficients);
     println!(
         "largest coefficient difference from pysindy: {worst:.1e}\n{}",
         m.equations()
@@ -70,18 +77,7 @@ fn without_interactions_the_fit_equals_pysindys_too() {
     )
     .unwrap();
     assert_eq!(m.terms, f.features_without_interactions);
-    let mut worst = 0.0f64;
-    for (i, row) in f.coefficients_without_interactions.iter().enumerate() {
-        for (k, want) in row.iter().enumerate() {
-            let got = m.coefficients[(i, k)];
-            assert_eq!(
-                got == 0.0,
-                *want == 0.0,
-                "support of ({i}, {k}): {got} vs {want}"
-            );
-            worst = worst.max((got - want).abs());
-        }
-    }
+    let worst = largest_difference(&m, &f.coefficients_without_interactions);
     assert!(worst < 1e-8, "{worst}");
     // It reads back from JSON with its library, and a file whose terms are the
     // other library's is refused.
