@@ -236,9 +236,10 @@ enum Train {
         /// Seed of the bootstrap draws or the splitter.
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// The file to write.
-        #[arg(long, default_value = "models/lsds-slip-forest.json")]
-        out: PathBuf,
+        /// The file to write (default: models/lsds-slip-<model>-<features>.json,
+        /// the committed files' names).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Paper 002's slip severity (slip velocity from 5 frames of marker features)
     /// on LSDS severity runs.
@@ -804,6 +805,17 @@ fn dispatch(command: Command) -> Result<()> {
             out,
         }) => {
             use gentlegrip_experiments::training::lsds_slip;
+            let out = out.unwrap_or_else(|| {
+                let model = match model {
+                    SlipModelKind::Forest => "forest",
+                    SlipModelKind::Boosting => "boosting",
+                };
+                let set = match features {
+                    SlipFeatureSet::All => "all",
+                    SlipFeatureSet::Rates => "rates",
+                };
+                PathBuf::from(format!("models/lsds-slip-{model}-{set}.json"))
+            });
             let options = lsds_slip::Options {
                 data,
                 model: match model {

@@ -130,7 +130,7 @@ fn train_lsds_slip_writes_a_file_the_detectors_read_and_regenerates_the_committe
         out: out.clone(),
     })
     .unwrap();
-    assert_eq!(c.features.len(), 8);
+    assert_eq!(c.features().len(), 8);
     assert!(summary.contains("training accuracy 100.00 %"), "{summary}");
     let back = SlipClassifier::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(back, c);

@@ -298,6 +298,10 @@ impl GripController for SlipLqr {
                 x = from_origin(x, &origin);
             }
             let u = self.plan.input(t, &x);
+            if !u.is_finite() {
+                // A non-finite estimate: keep the last command rather than send NaN.
+                continue;
+            }
             let offset = (-u * p.input_scale_m).clamp(-p.max_offset_m, p.max_offset_m);
             *value = (self.base_m[i] + offset).clamp(lo, hi);
         }

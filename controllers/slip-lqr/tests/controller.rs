@@ -178,6 +178,29 @@ fn approach_squeeze_settle_then_the_plans_offsets_and_open_starts_over() {
         let p = bench.tick(k, 0.3, 0.0);
         assert!((p[0] - want).abs() < 1e-12, "t {t}: {} vs {want}", p[0]);
     }
+    // A non-finite feature keeps the last command instead of sending NaN.
+    let last = bench.tick(engaged + 400, 0.3, 0.0);
+    bench.estimates.marker_features[0].divergence = f64::NAN;
+    bench.estimates.marker_features[1].divergence = f64::NAN;
+    let ctx_k = engaged + 401;
+    let p = {
+        // One tick with the NaN left in place (tick() would overwrite it).
+        let ctx = TickContext {
+            now: Time::from_millis(ctx_k * PERIOD_MS),
+            period: Time::from_millis(PERIOD_MS),
+            frame_fresh: true,
+            task: &bench.task,
+            gripper: &bench.gripper,
+            sensor: &bench.spec,
+            gripper_spec: &bench.gripper_spec,
+        };
+        bench
+            .controller
+            .process(&ctx, &bench.estimates, &bench.target, &mut bench.out)
+            .unwrap();
+        [bench.out.fingers[0], bench.out.fingers[1]]
+    };
+    assert_eq!(p, last);
     // Open: the open end, and the next grip starts with the approach.
     bench.target.set_all(FingerSetpoint::Open);
     assert_eq!(bench.tick(1000, 0.3, 0.0), [0.0, 0.0]);

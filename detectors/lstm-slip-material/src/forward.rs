@@ -19,8 +19,16 @@ pub use gentlegrip_lstm_step::Kernel;
 struct Mlp([Dense; 3]);
 
 impl Mlp {
-    fn of(h: &Head) -> Self {
-        Mlp([Dense::of(&h.l1), Dense::of(&h.l2), Dense::of(&h.l3)])
+    /// The head's layers, if they chain from `input` values to `output`
+    /// classes with weights of the sizes they claim.
+    fn of(h: &Head, input: usize, output: usize) -> Option<Self> {
+        let layers = [Dense::of(&h.l1), Dense::of(&h.l2), Dense::of(&h.l3)];
+        let [l1, l2, l3] = &layers;
+        let chained = l1.input() == input
+            && l2.input() == l1.output()
+            && l3.input() == l2.output()
+            && l3.output() == output;
+        (chained && layers.iter().all(Dense::is_consistent)).then_some(Mlp(layers))
     }
 }
 
@@ -37,13 +45,16 @@ pub struct Weights {
 
 impl Weights {
     /// Copy the weights out of `net` (built for `arch`). Allocates; not for the tick.
-    /// `None` if the network has no forget gate (coupled gates are not supported).
+    /// `None` if the network has no forget gate (coupled gates are not supported)
+    /// or its layers do not chain with the sizes they claim.
     pub fn of(arch: &Architecture, net: &DetectorNet) -> Option<Self> {
+        let encoder = FusedLstm::of(&net.encoder)?;
+        let hidden = encoder.hidden();
         Some(Weights {
             arch: arch.clone(),
-            encoder: FusedLstm::of(&net.encoder)?,
-            slip: Mlp::of(&net.slip),
-            material: Mlp::of(&net.material),
+            slip: Mlp::of(&net.slip, hidden, EVENTS.len())?,
+            material: Mlp::of(&net.material, hidden, MATERIALS.len())?,
+            encoder,
         })
     }
 
@@ -86,7 +97,12 @@ impl Inference {
     /// not for the tick.
     pub fn with_weights(weights: Arc<Weights>) -> Self {
         let arch = &weights.arch;
-        let widest = arch.head_hidden[0].max(arch.head_hidden[1]);
+        // The heads' hidden widths as their weights have them.
+        let widest = [&weights.slip, &weights.material]
+            .iter()
+            .flat_map(|m| [m.0[0].output(), m.0[1].output()])
+            .max()
+            .unwrap_or(0);
         Inference {
             kernel: Kernel::detect(),
             state: weights.encoder.state(),

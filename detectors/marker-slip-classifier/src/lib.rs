@@ -114,7 +114,7 @@ fn build(
         let text = std::str::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))?;
         SlipClassifier::from_json(text).map_err(|e| e.to_string())
     })?;
-    match (&classifier.model, expect) {
+    match (classifier.model(), expect) {
         (ClassifierModel::RandomForest(_), Expect::Forest)
         | (ClassifierModel::GradientBoosting(_), Expect::Boosting) => {}
         _ => {

@@ -14,8 +14,8 @@
 //! - **Output.** Each finger's [`SlipSeverity`] in `Estimates::slip_severity`:
 //!   - `velocity` = max(0, v), in the model's target unit (LSDS: cm/s);
 //!   - `severity` = min(1, v / `full_severity_velocity`);
-//!   - not written (invalid) until five frames have come, or while the frame
-//!     shows no contact.
+//!   - not written (invalid) until five frames have come, while the frame
+//!     shows no contact, or when the network's output is not finite.
 //! - **Real time.** The forward runs only when a new camera frame's features
 //!   arrive, and allocates nothing (`LstmForward`, equal to burn's); between
 //!   frames the last estimate is repeated with its frame's stamp.
@@ -159,12 +159,18 @@ impl ContactEstimator for LstmSeverity {
                 history.last = if features.contact_fraction <= 0.0 || history.filled < WINDOW {
                     SlipSeverity::default()
                 } else {
-                    let v = self.forward.predict(&history.rows).max(0.0);
-                    SlipSeverity {
-                        valid: true,
-                        stamp: features.stamp,
-                        velocity: v,
-                        severity: (v / p.full_severity_velocity).min(1.0),
+                    let v = self.forward.predict(&history.rows);
+                    if v.is_finite() {
+                        let v = v.max(0.0);
+                        SlipSeverity {
+                            valid: true,
+                            stamp: features.stamp,
+                            velocity: v,
+                            severity: (v / p.full_severity_velocity).min(1.0),
+                        }
+                    } else {
+                        // Non-finite features: no estimate, rather than "no slip".
+                        SlipSeverity::default()
                     }
                 };
             }

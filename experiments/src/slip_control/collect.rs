@@ -136,8 +136,8 @@ pub struct Sample {
     pub t_s: f64,
     /// The state of eq 3.2 (levels measured from the first frame after touch).
     pub x: [f64; 7],
-    /// The input u: the finger's opening from its position at touch, in units
-    /// of `slip_lqr`'s input scale.
+    /// The input u: the finger's opening from the squeeze position (1 mm past
+    /// touch, where the script starts), in units of `slip_lqr`'s input scale.
     pub u: f64,
     /// The object's true slip speed, m/s.
     pub true_slip_m_per_s: f64,

@@ -19,7 +19,8 @@ pub struct Series {
     pub reference: Vec<f64>,
     /// The output: the model's s, or the severity estimator's (NaN while it has none).
     pub output: Vec<f64>,
-    /// The input u.
+    /// On the model, the input u; in the simulator, the commanded position of
+    /// finger 0, m.
     pub input: Vec<f64>,
     /// The rod's true slip speed, cm/s (simulator runs; empty on the model).
     pub true_slip_cm_per_s: Vec<f64>,

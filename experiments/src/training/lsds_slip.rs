@@ -68,8 +68,8 @@ pub fn train(opts: &Options) -> Result<(SlipClassifier, String)> {
     let summary = format!(
         "{} on {} features, {}\n  training accuracy {:.2} % (of every row it was fitted on)\n  wrote {}\n",
         classifier.kind(),
-        classifier.features.len(),
-        classifier.trained_on,
+        classifier.features().len(),
+        classifier.trained_on(),
         100.0 * accuracy,
         opts.out.display()
     );

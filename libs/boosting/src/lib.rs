@@ -302,8 +302,11 @@ impl GradientBoosting {
                 self.trees.len()
             ));
         }
-        if !(self.initial.is_finite() && self.learning_rate.is_finite()) {
-            return Err("the initial score or the learning rate is not finite".into());
+        if !(self.initial.is_finite() && self.learning_rate.is_finite() && self.learning_rate > 0.0)
+        {
+            return Err(
+                "the initial score is not finite or the learning rate not a positive number".into(),
+            );
         }
         for (m, tree) in self.trees.iter().enumerate() {
             tree.validate(self.features)

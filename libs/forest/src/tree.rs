@@ -92,8 +92,8 @@ impl Tree {
         if n == 0 {
             return Err("a tree without nodes".into());
         }
-        if self.leaves.iter().any(|v| !v.is_finite()) {
-            return Err("a leaf frequency is not finite".into());
+        if self.leaves.iter().any(|v| !(0.0..=1.0).contains(v)) {
+            return Err("a leaf frequency is not a share in [0, 1]".into());
         }
         for (i, node) in self.nodes.iter().enumerate() {
             match *node {

@@ -156,16 +156,18 @@ impl InternalDynamics {
         self.a_inv.complex_eigenvalues().iter().copied().collect()
     }
 
-    /// The state x = T⁻¹[ζ; η] for output derivatives ζ (r values, from
-    /// `y_derivatives`, which may hold more) and internal state η.
-    pub fn state(&self, y_derivatives: &[f64], eta: &DVector<f64>) -> DVector<f64> {
+    /// The state x = T⁻¹[ζ; η] for output derivatives ζ (the first r of
+    /// `y_derivatives`, which holds r + 1) and internal state η (n − r).
+    /// Crate-private: [`crate::stable_inverse`] sizes both.
+    pub(crate) fn state(&self, y_derivatives: &[f64], eta: &DVector<f64>) -> DVector<f64> {
         let r = self.relative_degree;
         let zeta = DVector::from_iterator(r, y_derivatives.iter().copied().take(r));
         &self.t_inv_left * zeta + &self.t_inv_right * eta
     }
 
-    /// The input u = C_inv η + D_inv Y_d.
-    pub fn input(&self, y_derivatives: &DVector<f64>, eta: &DVector<f64>) -> f64 {
+    /// The input u = C_inv η + D_inv Y_d (Y_d: r + 1 values, η: n − r).
+    /// Crate-private: [`crate::stable_inverse`] sizes both.
+    pub(crate) fn input(&self, y_derivatives: &DVector<f64>, eta: &DVector<f64>) -> f64 {
         (&self.c_inv * eta)[0] + (&self.d_inv * y_derivatives)[0]
     }
 }

@@ -4,8 +4,10 @@ use crate::{InternalDynamics, InversionError, Reference};
 use gentlegrip_lqr::matrix_sign;
 use nalgebra::{DMatrix, DVector};
 
-/// The most samples one trajectory may hold.
-const MAX_SAMPLES: usize = 10_000_000;
+/// The most samples one trajectory may hold (each keeps an n-vector of the
+/// desired state and two of internal state while it is built: about 240 MB
+/// for eq 3.4's seven states).
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// A reference's inverse, sampled every `dt_s` from `start_s`.
 #[derive(Debug, Clone, PartialEq)]

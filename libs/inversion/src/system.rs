@@ -11,7 +11,8 @@ pub struct LinearSiso {
     c: RowDVector<f64>,
 }
 
-/// CA^{k}B counts as zero below this fraction of ‖C‖‖A‖^k‖B‖.
+/// CA^{k}B counts as zero at or below this fraction of ‖C‖‖A‖^k‖B‖
+/// (Frobenius norms), so the test does not depend on the model's time unit.
 const MARKOV_TOLERANCE: f64 = 1e-10;
 
 impl LinearSiso {
@@ -82,7 +83,7 @@ impl LinearSiso {
         let mut row = self.c.clone();
         for k in 1..=self.order() {
             let markov = (&row * &self.b)[0];
-            if markov.abs() > MARKOV_TOLERANCE * scale * a_norm.powi(k as i32 - 1).max(1.0) {
+            if markov.abs() > MARKOV_TOLERANCE * scale * a_norm.powi(k as i32 - 1) {
                 return Ok(k);
             }
             row = &row * &self.a;

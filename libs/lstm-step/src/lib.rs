@@ -28,12 +28,13 @@ pub struct Dense {
 
 impl Dense {
     /// Copy a burn `Linear`'s weight and bias (zeros without one). Allocates.
+    /// [`Self::is_consistent`] says whether the copy has the sizes it claims.
     pub fn of(l: &Linear) -> Self {
         let [input, output] = l.weight.val().dims();
         let b = l
             .bias
             .as_ref()
-            .map(|b| b.val().to_data().try_to_vec::<f32>().unwrap_or_default())
+            .and_then(|b| b.val().to_data().try_to_vec::<f32>().ok())
             .unwrap_or_else(|| vec![0.0; output]);
         Dense {
             input,
@@ -45,6 +46,11 @@ impl Dense {
                 .unwrap_or_default(),
             b,
         }
+    }
+
+    /// Whether the weights and bias have the sizes `input` and `output` say.
+    pub fn is_consistent(&self) -> bool {
+        self.w.len() == self.input * self.output && self.b.len() == self.output
     }
 
     /// Inputs.
@@ -115,9 +121,17 @@ impl FusedLstm {
         let forget = l.forget_gate.as_ref()?;
         let gates = [&l.input_gate, forget, &l.cell_gate, &l.output_gate];
         let hidden = l.d_hidden;
-        let fuse = |pick: &dyn Fn(&GateController) -> &Linear| {
+        let fuse = |pick: &dyn Fn(&GateController) -> &Linear| -> Option<Dense> {
             let parts: Vec<Dense> = gates.iter().map(|g| Dense::of(pick(g))).collect();
             let input = parts[0].input;
+            // Every gate reads the same inputs into `hidden` outputs, with its
+            // weights and bias the sizes they claim: checked before slicing.
+            if parts
+                .iter()
+                .any(|p| p.input != input || p.output != hidden || !p.is_consistent())
+            {
+                return None;
+            }
             let mut w = vec![0.0; input * 4 * hidden];
             let mut b = vec![0.0; 4 * hidden];
             for (k, p) in parts.iter().enumerate() {
@@ -127,16 +141,16 @@ impl FusedLstm {
                 }
                 b[k * hidden..(k + 1) * hidden].copy_from_slice(&p.b);
             }
-            Dense {
+            Some(Dense {
                 input,
                 output: 4 * hidden,
                 w,
                 b,
-            }
+            })
         };
-        let wx = fuse(&|g| &g.input_transform);
-        let mut wh = fuse(&|g| &g.hidden_transform);
-        if wx.input * 4 * hidden != wx.w.len() || hidden * 4 * hidden != wh.w.len() {
+        let wx = fuse(&|g| &g.input_transform)?;
+        let mut wh = fuse(&|g| &g.hidden_transform)?;
+        if wh.input != hidden {
             return None;
         }
         // One bias: both transforms' biases add up in every gate.

@@ -64,20 +64,44 @@ pub enum ClassifierModel {
     GradientBoosting(GradientBoosting),
 }
 
-/// A slip classifier file: header and model.
+/// A slip classifier file: header and model. Every way of making one
+/// ([`Self::new`], [`Self::from_json`], serde) checks it, so a value of this
+/// type always predicts without panicking.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Unchecked")]
 pub struct SlipClassifier {
-    /// [`FORMAT`].
-    pub format: String,
-    /// The features the model reads, in its column order (LSDS names).
-    pub features: Vec<String>,
-    /// What it was trained on (files, rows, settings), for people.
-    pub trained_on: String,
-    /// The model.
-    pub model: ClassifierModel,
-    /// Each feature's column in [`FEATURES`], filled on reading.
+    format: String,
+    features: Vec<String>,
+    trained_on: String,
+    model: ClassifierModel,
+    /// Each feature's column in [`FEATURES`], filled by the check.
     #[serde(skip)]
     columns: Vec<usize>,
+}
+
+/// The file as read, before its checks.
+#[derive(Deserialize)]
+struct Unchecked {
+    format: String,
+    features: Vec<String>,
+    trained_on: String,
+    model: ClassifierModel,
+}
+
+impl TryFrom<Unchecked> for SlipClassifier {
+    type Error = SlipClassifierError;
+
+    fn try_from(u: Unchecked) -> Result<Self, Self::Error> {
+        let mut c = SlipClassifier {
+            format: u.format,
+            features: u.features,
+            trained_on: u.trained_on,
+            model: u.model,
+            columns: Vec::new(),
+        };
+        c.check()?;
+        Ok(c)
+    }
 }
 
 impl SlipClassifier {
@@ -100,10 +124,24 @@ impl SlipClassifier {
 
     /// Read and check a file's text.
     pub fn from_json(text: &str) -> Result<Self, SlipClassifierError> {
-        let mut c: SlipClassifier =
+        let unchecked: Unchecked =
             serde_json::from_str(text).map_err(|e| SlipClassifierError::Parse(e.to_string()))?;
-        c.check()?;
-        Ok(c)
+        Self::try_from(unchecked)
+    }
+
+    /// The features the model reads, in its column order (LSDS names).
+    pub fn features(&self) -> &[String] {
+        &self.features
+    }
+
+    /// What it was trained on (files, rows, settings), for people.
+    pub fn trained_on(&self) -> &str {
+        &self.trained_on
+    }
+
+    /// The model.
+    pub fn model(&self) -> &ClassifierModel {
+        &self.model
     }
 
     /// The file's text.

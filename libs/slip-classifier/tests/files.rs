@@ -86,6 +86,14 @@ fn broken_files_are_refused_with_the_reason() {
         )),
         SlipClassifierError::Format { .. }
     ));
+    // Deserialising the type directly runs the same checks.
+    assert!(serde_json::from_str::<SlipClassifier>(&good.replace("\"div\"", "\"speed\"")).is_err());
+    assert_eq!(
+        serde_json::from_str::<SlipClassifier>(&good)
+            .unwrap()
+            .columns(),
+        &[2, 5]
+    );
     assert!(matches!(
         refused(&good.replace("\"div\"", "\"speed\"")),
         SlipClassifierError::Feature {

@@ -38,6 +38,7 @@ impl LstmForward {
         let widest = layers.iter().map(|(l, _)| l.hidden()).max()?;
         let chained = layers.windows(2).all(|w| w[1].0.input() == w[0].0.hidden());
         if out.output() != 1
+            || !out.is_consistent()
             || out.input() != layers.last()?.0.hidden()
             || layers[0].0.input() != INPUTS
             || !chained
