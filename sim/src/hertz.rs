@@ -206,8 +206,9 @@ mod tests {
     }
 }
 
-/// The smallest per-finger normal force F with `fingers` · (μ F + τ A(F)) ≥ `load_n`,
-/// by bisection (the left side grows monotonically in F). Newtons.
+/// The smallest per-finger normal force F with `fingers` · (μ F + τ A(F)) ≥ `load_n`:
+/// paper 003's eq 5 in closed form (`gentlegrip-minimum-force`). Newtons;
+/// infinite when nothing holds (μ = τ = 0, or values out of range).
 pub fn minimum_grip_force_n(
     contact: &HertzContact,
     mu: f64,
@@ -215,19 +216,21 @@ pub fn minimum_grip_force_n(
     fingers: usize,
     load_n: f64,
 ) -> f64 {
-    let k = fingers.max(1) as f64;
-    let holds = |f: f64| {
-        k * tangential_capacity_n(mu, f, shear_strength_pa, contact.area_at_force_m2(f)) >= load_n
+    let Ok(geometry) = gentlegrip_minimum_force::ContactGeometry::new(
+        contact.effective_modulus_pa,
+        contact.effective_radius_m,
+    ) else {
+        return f64::INFINITY;
     };
-    if load_n <= 0.0 {
-        return 0.0;
+    gentlegrip_minimum_force::HoldProblem {
+        geometry,
+        friction: mu,
+        shear_strength_pa,
+        load_n: load_n.max(0.0),
+        jaws: u32::try_from(fingers.max(1)).unwrap_or(u32::MAX),
     }
-    let (mut lo, mut hi) = (0.0, load_n / (k * mu.max(1e-9)));
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if holds(mid) { hi = mid } else { lo = mid }
-    }
-    hi
+    .minimum_force_n()
+    .unwrap_or(f64::INFINITY)
 }
 
 #[cfg(test)]
