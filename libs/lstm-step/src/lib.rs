@@ -48,6 +48,18 @@ impl Dense {
         }
     }
 
+    /// y = x W + b from W row-major [input][output] and b; `None` when the
+    /// sizes disagree or a value is not finite.
+    pub fn new(input: usize, output: usize, w: Vec<f32>, b: Vec<f32>) -> Option<Self> {
+        let d = Dense {
+            input,
+            output,
+            w,
+            b,
+        };
+        (d.is_consistent() && d.w.iter().chain(&d.b).all(|v| v.is_finite())).then_some(d)
+    }
+
     /// Whether the weights and bias have the sizes `input` and `output` say.
     pub fn is_consistent(&self) -> bool {
         self.w.len() == self.input * self.output && self.b.len() == self.output
