@@ -96,6 +96,18 @@ impl Cfc {
         time_a: Dense,
         time_b: Dense,
     ) -> Result<Self, CfcError> {
+        for (name, layer) in backbone.iter().map(|l| ("a backbone layer", l)).chain([
+            ("ff1", &ff1),
+            ("ff2", &ff2),
+            ("time_a", &time_a),
+            ("time_b", &time_b),
+        ]) {
+            if !layer.is_consistent() {
+                return Err(CfcError::Shape(format!(
+                    "{name}'s weights and bias do not have the sizes it claims"
+                )));
+            }
+        }
         let mut width = input + units;
         for (k, layer) in backbone.iter().enumerate() {
             if layer.input() != width {
@@ -162,8 +174,13 @@ impl Cfc {
 
     /// One step on input `x` ([`Self::input`] values; extra ignored, missing
     /// read as 0) after `dt` (the real time span, ncps's `ts`); the new h is in
-    /// `state`. Real-time safe.
-    pub fn step(&self, x: &[f32], dt: f32, state: &mut CfcState) {
+    /// `state`, which must come from this cell's [`Self::state`]. Returns
+    /// false, leaving the state as it was, when `x` or `dt` is not finite
+    /// (the activations would otherwise hide a NaN). Real-time safe.
+    pub fn step(&self, x: &[f32], dt: f32, state: &mut CfcState) -> bool {
+        if !dt.is_finite() || x.iter().take(self.input).any(|v| !v.is_finite()) {
+            return false;
+        }
         let n = self.input;
         state.z[..n].fill(0.0);
         for (z, v) in state.z[..n].iter_mut().zip(x) {
@@ -196,5 +213,6 @@ impl Cfc {
                 CfcMode::NoGate => a + gate * b,
             };
         }
+        true
     }
 }

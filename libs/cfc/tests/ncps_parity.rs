@@ -91,7 +91,7 @@ fn every_step_equals_ncps_to_1e_5() {
         let mut worst: f32 = 0.0;
         for (t, (x, want)) in c.x.iter().zip(&c.outputs).enumerate() {
             let dt = c.timespans.as_ref().map_or(1.0, |ts| ts[t]);
-            cfc.step(x, dt, &mut state);
+            assert!(cfc.step(x, dt, &mut state));
             for (got, want) in state.h().iter().zip(want) {
                 worst = worst.max((got - want).abs());
             }
@@ -116,6 +116,12 @@ fn a_step_allocates_nothing_and_reset_restarts_the_sequence() {
     assert_eq!((allocs, bytes), (0, 0));
     state.reset();
     cfc.step(&c.x[0], 0.04, &mut state);
+    assert_eq!(state.h(), &first[..]);
+    // A NaN input or time span is refused and leaves the state.
+    let mut bad = c.x[1].clone();
+    bad[3] = f32::NAN;
+    assert!(!cfc.step(&bad, 0.04, &mut state));
+    assert!(!cfc.step(&c.x[1], f32::NAN, &mut state));
     assert_eq!(state.h(), &first[..]);
 }
 

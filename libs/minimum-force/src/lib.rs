@@ -43,6 +43,12 @@ pub enum MinimumForceError {
     /// Neither friction nor adhesion: no force holds a weight.
     #[error("μ = 0 and τ = 0: no grip force holds the object")]
     CannotHold,
+    /// The least force over- or underflows f64 (e.g. μ = 1e-300 against a load).
+    #[error("the least grip force is not representable ({value} N): the inputs are too extreme")]
+    NotRepresentable {
+        /// What the computation gave.
+        value: f64,
+    },
 }
 
 fn positive(what: &'static str, value: f64) -> Result<f64, MinimumForceError> {
@@ -181,13 +187,25 @@ impl HoldProblem {
         }
         let w = load / f64::from(self.jaws);
         let k = tau * self.geometry.area_coefficient();
-        let x = match (mu > 0.0, k > 0.0) {
+        if tau > 0.0 && !(k.is_finite() && k > 0.0) {
+            // E* and R* so extreme that the area coefficient under- or overflows.
+            return Err(MinimumForceError::OutOfRange {
+                what: "τπ(3R*/4E*)^{2/3}",
+                value: k,
+                bound: "positive",
+            });
+        }
+        let force = match (mu > 0.0, k > 0.0) {
             (false, false) => return Err(MinimumForceError::CannotHold),
-            (true, false) => return Ok(w / mu),
-            (false, true) => return Ok((w / k).powf(1.5)),
-            (true, true) => positive_root(mu, k, w),
+            (true, false) => w / mu,
+            (false, true) => (w / k).powf(1.5),
+            (true, true) => positive_root(mu, k, w).powi(3),
         };
-        Ok(x * x * x)
+        if force.is_finite() && force > 0.0 {
+            Ok(force)
+        } else {
+            Err(MinimumForceError::NotRepresentable { value: force })
+        }
     }
 }
 

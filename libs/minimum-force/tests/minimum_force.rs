@@ -167,6 +167,16 @@ fn bad_input_is_a_typed_error() {
             "{bad:?}"
         );
     }
+    // Finite inputs whose answer overflows.
+    let overflow = HoldProblem {
+        friction: 1e-300,
+        load_n: 1e10,
+        ..p
+    };
+    assert!(matches!(
+        overflow.minimum_force_n(),
+        Err(MinimumForceError::NotRepresentable { .. })
+    ));
     assert!(ContactGeometry::new(0.0, 0.02).is_err());
     assert!(ContactGeometry::new(1e6, f64::NAN).is_err());
     assert!(effective_modulus_pa(1e6, 0.5, 1e6, 0.3).is_err());

@@ -165,16 +165,23 @@ impl<const D: usize> ParticleFilter<D> {
     pub fn resample(&mut self) {
         let n = self.particles.len();
         let step = 1.0 / n as f64;
-        let mut pointer = self.rng.random::<f64>() * step;
+        let u = self.rng.random::<f64>();
+        // The last particle with weight, where rounding may leave the pointers.
+        let last = self
+            .log_weights
+            .iter()
+            .rposition(|w| *w > f64::NEG_INFINITY)
+            .unwrap_or(n - 1);
         let mut cumulative = 0.0;
         let mut i = 0;
         for k in 0..n {
-            while i < n - 1 && cumulative + self.log_weights[i].exp() < pointer {
+            // Each pointer from k, not by repeated addition, so rounding cannot drift.
+            let pointer = (k as f64 + u) * step;
+            while i < last && cumulative + self.log_weights[i].exp() < pointer {
                 cumulative += self.log_weights[i].exp();
                 i += 1;
             }
             self.spare[k] = self.particles[i];
-            pointer += step;
         }
         std::mem::swap(&mut self.particles, &mut self.spare);
         self.log_weights.fill(-(n as f64).ln());
@@ -219,6 +226,7 @@ impl<const D: usize> ParticleFilter<D> {
         self.particles
             .iter()
             .zip(&self.log_weights)
+            .filter(|(_, w)| **w > f64::NEG_INFINITY)
             .map(|(p, w)| w.exp() * f(p))
             .sum()
     }
@@ -238,7 +246,7 @@ impl<const D: usize> ParticleFilter<D> {
         }
         self.pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut cumulative = 0.0;
-        for &(v, w) in &self.pairs {
+        for &(v, w) in self.pairs.iter().filter(|(_, w)| *w > 0.0) {
             cumulative += w;
             if cumulative >= q - 1e-12 {
                 return v;

@@ -100,6 +100,16 @@ fn quantiles_means_and_refusals() {
     assert_eq!(filter.quantile(|t| t[0], 0.5), 5.0);
     assert_eq!(filter.quantile(|t| t[0], 0.0), 1.0);
     assert_eq!(filter.quantile(|t| t[0], 1.0), 10.0);
+    // Zero-weight particles are not quantiles: with 1 and 2 ruled out, the
+    // smallest value is 3.
+    let mut ruled_out = filter.clone();
+    ruled_out
+        .update(|t| if t[0] < 3.0 { f64::NEG_INFINITY } else { 0.0 }, 1.0)
+        .unwrap();
+    assert_eq!(ruled_out.quantile(|t| t[0], 0.0), 3.0);
+    assert!(
+        (ruled_out.mean(|t| if t[0] < 3.0 { f64::INFINITY } else { t[0] }) - 6.5).abs() < 1e-12
+    );
     assert!((filter.mean(|t| t[0]) - 5.5).abs() < 1e-12);
     // Nothing explains the measurement: refused, weights untouched.
     let before = filter.weight(3);
@@ -137,10 +147,11 @@ fn a_step_allocates_nothing() {
         .map(|c| [c[0], c[1], c[2], c[3]])
         .collect();
     let mut filter = ParticleFilter::new(prior, 9).unwrap();
+    let mut resampled = 0;
     let (allocs, bytes) = counted(|| {
         for k in 0..50 {
             let y = 0.1 * k as f64;
-            filter
+            resampled += filter
                 .step(
                     |t| -0.5 * (t[0] - y).powi(2),
                     0.5,
@@ -150,10 +161,12 @@ fn a_step_allocates_nothing() {
                         t[0] += 0.01 * (rng.random::<f64>() - 0.5);
                     },
                 )
+                .map(usize::from)
                 .unwrap();
             std::hint::black_box(filter.mean(|t| t[0]));
             std::hint::black_box(filter.quantile(|t| t[1], 0.9));
         }
     });
     assert_eq!((allocs, bytes), (0, 0));
+    assert!(resampled > 0, "resampling ran inside the counted steps");
 }
