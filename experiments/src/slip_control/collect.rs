@@ -9,15 +9,15 @@ use gentlegrip_core::{
     StartContext, TickContext, Time,
 };
 use gentlegrip_sim::{ObjectSpec, Scenario, SimRun};
-use gentlegrip_slip_lqr::{from_origin, slip_state};
+use gentlegrip_slip_lqr::{SlipLqrParams, from_origin, slip_state};
 use serde::{Deserialize, Serialize};
 
-/// Closing speed before touch, m/s (as `slip_lqr`'s default).
-const APPROACH_M_PER_S: f64 = 0.02;
-/// Contact fraction that counts as touch (as `slip_lqr`'s default).
-const TOUCH_FRACTION: f64 = 0.02;
-/// Closing beyond touch before the script starts, m (as `slip_lqr`'s default).
-const SQUEEZE_M: f64 = 0.001;
+/// The grasp before the script: `slip_lqr`'s own approach speed, touch
+/// threshold and squeeze (its defaults), so the data and the controller
+/// start from the same grasp.
+fn grasp() -> SlipLqrParams {
+    SlipLqrParams::default()
+}
 
 /// A finger-position script: after touch and the squeeze, the offset from
 /// that position (closing positive, metres) as a function of time, held
@@ -58,6 +58,7 @@ impl ControllerParams for PositionScript {
     fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn GripController>, ParamsError> {
         Ok(Box::new(ScriptedGrip {
             script: self.clone(),
+            grasp: grasp(),
             touched: None,
             base_m: Vec::new(),
         }))
@@ -68,6 +69,7 @@ impl ControllerParams for PositionScript {
 #[derive(Debug)]
 struct ScriptedGrip {
     script: PositionScript,
+    grasp: SlipLqrParams,
     touched: Option<Time>,
     base_m: Vec<f64>,
 }
@@ -102,15 +104,15 @@ impl GripController for ScriptedGrip {
                 let all = estimates
                     .marker_features
                     .iter()
-                    .all(|f| f.valid && f.contact_fraction >= TOUCH_FRACTION);
+                    .all(|f| f.valid && f.contact_fraction >= self.grasp.engage_contact_fraction);
                 if all {
                     self.touched = Some(ctx.now);
                     for (b, v) in self.base_m.iter_mut().zip(&out.fingers) {
-                        *b = (v + SQUEEZE_M).clamp(lo, hi);
+                        *b = (v + self.grasp.squeeze_m).clamp(lo, hi);
                     }
                     out.fingers.copy_from_slice(&self.base_m);
                 } else {
-                    let step = APPROACH_M_PER_S * ctx.period.as_secs_f64();
+                    let step = self.grasp.approach_speed_m_per_s * ctx.period.as_secs_f64();
                     out.fingers
                         .iter_mut()
                         .for_each(|v| *v = (*v + step).clamp(lo, hi));
@@ -163,6 +165,7 @@ pub fn collect(
     let mut origin: Option<[f64; 7]> = None;
     let mut base: Option<f64> = None;
     let mut last_stamp = None;
+    let touch = grasp().engage_contact_fraction;
     while !run.finished() {
         run.step_observed(&mut |r, truth| {
             let (Some(f), Some(s)) = (
@@ -175,7 +178,7 @@ pub fn collect(
                 .estimates
                 .marker_features
                 .iter()
-                .all(|f| f.valid && f.contact_fraction >= TOUCH_FRACTION);
+                .all(|f| f.valid && f.contact_fraction >= touch);
             if base.is_none() && touching {
                 // The script starts from the squeeze at touch: the next command.
                 base = Some(r.commanded.fingers[0]);
