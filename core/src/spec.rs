@@ -301,6 +301,9 @@ pub enum Provision {
     MarkerFeatures,
     /// Per-finger slip velocity and severity from marker features (paper 002's LSTM).
     SlipSeverity,
+    /// The least grip force per finger believed to hold the object (paper 003's
+    /// F_min, [`crate::ObjectBelief::min_grip_force_n`]).
+    MinimumGripForce,
 }
 
 impl fmt::Display for Provision {
@@ -314,6 +317,7 @@ impl fmt::Display for Provision {
             Provision::MaterialProperties => "material properties",
             Provision::MarkerFeatures => "marker features",
             Provision::SlipSeverity => "slip severity",
+            Provision::MinimumGripForce => "minimum grip force",
         })
     }
 }

@@ -45,6 +45,9 @@ pub enum ExperimentError {
     /// A pipeline file (a preset or one from the override folder) does not load.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A class-prior catalog does not load or lacks a class.
+    #[error(transparent)]
+    Priors(#[from] gentlegrip_class_priors::PriorError),
     /// A recorded dataset file cannot be read.
     #[error(transparent)]
     Dataset(#[from] DatasetError),

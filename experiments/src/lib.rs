@@ -37,6 +37,7 @@
 use gentlegrip_admittance as _;
 use gentlegrip_baseline as _;
 use gentlegrip_biotac as _;
+use gentlegrip_class_prior as _;
 use gentlegrip_force_ratio as _;
 use gentlegrip_force_search as _;
 use gentlegrip_friction_weight as _;
@@ -49,6 +50,7 @@ use gentlegrip_magnetic as _;
 use gentlegrip_marker_features as _;
 use gentlegrip_marker_slip_classifier as _;
 use gentlegrip_material_slip_update as _;
+use gentlegrip_minimum_force_target as _;
 use gentlegrip_optoforce as _;
 use gentlegrip_pid_force as _;
 use gentlegrip_polynomial_calibration as _;
@@ -63,6 +65,7 @@ pub mod deformable_com;
 mod error;
 pub mod evals;
 mod experiment;
+pub mod firm_grasp;
 pub mod friction_sensitivity;
 pub mod gelsight_frames;
 pub mod gentle_grasping;
@@ -84,7 +87,7 @@ pub use options::{OptionValue, OptionValues};
 /// Every experiment, in the order `gentlegrip experiment list` prints them. A new
 /// experiment is its own module plus one entry here.
 pub fn all() -> &'static [&'static dyn Experiment] {
-    static ALL: [&dyn Experiment; 7] = [
+    static ALL: [&dyn Experiment; 8] = [
         &gentle_grasping::GentleGrasping,
         &gentle_grasping::ablations::GentleGraspingAblations,
         &multi_finger::MultiFinger,
@@ -92,6 +95,7 @@ pub fn all() -> &'static [&'static dyn Experiment] {
         &deformable_com::DeformableCom,
         &friction_sensitivity::FrictionSensitivity,
         &slip_control::SlipControl,
+        &firm_grasp::FirmGrasp,
     ];
     &ALL
 }

@@ -69,12 +69,14 @@ macro_rules! preset {
     };
 }
 
-static ALL: [Preset; 13] = [
+static ALL: [Preset; 15] = [
     preset!("baseline-constant-force"),
     preset!("baseline-magnetic", CALIBRATION),
     preset!("baseline-robotiq-optoforce"),
     preset!("biotac-gmm-pid"),
     preset!("biotac-lstm-pid", DETECTOR),
+    preset!("firm-grasp-class-prior"),
+    preset!("firm-grasp-naive"),
     preset!("gelsight-slip-lqr", GELSIGHT_MODELS),
     preset!("gentle-g1", CALIBRATION),
     preset!("gentle-g2", CALIBRATION),

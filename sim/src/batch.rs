@@ -203,6 +203,30 @@ fn run_counted<T: Send>(
     progress: &(dyn Fn(usize, usize) + Sync),
     reduce: &(impl Fn(TrialOutcome, Vec<TraceRow>) -> T + Sync),
 ) -> Result<Vec<T>, SimError> {
+    run_each(specs, done, total, progress, &|run: SimRun| {
+        let (outcome, trace) = run.run();
+        reduce(outcome, trace)
+    })
+}
+
+/// Run `specs` in parallel, each trial's [`SimRun`] handed to `trial` (which
+/// steps it, observing what it needs, and reduces it), reporting
+/// `progress(done, total)` as trials finish; results in `specs` order.
+pub fn run_trials_with<T: Send>(
+    specs: &[TrialSpec],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    trial: impl Fn(SimRun) -> T + Sync,
+) -> Result<Vec<T>, SimError> {
+    run_each(specs, &AtomicUsize::new(0), specs.len(), progress, &trial)
+}
+
+fn run_each<T: Send>(
+    specs: &[TrialSpec],
+    done: &AtomicUsize,
+    total: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    trial: &(impl Fn(SimRun) -> T + Sync),
+) -> Result<Vec<T>, SimError> {
     specs
         .par_iter()
         .map(|spec| {
@@ -212,9 +236,9 @@ fn run_counted<T: Send>(
                 (*spec.scenario).clone(),
                 spec.seed,
             )?;
-            let (outcome, trace) = run.run();
+            let result = trial(run);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(reduce(outcome, trace))
+            Ok(result)
         })
         .collect()
 }

@@ -3,6 +3,7 @@
 use crate::error::SimError;
 use crate::files::InputFile;
 use crate::object::ObjectSpec;
+use gentlegrip_class_priors::PriorCatalog;
 use gentlegrip_core::toml_file::{FileError, KeySegment};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -36,14 +37,45 @@ pub struct Catalog {
 }
 
 impl Catalog {
-    /// Names of the built-in catalogs.
+    /// Names of the built-in catalogs: the object catalogs, then the class-prior
+    /// catalogs (`produce`), which list each class's class-average instance.
     pub fn builtin_names() -> Vec<&'static str> {
-        <Self as InputFile>::builtin_names()
+        let mut names = <Self as InputFile>::builtin_names();
+        names.extend(PriorCatalog::builtin_names());
+        names
     }
 
-    /// A built-in catalog by name.
+    /// A built-in catalog by name; a class-prior catalog's name gives
+    /// [`Self::class_averages`] of it.
     pub fn builtin(name: &str) -> Result<Self, SimError> {
-        <Self as InputFile>::builtin(name)
+        match PriorCatalog::builtin(name) {
+            Ok(priors) => Ok(Self::class_averages(&priors)),
+            Err(_) => <Self as InputFile>::builtin(name).map_err(|e| match e {
+                SimError::Unknown { what, name, .. } => SimError::Unknown {
+                    what,
+                    name,
+                    known: Self::builtin_names().join(", "),
+                },
+                other => other,
+            }),
+        }
+    }
+
+    /// One object per class of `priors`, every property at the class mean,
+    /// named after its class (paper 003's class-average objects).
+    pub fn class_averages(priors: &PriorCatalog) -> Self {
+        Catalog {
+            name: priors.name.clone(),
+            source: format!(
+                "class-average instances of the prior catalog `{}`: {}",
+                priors.name, priors.source
+            ),
+            objects: priors
+                .classes
+                .iter()
+                .map(crate::classes::class_average_instance)
+                .collect(),
+        }
     }
 
     /// Read a catalog file; errors name the file, line:column and key.

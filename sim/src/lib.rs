@@ -25,7 +25,7 @@
 pub mod batch;
 mod catalog;
 mod check;
-mod classes;
+pub mod classes;
 mod error;
 mod files;
 mod force_sensor;
@@ -45,7 +45,7 @@ mod world;
 
 pub use catalog::Catalog;
 pub use check::{StartCheck, start_check};
-pub use classes::{ClassCatalog, ObjectClass, Spread};
+pub use classes::{check_catalog, class_average_instance, sample_instance};
 pub use error::SimError;
 pub use force_sensor::{SimForceSensor, SimForceSensorParams};
 pub use hand::{

@@ -191,6 +191,8 @@ pub struct SimRun {
     first_contact: Option<Time>,
     first_contact_peak_n: f64,
     first_contact_settled_n: f64,
+    /// The object's class, passed to the pipeline as vision would (paper 003).
+    object_class: Option<gentlegrip_core::ClassName>,
 }
 
 /// How long after first contact the contact's force peak is looked for: 1.5 s.
@@ -289,7 +291,9 @@ impl SimRun {
         };
         let (min_force_start_n, min_force_end_n) =
             (min_force(mass_start_kg), min_force(mass_end_kg));
+        let object_class = gentlegrip_core::ClassName::new(&world.object().class);
         Ok(SimRun {
+            object_class,
             world,
             pipeline,
             scenario,
@@ -354,6 +358,11 @@ impl SimRun {
         }
         let s = ((mass_kg - self.mass_start_kg) / span).clamp(0.0, 1.0);
         self.min_force_start_n + s * (self.min_force_end_n - self.min_force_start_n)
+    }
+
+    /// The object as simulated (after the scenario's variation).
+    pub fn object(&self) -> &ObjectSpec {
+        self.world.object()
     }
 
     /// Stop recording the time series (for long runs and benchmarks).
@@ -472,7 +481,8 @@ impl SimRun {
 
     fn tick_observed(&mut self, observe: Option<&mut TickObserver<'_>>) {
         self.next_tick += self.pipeline.period();
-        let task = self.scenario.task_at(self.now);
+        let mut task = self.scenario.task_at(self.now);
+        task.object_class = self.object_class;
         let truth = *self.world.truth();
         let record = self.trace_this_tick();
         let r = self.pipeline.tick(self.now, &task);

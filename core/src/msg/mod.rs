@@ -18,4 +18,4 @@ pub use estimate::{
 };
 pub use features::{MarkerFeatures, SlipSeverity};
 pub use frame::{MarkerSample, ReadStatus, TactileFrame};
-pub use task::{TaskContext, TaskPhase};
+pub use task::{ClassName, TaskContext, TaskPhase};
