@@ -389,6 +389,8 @@ pub fn camera_features(
         frame.image_of_mut(0).copy_from_slice(&rgb);
         frame.stamp = info.stamp;
         frame.sequence = info.sequence;
+        frame.image_stamp = info.stamp;
+        frame.image_sequence = info.sequence;
         let (img, marks) = frame.image_and_markers_mut(0);
         let track = tracker.track(img, marks).map_err(track_error)?;
         out.push(CameraSample {

@@ -36,6 +36,14 @@ pub struct TactileFrame {
     pub stamp: Time,
     /// Sample counter, increasing by one per sample.
     pub sequence: u64,
+    /// When the images and markers were taken. A sensor whose camera runs
+    /// slower than its other channels (a GelSight beside a 250 Hz load cell)
+    /// advances this and [`Self::image_sequence`] only with a new image; one
+    /// whose channels come together sets them with [`Self::stamp`] and
+    /// [`Self::sequence`].
+    pub image_stamp: Time,
+    /// Image counter, increasing by one per new image.
+    pub image_sequence: u64,
     fingers: usize,
     taxels_per_finger: usize,
     electrodes_per_finger: usize,
@@ -65,6 +73,8 @@ impl TactileFrame {
         TactileFrame {
             stamp: Time::ZERO,
             sequence: 0,
+            image_stamp: Time::ZERO,
+            image_sequence: 0,
             fingers: f,
             taxels_per_finger: spec.taxels_per_finger,
             electrodes_per_finger: spec.electrodes_per_finger,

@@ -134,8 +134,10 @@ impl ContactEstimator for MarkerFeaturesEstimator {
                 "estimator not started",
             ));
         }
-        let fresh = self.last_sequence != Some(frame.sequence);
-        self.last_sequence = Some(frame.sequence);
+        // A new image, not a new frame: beside a load cell the camera's frames
+        // come a tenth as often as the sensor's samples.
+        let fresh = self.last_sequence != Some(frame.image_sequence);
+        self.last_sequence = Some(frame.image_sequence);
         for (i, (state, out)) in self
             .fingers
             .iter_mut()
@@ -153,7 +155,7 @@ impl ContactEstimator for MarkerFeaturesEstimator {
                 }
                 state.update(
                     &self.params,
-                    frame.stamp,
+                    frame.image_stamp,
                     frame.markers_of(i),
                     self.width,
                     self.height,
@@ -299,7 +301,9 @@ mod tests {
         let mut estimates = Estimates::new(1);
         let mut step = |seq: u64, m: &[MarkerSample]| {
             frame.sequence = seq;
+            frame.image_sequence = seq;
             frame.stamp = Time::from_millis(40 * seq);
+            frame.image_stamp = frame.stamp;
             frame.markers_of_mut(0).copy_from_slice(m);
             let ctx = TickContext {
                 now: frame.stamp,

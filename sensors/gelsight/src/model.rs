@@ -63,10 +63,31 @@ gentlegrip_core::params! {
         /// What the frame's markers carry: `"tracked"` (the tracker on the rendered
         /// image) or `"true"` (the true positions).
         pub markers: MarkerSource = MarkerSource::Tracked => text("tracked"),
+        /// Rate of a load cell behind each gel measuring the jaw's normal force
+        /// F_load (paper 003: bending-beam load cells at 250 Hz); 0: none. With
+        /// one the sensor samples at this rate, the force in one taxel per
+        /// finger, and renders a new image only at the camera's `rate_hz`.
+        pub load_cell_rate_hz: f64 = 0.0 => float("Hz", 0.0, 10_000.0),
+        /// The load cell's noise, one standard deviation (our assumption).
+        pub load_cell_noise_n: f64 = 0.01 => float("N", 0.0, 10.0),
     }
 }
 
 impl GelSightModel {
+    /// Whether a load cell sits behind each gel.
+    pub fn has_load_cell(&self) -> bool {
+        self.load_cell_rate_hz > 0.0
+    }
+
+    /// The rate the sensor samples at: the load cell's, else the camera's.
+    pub fn sample_rate_hz(&self) -> f64 {
+        if self.has_load_cell() {
+            self.load_cell_rate_hz
+        } else {
+            self.rate_hz
+        }
+    }
+
     /// Metres per pixel.
     pub fn pixel_m(&self) -> f64 {
         self.gel_width_m / self.width_px as f64

@@ -1,16 +1,24 @@
 //! The simulated GelSight Mini as a pipeline sensor (`sim_gelsight`): at 25 Hz
 //! it renders each finger's frame from the simulator's contact state, runs the
 //! marker tracker on it, and hands the pipeline the RGB images and the markers.
+//! With a load cell (paper 003) it samples the jaw's normal force at the load
+//! cell's rate and renders a new image at each of the camera's instants
+//! ([`gentlegrip_core::TactileFrame::image_stamp`] says when).
 
 use crate::frame_tracker::FrameTracker;
 use crate::model::{GelSightModel, MarkerSource};
 use crate::render::{GelRenderer, RenderError};
+use gentlegrip_core::TaxelQuantity;
 use gentlegrip_core::{
     BuildContext, ContactFeed, ErrorKind, FeedSampler, ImageSpec, Lifecycle, MarkerSample,
     ParamsError, ReadStatus, SensorParams, SensorSpec, StageError, StartContext, TactileFrame,
     TactileSensor, Time,
 };
 use gentlegrip_marker_tracker::{TrackError, TrackerConfig};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
 
 /// The simulated GelSight Mini sensors (`sim_gelsight`): parameters, and once
 /// started the contact feed, the renderer and one tracker per finger.
@@ -24,6 +32,12 @@ struct Live {
     renderer: GelRenderer,
     trackers: Vec<FrameTracker>,
     markers_px: Vec<[f64; 2]>,
+    /// The load cell's noise.
+    rng: ChaCha8Rng,
+    /// The camera's next instant.
+    next_image: Time,
+    /// Images taken so far.
+    images: u64,
 }
 
 impl SimGelSight {
@@ -37,6 +51,12 @@ impl SimGelSight {
 impl SensorParams for GelSightModel {
     fn build(&self, _ctx: &BuildContext<'_>) -> Result<Box<dyn TactileSensor>, ParamsError> {
         self.check_ranges()?;
+        if self.has_load_cell() && self.load_cell_rate_hz < self.rate_hz {
+            return Err(ParamsError::Invalid(format!(
+                "load_cell_rate_hz {} is below the camera's rate_hz {}: the load cell sets the sample rate, so it must be at least the camera's",
+                self.load_cell_rate_hz, self.rate_hz
+            )));
+        }
         Ok(Box::new(SimGelSight::new(self.clone())))
     }
 }
@@ -100,10 +120,13 @@ impl Lifecycle for SimGelSight {
             trackers.push(t);
         }
         self.live = Some(Live {
-            sampler: FeedSampler::new(feed.contacts, m.rate_hz),
+            sampler: FeedSampler::new(feed.contacts, m.sample_rate_hz()),
             renderer,
             trackers,
             markers_px,
+            rng: ChaCha8Rng::seed_from_u64(feed.noise_seed ^ 0x10AD_CE11),
+            next_image: Time::ZERO,
+            images: 0,
         });
         Ok(())
     }
@@ -111,17 +134,26 @@ impl Lifecycle for SimGelSight {
 
 impl TactileSensor for SimGelSight {
     fn spec(&self) -> SensorSpec {
-        SensorSpec::new(
-            "GelSight Mini (simulated)",
+        let spec = SensorSpec::new(
+            if self.model.has_load_cell() {
+                "GelSight Mini with load cell (simulated)"
+            } else {
+                "GelSight Mini (simulated)"
+            },
             self.model.fingers,
-            self.model.rate_hz,
+            self.model.sample_rate_hz(),
         )
         .with_markers(self.model.markers_per_finger())
         .with_image(ImageSpec {
             width: self.model.width_px,
             height: self.model.height_px,
             channels: 3,
-        })
+        });
+        if self.model.has_load_cell() {
+            spec.with_taxels(1, TaxelQuantity::ForceN)
+        } else {
+            spec
+        }
     }
 
     fn read(&mut self, now: Time, frame: &mut TactileFrame) -> Result<ReadStatus, StageError> {
@@ -141,6 +173,24 @@ impl TactileSensor for SimGelSight {
         }
         frame.stamp = sample.stamp;
         frame.sequence = sample.sequence;
+        if m.has_load_cell() {
+            // A bending-beam load cell behind the gel: the normal force only.
+            for (i, contact) in sample.state.fingers.iter().take(m.fingers).enumerate() {
+                let noise = m.load_cell_noise_n * live.rng.sample::<f64, _>(StandardNormal);
+                frame.taxels_of_mut(i)[0] = Vector3::new(0.0, 0.0, contact.normal_force_n + noise);
+            }
+            if sample.stamp < live.next_image {
+                return Ok(ReadStatus::Fresh);
+            }
+        }
+        // The camera's instants: k / rate_hz, the first at the first sample.
+        let period = Time::period_of_hz(m.rate_hz);
+        while live.next_image <= sample.stamp {
+            live.next_image += period;
+        }
+        frame.image_stamp = sample.stamp;
+        frame.image_sequence = live.images;
+        live.images += 1;
         for (i, contact) in sample.state.fingers.iter().take(m.fingers).enumerate() {
             live.renderer
                 .render(contact, frame.image_of_mut(i), &mut live.markers_px)

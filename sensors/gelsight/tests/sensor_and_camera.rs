@@ -65,6 +65,58 @@ fn the_sensor_reads_25_frames_a_second_sized_from_its_spec_with_tracked_markers(
 }
 
 #[test]
+fn with_a_load_cell_the_force_comes_at_250_hz_and_images_at_25() {
+    let model = GelSightModel {
+        load_cell_rate_hz: 250.0,
+        load_cell_noise_n: 0.0,
+        markers: MarkerSource::True,
+        ..GelSightModel::default()
+    };
+    let mut sensor = SimGelSight::new(model);
+    let spec = sensor.spec();
+    assert_eq!(spec.sample_rate_hz, 250.0);
+    assert_eq!(spec.taxels_per_finger, 1);
+    let mut feed = attach_feed(&mut sensor, 2, 9).unwrap();
+    let mut frame = TactileFrame::for_spec(&spec);
+    let (mut fresh, mut images, mut last_image) = (0, 0, None);
+    for ms in 0..=400 {
+        let t = Time::from_millis(ms);
+        feed.publish_with(t, |s| {
+            s.stamp = t;
+            s.fingers.iter_mut().for_each(|c| *c = pressed(ms));
+        });
+        if sensor.read(t, &mut frame).unwrap() == ReadStatus::Fresh {
+            fresh += 1;
+            // The load cell reads this instant's normal force on both jaws.
+            for finger in 0..2 {
+                let f = frame.taxels_of(finger)[0];
+                assert!((f.z - pressed(ms).normal_force_n).abs() < 1e-12 && f.x == 0.0);
+            }
+            if last_image != Some(frame.image_sequence) {
+                last_image = Some(frame.image_sequence);
+                images += 1;
+                assert_eq!(frame.image_stamp, t, "an image at {ms} ms");
+                assert_eq!(ms % 40, 0, "images at the camera's instants only");
+            }
+        }
+    }
+    assert_eq!(fresh, 101, "0, 4, …, 400 ms");
+    assert_eq!(images, 11, "0, 40, …, 400 ms");
+    // A load cell slower than the camera is refused when built.
+    let slow = GelSightModel {
+        load_cell_rate_hz: 10.0,
+        ..GelSightModel::default()
+    };
+    let e = gentlegrip_core::SensorParams::build(
+        &slow,
+        &gentlegrip_core::BuildContext::new(&gentlegrip_core::FileBase::WorkingDir),
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("load_cell_rate_hz"), "{e}");
+}
+
+#[test]
 fn a_world_with_too_few_fingers_or_a_bad_contact_is_an_error() {
     let mut sensor = SimGelSight::new(GelSightModel::default());
     let mut frame = TactileFrame::for_spec(&sensor.spec());
