@@ -8,6 +8,13 @@
 //!   when the effective size falls below N/2 with a log-normal jitter, then
 //!   F_min as the weighted mean and 90 % quantile of eq 5 over the particles.
 //!
+//! - `firm_grasp/psi-encode-40x30`: ψ's image encoder on one jaw's 40 × 30
+//!   input (the committed model);
+//! - `firm_grasp/visuotactile-filter-psi-step-{256,1024}`: the
+//!   `visuotactile_filter` estimator over five 250 Hz ticks (one ψ step:
+//!   two images encoded, the cell, the filter with every particle scored,
+//!   F_min's quantile).
+//!
 //! Goal: CfC step + filter step ≤ 1 ms per 250 Hz step with 1,024 particles.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -111,7 +118,96 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    psi(&mut group);
     group.finish();
+}
+
+/// The committed ψ and the estimator that runs it.
+fn psi(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    use gentlegrip_core::{
+        BuildContext, ClassName, CommandMode, Estimates, EstimatorParams, FileBase, GripperSpec,
+        GripperState, ImageSpec, Resources, SensorSpec, StartContext, TactileFrame, TaskContext,
+        TaskPhase, TaxelQuantity, TickContext, Time,
+    };
+    let weights =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/firm-grasp-psi.bpk");
+    let Ok(trained) = gentlegrip_visuotactile::Trained::load(&weights) else {
+        return;
+    };
+    let Ok(fwd) = gentlegrip_visuotactile::PsiForward::of(&trained.psi, &trained.architecture)
+    else {
+        return;
+    };
+    let mut state = fwd.state();
+    let mut next = stream(9);
+    let image: Vec<f32> = (0..trained.architecture.image_pixels())
+        .map(|_| next() as f32)
+        .collect();
+    group.bench_function("psi-encode-40x30", |b| {
+        b.iter(|| {
+            let _ = fwd.encode(0, black_box(&image), &mut state);
+            black_box(state.input()[0])
+        })
+    });
+    let spec = SensorSpec::new("gel + load cell", 2, 250.0)
+        .with_taxels(1, TaxelQuantity::ForceN)
+        .with_image(ImageSpec {
+            width: 80,
+            height: 60,
+            channels: 3,
+        });
+    let gripper_spec = GripperSpec::stand_in(2, CommandMode::PositionM, 0.0, 0.05);
+    let gripper = GripperState::new(2);
+    let mut frame = TactileFrame::for_spec(&spec);
+    for (i, b) in frame.images.iter_mut().enumerate() {
+        *b = (120.0 + 40.0 * stream(i as u64)()) as u8;
+    }
+    let task = TaskContext {
+        object_class: ClassName::new("apple"),
+        ..TaskContext::in_phase(TaskPhase::Lift)
+    };
+    for n in [256usize, 1024] {
+        let params = gentlegrip_visuotactile_filter::VisuotactileFilterParams {
+            weights: weights.display().to_string(),
+            particles: n,
+            ..Default::default()
+        };
+        let Ok(mut e) = params.build(&BuildContext::new(&FileBase::WorkingDir)) else {
+            continue;
+        };
+        if e.start(&mut StartContext {
+            sensor: &spec,
+            gripper: &gripper_spec,
+            control_period: Time::from_millis(4),
+            resources: &mut Resources::new(),
+        })
+        .is_err()
+        {
+            continue;
+        }
+        let mut estimates = Estimates::new(2);
+        let mut tick = 0u64;
+        group.bench_function(format!("visuotactile-filter-psi-step-{n}"), |b| {
+            b.iter(|| {
+                for _ in 0..5 {
+                    tick += 1;
+                    // A new image every tenth tick, as the camera gives them.
+                    frame.image_sequence = tick / 10;
+                    let ctx = TickContext {
+                        now: Time::from_millis(4 * tick),
+                        period: Time::from_millis(4),
+                        frame_fresh: true,
+                        task: &task,
+                        gripper: &gripper,
+                        sensor: &spec,
+                        gripper_spec: &gripper_spec,
+                    };
+                    let _ = e.process(&ctx, &frame, &mut estimates);
+                }
+                black_box(estimates.belief.min_grip_force_n.value)
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

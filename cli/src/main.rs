@@ -260,6 +260,28 @@ enum Train {
         #[arg(long, default_value = "models/lsds-severity.bpk")]
         out: PathBuf,
     },
+    /// Paper 003's visuotactile model ψ (image encoder + CfC + property heads) on
+    /// simulated grasps of produce from the class priors and a Latin hypercube.
+    FirmGrasp {
+        /// Simulated grasps (the last fifth held out), 2 to 4,000.
+        #[arg(long, default_value_t = gentlegrip_experiments::training::firm_grasp::DEFAULT_SEQUENCES)]
+        sequences: usize,
+        /// Epochs (at most 10,000).
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        epochs: u64,
+        /// Sequences per batch (the contrastive loss compares within one).
+        #[arg(long, default_value_t = 16)]
+        batch: usize,
+        /// Adam learning rate.
+        #[arg(long, default_value_t = 2e-3)]
+        learning_rate: f64,
+        /// Seed of the objects, forces, trials and initial weights.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The weights file to write (its .json header beside it).
+        #[arg(long, default_value = "models/firm-grasp-psi.bpk")]
+        out: PathBuf,
+    },
     /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
     /// BioTac episodes of the 12 `biotac-materials` objects.
     BiotacDetector {
@@ -866,6 +888,56 @@ fn dispatch(command: Command) -> Result<()> {
                 s.r2
             );
             for f in &report.files {
+                emitln!("  wrote {}", f.display());
+            }
+        }
+        Command::Train(Train::FirmGrasp {
+            sequences,
+            epochs,
+            batch,
+            learning_rate,
+            seed,
+            out,
+        }) => {
+            use gentlegrip_experiments::training::firm_grasp as fg;
+            let options = fg::Options {
+                sequences,
+                seed,
+                catalog: "produce".into(),
+                settings: gentlegrip_visuotactile::Settings {
+                    epochs: epochs as usize,
+                    batch,
+                    learning_rate,
+                    ..Default::default()
+                },
+                out,
+            };
+            let r = with_bars(|progress| fg::train_psi(&options, progress)).map_err(cli_error)?;
+            emitln!(
+                "ψ trained on {} sequences of {} steps ({:.0} s simulating, {:.0} s training): loss {:.4}, held out ({}) {:.4}",
+                r.train_sequences,
+                r.steps,
+                r.wall_s.0,
+                r.wall_s.1,
+                r.train_loss,
+                r.held_out_sequences,
+                r.held_out_loss
+            );
+            let p = |v: [f64; 4]| {
+                format!(
+                    "E {:.1} %, m {:.1} %, μ {:.1} %, τ {:.1} %",
+                    v[0], v[1], v[2], v[3]
+                )
+            };
+            emitln!(
+                "  held-out MAPE of the regression head at the last step: {}",
+                p(r.held_out_mape_pct)
+            );
+            emitln!(
+                "  predicting the training median instead:               {}",
+                p(r.median_mape_pct)
+            );
+            for f in &r.files {
                 emitln!("  wrote {}", f.display());
             }
         }

@@ -58,6 +58,7 @@ use gentlegrip_sim as _;
 use gentlegrip_slip_lqr as _;
 use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
+use gentlegrip_visuotactile_filter as _;
 
 pub mod biotac_detector_grid;
 pub mod csv_rows;

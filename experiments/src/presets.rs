@@ -56,6 +56,18 @@ const GELSIGHT_MODELS: &[(&str, &[u8])] = &[
     ),
 ];
 
+/// Paper 003's visuotactile model ψ: weights and header.
+const FIRM_GRASP_MODELS: &[(&str, &[u8])] = &[
+    (
+        "../models/firm-grasp-psi.bpk",
+        include_bytes!("../../models/firm-grasp-psi.bpk"),
+    ),
+    (
+        "../models/firm-grasp-psi.json",
+        include_bytes!("../../models/firm-grasp-psi.json"),
+    ),
+];
+
 macro_rules! preset {
     ($name:literal) => {
         preset!($name, &[])
@@ -69,7 +81,7 @@ macro_rules! preset {
     };
 }
 
-static ALL: [Preset; 15] = [
+static ALL: [Preset; 16] = [
     preset!("baseline-constant-force"),
     preset!("baseline-magnetic", CALIBRATION),
     preset!("baseline-robotiq-optoforce"),
@@ -77,6 +89,7 @@ static ALL: [Preset; 15] = [
     preset!("biotac-lstm-pid", DETECTOR),
     preset!("firm-grasp-class-prior"),
     preset!("firm-grasp-naive"),
+    preset!("firm-grasp-visuotactile", FIRM_GRASP_MODELS),
     preset!("gelsight-slip-lqr", GELSIGHT_MODELS),
     preset!("gentle-g1", CALIBRATION),
     preset!("gentle-g2", CALIBRATION),

@@ -18,7 +18,7 @@ fn both_approaches_grasp_the_same_instances_and_command_what_they_should() {
         pipelines: None,
     };
     let r = firm_grasp::run(&opts, &no_progress).unwrap();
-    assert_eq!(r.rows.len(), 2);
+    assert_eq!(r.rows.len(), 3);
     assert!(r.rows.iter().all(|row| row.grasps == 6));
     let catalog = PriorCatalog::builtin("produce").unwrap();
     let params = ClassPriorParams::default();
@@ -58,7 +58,20 @@ fn both_approaches_grasp_the_same_instances_and_command_what_they_should() {
         prior_row.mape_elastic_modulus_pct.is_finite() && prior_row.mape_elastic_modulus_pct > 0.0
     );
     assert!(naive_row.mape_force_pct.is_finite());
-    assert_eq!(r.example.len(), 2, "one trace per approach");
+    // The filter believes something finite about every instance and moves off
+    // the class average.
+    let ours: Vec<_> = r.grasps.iter().filter(|g| g.approach == "Ours").collect();
+    assert_eq!(ours.len(), 6);
+    for (o, p) in ours.iter().zip(&prior) {
+        assert!(
+            o.end.force_n.is_finite() && o.end.force_n > 0.0,
+            "{}",
+            o.object
+        );
+        assert!(o.end.elastic_modulus_pa.is_finite() && o.end.mass_kg > 0.0);
+        assert_ne!(o.end.elastic_modulus_pa, p.end.elastic_modulus_pa);
+    }
+    assert_eq!(r.example.len(), 3, "one trace per approach");
     assert!(r.example.iter().all(|(_, t)| t.len() > 100));
 }
 

@@ -22,14 +22,11 @@
 //! pads are named here.
 
 use gentlegrip_class_priors::{ClassPrior, PriorCatalog, Theta};
-use gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES;
 use gentlegrip_core::{
     BuildContext, ClassName, ContactEstimator, ErrorKind, Estimates, EstimatorParams, Lifecycle,
     ParamsError, Provision, StageError, TactileFrame, TickContext,
 };
-use gentlegrip_minimum_force::{
-    ContactGeometry, GRAVITY_M_PER_S2, HoldProblem, effective_modulus_pa, effective_radius_m,
-};
+use gentlegrip_minimum_force::{GRAVITY_M_PER_S2, HeldObject, Pad};
 
 gentlegrip_core::params! {
     /// Parameters of [`ClassPriorEstimator`] (`class_prior`), paper 003's Class Prior baseline.
@@ -72,23 +69,22 @@ pub fn class_average_minimum_force_n(
     p: &ClassPriorParams,
 ) -> Result<f64, gentlegrip_minimum_force::MinimumForceError> {
     let theta = class.mean_theta();
-    let geometry = ContactGeometry::new(
-        effective_modulus_pa(
-            theta.elastic_modulus_pa,
-            class.poisson_ratio,
-            p.pad_modulus_pa,
-            p.pad_poisson_ratio,
-        )?,
-        effective_radius_m(class.radius_m.mean, p.pad_radius_m)?,
-    )?;
-    HoldProblem {
-        geometry,
-        friction: theta.friction,
-        shear_strength_pa: theta.shear_strength_pa,
-        load_n: theta.mass_kg * GRAVITY_M_PER_S2,
-        jaws: u32::try_from(p.jaws).unwrap_or(u32::MAX),
-    }
-    .minimum_force_n()
+    let pad = Pad {
+        modulus_pa: p.pad_modulus_pa,
+        poisson_ratio: p.pad_poisson_ratio,
+        radius_m: p.pad_radius_m,
+    };
+    pad.minimum_force_n(
+        &HeldObject {
+            modulus_pa: theta.elastic_modulus_pa,
+            poisson_ratio: class.poisson_ratio,
+            radius_m: class.radius_m.mean,
+            friction: theta.friction,
+            shear_strength_pa: theta.shear_strength_pa,
+            mass_kg: theta.mass_kg,
+        },
+        u32::try_from(p.jaws).unwrap_or(u32::MAX),
+    )
 }
 
 /// The catalog `p` names: its file if given, else the built-in one.
@@ -96,17 +92,7 @@ pub fn load_catalog(
     p: &ClassPriorParams,
     ctx: &BuildContext<'_>,
 ) -> Result<std::sync::Arc<PriorCatalog>, ParamsError> {
-    if p.catalog_file.is_empty() {
-        PriorCatalog::builtin(&p.catalog)
-            .map(std::sync::Arc::new)
-            .map_err(|e| ParamsError::Invalid(e.to_string()))
-    } else {
-        let origin = p.catalog_file.clone();
-        ctx.load(&p.catalog_file, CONFIG_FILE_MAX_BYTES, |bytes| {
-            let text = std::str::from_utf8(bytes).map_err(|e| format!("not UTF-8: {e}"))?;
-            PriorCatalog::from_toml(text, &origin).map_err(|e| e.to_string())
-        })
-    }
+    PriorCatalog::for_stage(&p.catalog, &p.catalog_file, ctx)
 }
 
 #[typetag::serde(name = "class_prior")]

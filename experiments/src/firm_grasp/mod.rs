@@ -37,9 +37,10 @@ pub const MAX_OBJECTS: u64 = 100_000;
 pub const DEFAULT_OUT: &str = "results/firm-grasp";
 
 /// The approaches: (Table 1's name, preset).
-pub const APPROACHES: [(&str, &str); 2] = [
+pub const APPROACHES: [(&str, &str); 3] = [
     ("Naïve", "firm-grasp-naive"),
     ("Class Prior", "firm-grasp-class-prior"),
+    ("Ours", "firm-grasp-visuotactile"),
 ];
 
 /// The scenario every grasp plays.
@@ -105,7 +106,7 @@ crate::experiment::experiment! {
     /// The experiment, for [`crate::all`].
     FirmGrasp {
         name: "firm-grasp",
-        description: "Paper 003's Table 1: least holding force, overload, work, impulse and success of Naïve and Class Prior on produce drawn from class priors",
+        description: "Paper 003's Table 1: least holding force, overload, work, impulse and success of Naïve, Class Prior and ψ + particle filter on produce drawn from class priors",
         options: OPTIONS,
         typed: Options,
         run: run,

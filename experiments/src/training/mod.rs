@@ -3,5 +3,6 @@
 
 pub mod biotac_data;
 pub mod biotac_detector;
+pub mod firm_grasp;
 pub mod lsds_severity;
 pub mod lsds_slip;

@@ -57,6 +57,29 @@ impl PriorCatalog {
         Ok(catalog)
     }
 
+    /// What a stage's parameters name: the file `file` if not empty (read
+    /// through the build context, so it resolves and is cached as every stage
+    /// file is), else the built-in catalog `builtin`.
+    pub fn for_stage(
+        builtin: &str,
+        file: &str,
+        ctx: &gentlegrip_core::BuildContext<'_>,
+    ) -> Result<std::sync::Arc<Self>, gentlegrip_core::ParamsError> {
+        if file.is_empty() {
+            return Self::builtin(builtin)
+                .map(std::sync::Arc::new)
+                .map_err(|e| gentlegrip_core::ParamsError::Invalid(e.to_string()));
+        }
+        ctx.load(
+            file,
+            gentlegrip_core::read_capped::CONFIG_FILE_MAX_BYTES,
+            |bytes| {
+                let text = std::str::from_utf8(bytes).map_err(|e| format!("not UTF-8: {e}"))?;
+                Self::from_toml(text, file).map_err(|e| e.to_string())
+            },
+        )
+    }
+
     /// The class called `name`.
     pub fn get(&self, name: &str) -> Result<&ClassPrior, PriorError> {
         self.index_of(name)

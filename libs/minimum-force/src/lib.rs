@@ -23,6 +23,75 @@
 //!
 //! Units are SI throughout: N, m, Pa, kg.
 
+/// A gripper pad against which objects are held: its elastic modulus (Pa),
+/// Poisson ratio and radius of curvature (m; a flat pad: `f64::INFINITY`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pad {
+    /// Elastic modulus, Pa.
+    pub modulus_pa: f64,
+    /// Poisson ratio.
+    pub poisson_ratio: f64,
+    /// Radius of curvature, m.
+    pub radius_m: f64,
+}
+
+/// An object as eq 5 sees it: its surface's modulus, Poisson ratio and
+/// radius of curvature, friction against the pad, shear strength and mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldObject {
+    /// Elastic modulus E, Pa.
+    pub modulus_pa: f64,
+    /// Poisson ratio ν.
+    pub poisson_ratio: f64,
+    /// Radius of curvature at the contact, m.
+    pub radius_m: f64,
+    /// Friction coefficient μ against the pad.
+    pub friction: f64,
+    /// Interfacial shear strength τ, Pa.
+    pub shear_strength_pa: f64,
+    /// Mass m, kg.
+    pub mass_kg: f64,
+}
+
+impl Pad {
+    /// Eq 5 for `object` held by `jaws` of these pads: the least force per
+    /// jaw, N.
+    pub fn minimum_force_n(
+        &self,
+        object: &HeldObject,
+        jaws: u32,
+    ) -> Result<f64, MinimumForceError> {
+        let geometry =
+            self.contact_with(object.modulus_pa, object.poisson_ratio, object.radius_m)?;
+        HoldProblem {
+            geometry,
+            friction: object.friction,
+            shear_strength_pa: object.shear_strength_pa,
+            load_n: object.mass_kg * GRAVITY_M_PER_S2,
+            jaws,
+        }
+        .minimum_force_n()
+    }
+
+    /// The contact of an object (modulus Pa, Poisson ratio, radius m) against this pad.
+    pub fn contact_with(
+        &self,
+        object_modulus_pa: f64,
+        object_poisson_ratio: f64,
+        object_radius_m: f64,
+    ) -> Result<ContactGeometry, MinimumForceError> {
+        ContactGeometry::new(
+            effective_modulus_pa(
+                object_modulus_pa,
+                object_poisson_ratio,
+                self.modulus_pa,
+                self.poisson_ratio,
+            )?,
+            effective_radius_m(object_radius_m, self.radius_m)?,
+        )
+    }
+}
+
 /// Standard gravity, m/s².
 pub const GRAVITY_M_PER_S2: f64 = 9.806_65;
 

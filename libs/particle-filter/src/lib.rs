@@ -114,7 +114,7 @@ impl<const D: usize> ParticleFilter<D> {
     /// were and the update is refused. Real-time safe.
     pub fn update(
         &mut self,
-        log_likelihood: impl Fn(&[f64; D]) -> f64,
+        mut log_likelihood: impl FnMut(&[f64; D]) -> f64,
         temper: f64,
     ) -> Result<(), FilterError> {
         if !(temper.is_finite() && temper > 0.0 && temper <= 1.0) {
@@ -149,6 +149,16 @@ impl<const D: usize> ParticleFilter<D> {
         let norm = top + sum.ln();
         self.log_weights.iter_mut().for_each(|w| *w -= norm);
         Ok(())
+    }
+
+    /// Draw every particle anew with `draw` (e.g. from a new prior) and weight
+    /// them equally. Real-time safe if `draw` is.
+    pub fn reset(&mut self, mut draw: impl FnMut(&mut [f64; D], &mut ChaCha8Rng)) {
+        for p in &mut self.particles {
+            draw(p, &mut self.rng);
+        }
+        let n = self.particles.len();
+        self.log_weights.fill(-(n as f64).ln());
     }
 
     /// The effective sample size 1 / Σ wᵢ², in [1, N].
@@ -200,7 +210,7 @@ impl<const D: usize> ParticleFilter<D> {
     /// [`Self::rejuvenate`]. Returns whether it resampled. Real-time safe.
     pub fn step(
         &mut self,
-        log_likelihood: impl Fn(&[f64; D]) -> f64,
+        log_likelihood: impl FnMut(&[f64; D]) -> f64,
         temper: f64,
         resample_below: f64,
         jitter: impl FnMut(&mut [f64; D], &mut ChaCha8Rng),

@@ -33,18 +33,21 @@ pub struct Architecture {
     pub contrast: usize,
     /// Width of the θ embedding's hidden layer.
     pub theta_hidden: usize,
+    /// The cell's step, ms: a multiple of the loop's period; the loads of
+    /// the loop ticks in between are averaged into each step.
+    pub step_ms: usize,
 }
 
 impl Default for Architecture {
-    /// 2 jaws, 40 × 30 inputs (320 × 240 frames averaged 8 × 8), 8 and 16
+    /// 2 jaws, 40 × 30 inputs (80 × 60 frames averaged 2 × 2), 8 and 16
     /// channels, an 8-value embedding per jaw, 32 units over a 64-wide
-    /// backbone, a 16-dimensional contrastive space.
+    /// backbone, a 16-dimensional contrastive space, a 20 ms step (50 Hz).
     fn default() -> Self {
         Architecture {
             jaws: 2,
             image_width: 40,
             image_height: 30,
-            downsample: 8,
+            downsample: 2,
             conv1: 8,
             conv2: 16,
             embedding: 8,
@@ -52,6 +55,7 @@ impl Default for Architecture {
             backbone: 64,
             contrast: 16,
             theta_hidden: 32,
+            step_ms: 20,
         }
     }
 }
@@ -92,6 +96,7 @@ impl Architecture {
             ("backbone", self.backbone, 1, 4096),
             ("contrast", self.contrast, 1, 1024),
             ("theta_hidden", self.theta_hidden, 1, 4096),
+            ("step_ms", self.step_ms, 1, 1000),
         ];
         sizes
             .iter()

@@ -9,8 +9,8 @@
 //!
 //! The paper's supplement (network sizes, loss details) is not available;
 //! every size and choice here is ours and stated:
-//! - [`Architecture`]: 40 × 30 inputs (a 320 × 240 frame's luma averaged
-//!   8 × 8, less the untouched gel's: [`preprocess`]), two stride-2 3 × 3
+//! - [`Architecture`]: 40 × 30 inputs (an 80 × 60 frame's luma averaged
+//!   2 × 2, less the untouched gel's: [`preprocess`]), two stride-2 3 × 3
 //!   convolutions (8 and 16 channels), mean pooling, an 8-value tanh
 //!   embedding per jaw; a CfC of 32 units over one 64-wide backbone layer
 //!   (ncps's `default` mode); heads for a regression of the standardised

@@ -109,7 +109,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Settings {
-            epochs: 20,
+            epochs: 30,
             batch: 16,
             learning_rate: 2e-3,
             score_every: 25,
@@ -154,23 +154,42 @@ fn check(arch: &Architecture, sequences: &[Sequence], s: &Settings) -> Result<()
     };
     let steps = first.dt_s.len();
     for (i, q) in sequences.iter().enumerate() {
-        let ok = q.dt_s.len() == steps
-            && steps > 0
-            && q.loads_n.len() == steps * arch.jaws
-            && q.image_steps == first.image_steps
-            && q.image_steps.windows(2).all(|w| w[0] < w[1])
-            && q.image_steps.last().is_none_or(|&s| s < steps)
-            && q.images.len() == q.image_steps.len() * arch.jaws * arch.image_pixels()
-            && q.theta.iter().all(|v| v.is_finite() && *v >= 0.0)
-            && q.dt_s
-                .iter()
-                .chain(&q.loads_n)
-                .chain(&q.images)
-                .all(|v| v.is_finite());
-        if !ok {
-            return Err(PsiError::Data(format!(
-                "sequence {i} differs from the first in its steps or image schedule, has buffers of the wrong size, or a non-finite or negative value"
-            )));
+        let problem = if q.dt_s.len() != steps || steps == 0 {
+            Some(format!("{} steps, the first has {steps}", q.dt_s.len()))
+        } else if q.loads_n.len() != steps * arch.jaws {
+            Some(format!(
+                "{} loads for {steps} steps and {} jaws",
+                q.loads_n.len(),
+                arch.jaws
+            ))
+        } else if q.image_steps != first.image_steps {
+            Some("another image schedule than the first's".into())
+        } else if !q.image_steps.windows(2).all(|w| w[0] < w[1])
+            || q.image_steps.last().is_some_and(|&s| s >= steps)
+        {
+            Some("image steps not increasing or past the last step".into())
+        } else if q.images.len() != q.image_steps.len() * arch.jaws * arch.image_pixels() {
+            Some(format!(
+                "{} image values for {} images",
+                q.images.len(),
+                q.image_steps.len()
+            ))
+        } else if !q.theta.iter().all(|v| v.is_finite() && *v >= 0.0) {
+            Some(format!("properties {:?} not finite and ≥ 0", q.theta))
+        } else if !q
+            .dt_s
+            .iter()
+            .chain(&q.loads_n)
+            .chain(&q.images)
+            .all(|v| v.is_finite())
+            || !q.dt_s.iter().all(|&d| d > 0.0)
+        {
+            Some("a non-finite value or a time step ≤ 0".into())
+        } else {
+            None
+        };
+        if let Some(why) = problem {
+            return Err(PsiError::Data(format!("sequence {i}: {why}")));
         }
     }
     Ok(())

@@ -189,7 +189,11 @@ fn training_lowers_the_loss_and_the_files_round_trip() {
     trained.save(&other).unwrap();
     let mut header = trained.header();
     header.architecture.units += 1;
-    std::fs::write(other.with_extension("json"), serde_json_string(&header)).unwrap();
+    std::fs::write(
+        other.with_extension("json"),
+        serde_json::to_string(&header).unwrap(),
+    )
+    .unwrap();
     assert!(matches!(Trained::load(&other), Err(PsiError::Weights(_))));
     std::fs::remove_file(other.with_extension("json")).unwrap();
     assert!(matches!(
@@ -201,32 +205,6 @@ fn training_lowers_the_loss_and_the_files_round_trip() {
         Trained::load(&other),
         Err(PsiError::Header { .. })
     ));
-}
-
-fn serde_json_string(h: &gentlegrip_visuotactile::file::Header) -> String {
-    format!(
-        "{{\"architecture\": {}, \"scaling\": {{\"mean\": {:?}, \"sd\": {:?}}}}}",
-        arch_json(&h.architecture),
-        h.scaling.mean,
-        h.scaling.sd
-    )
-}
-
-fn arch_json(a: &Architecture) -> String {
-    format!(
-        "{{\"jaws\": {}, \"image_width\": {}, \"image_height\": {}, \"downsample\": {}, \"conv1\": {}, \"conv2\": {}, \"embedding\": {}, \"units\": {}, \"backbone\": {}, \"contrast\": {}, \"theta_hidden\": {}}}",
-        a.jaws,
-        a.image_width,
-        a.image_height,
-        a.downsample,
-        a.conv1,
-        a.conv2,
-        a.embedding,
-        a.units,
-        a.backbone,
-        a.contrast,
-        a.theta_hidden
-    )
 }
 
 #[test]

@@ -38,6 +38,12 @@ struct Live {
     next_image: Time,
     /// Images taken so far.
     images: u64,
+    /// The latest image, markers and stamp: a read between camera instants
+    /// writes them again (the pipeline reads into alternating frames, and a
+    /// read must fill every channel).
+    last_images: Vec<u8>,
+    last_markers: Vec<MarkerSample>,
+    last_image_stamp: Time,
 }
 
 impl SimGelSight {
@@ -109,6 +115,12 @@ impl Lifecycle for SimGelSight {
                 .map_err(render_error)?;
             let mut t = FrameTracker::new(m.width_px, m.height_px, m.pixel_m(), tracker_config(m))
                 .map_err(track_error)?;
+            // True markers need no tracker reference (frames too coarse for the
+            // tracker, e.g. paper 003's 80 × 60, still give true markers).
+            if m.markers == MarkerSource::True {
+                trackers.push(t);
+                continue;
+            }
             let found = t.set_reference(&rgb).map_err(track_error)?;
             if found != m.markers_per_finger() {
                 return Err(StageError::new(
@@ -127,6 +139,9 @@ impl Lifecycle for SimGelSight {
             rng: ChaCha8Rng::seed_from_u64(feed.noise_seed ^ 0x10AD_CE11),
             next_image: Time::ZERO,
             images: 0,
+            last_images: vec![0; m.fingers * m.width_px * m.height_px * 3],
+            last_markers: vec![MarkerSample::default(); m.fingers * m.markers_per_finger()],
+            last_image_stamp: Time::ZERO,
         });
         Ok(())
     }
@@ -180,6 +195,12 @@ impl TactileSensor for SimGelSight {
                 frame.taxels_of_mut(i)[0] = Vector3::new(0.0, 0.0, contact.normal_force_n + noise);
             }
             if sample.stamp < live.next_image {
+                if live.images > 0 {
+                    frame.images.copy_from_slice(&live.last_images);
+                    frame.markers.copy_from_slice(&live.last_markers);
+                    frame.image_stamp = live.last_image_stamp;
+                    frame.image_sequence = live.images - 1;
+                }
                 return Ok(ReadStatus::Fresh);
             }
         }
@@ -219,6 +240,19 @@ impl TactileSensor for SimGelSight {
                     tracker.track(images, markers).map_err(track_error)?;
                 }
             }
+        }
+        if m.has_load_cell() {
+            if live.last_images.len() != frame.images.len()
+                || live.last_markers.len() != frame.markers.len()
+            {
+                return Err(StageError::new(
+                    ErrorKind::InvalidData,
+                    "frame sized for another sensor",
+                ));
+            }
+            live.last_images.copy_from_slice(&frame.images);
+            live.last_markers.copy_from_slice(&frame.markers);
+            live.last_image_stamp = frame.image_stamp;
         }
         Ok(ReadStatus::Fresh)
     }

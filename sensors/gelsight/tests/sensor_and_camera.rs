@@ -77,15 +77,18 @@ fn with_a_load_cell_the_force_comes_at_250_hz_and_images_at_25() {
     assert_eq!(spec.sample_rate_hz, 250.0);
     assert_eq!(spec.taxels_per_finger, 1);
     let mut feed = attach_feed(&mut sensor, 2, 9).unwrap();
-    let mut frame = TactileFrame::for_spec(&spec);
+    // Two frames read in turn, as the pipeline does: each read fills every channel.
+    let mut frames = [TactileFrame::for_spec(&spec), TactileFrame::for_spec(&spec)];
     let (mut fresh, mut images, mut last_image) = (0, 0, None);
+    let mut last_pixels: Vec<u8> = Vec::new();
     for ms in 0..=400 {
         let t = Time::from_millis(ms);
         feed.publish_with(t, |s| {
             s.stamp = t;
             s.fingers.iter_mut().for_each(|c| *c = pressed(ms));
         });
-        if sensor.read(t, &mut frame).unwrap() == ReadStatus::Fresh {
+        let frame = &mut frames[fresh % 2];
+        if sensor.read(t, frame).unwrap() == ReadStatus::Fresh {
             fresh += 1;
             // The load cell reads this instant's normal force on both jaws.
             for finger in 0..2 {
@@ -97,6 +100,12 @@ fn with_a_load_cell_the_force_comes_at_250_hz_and_images_at_25() {
                 images += 1;
                 assert_eq!(frame.image_stamp, t, "an image at {ms} ms");
                 assert_eq!(ms % 40, 0, "images at the camera's instants only");
+                last_pixels = frame.images.clone();
+            } else {
+                assert!(
+                    frame.images == last_pixels,
+                    "{ms} ms: the latest image again"
+                );
             }
         }
     }
