@@ -79,16 +79,10 @@ pub fn text(r: &Report) -> String {
         s,
         "(F: the commanded force per jaw at the end of the hold against the true least holding force; E, m, (μ,τ): the belief then against the truth; overload: mean max(0, f_g − F_min) over the hold; work: squeeze work; impulse: ∫ max(0, F − F_min) dt from the lift; bruised: a permanent dent > 0.1 mm, ours only; –: the approach estimates none. Definitions: experiments/src/firm_grasp/metrics.rs)"
     );
-    if let Some((paper_ours, _)) = PAPER_TABLE_1
-        .iter()
-        .find(|(n, _)| *n == "Ours")
-        .map(|p| (p.0, p.1))
-    {
-        let _ = writeln!(
-            s,
-            "The paper's `{paper_ours}` (visuotactile model + particle filter) is not built yet."
-        );
-    }
+    let _ = writeln!(
+        s,
+        "(Ours: the visuotactile model ψ trained in our simulator by `gentlegrip train firm-grasp`, and the particle filter from the class prior; F is its 90 % quantile of eq 5.)"
+    );
     let _ = writeln!(s, "{:.1} s wall", r.wall_s);
     for f in &r.files {
         let _ = writeln!(s, "wrote {}", f.display());

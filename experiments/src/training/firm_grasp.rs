@@ -20,7 +20,8 @@
 //!   load of its five loop ticks: backpropagating through 1,250 steps a
 //!   sequence does not fit the CPU budget (deviation: the paper runs ψ at the
 //!   loop's 250 Hz).
-//! - **Split**: the last fifth of the sequences is held out; the report gives
+//! - **Split**: the last fifth of the sequences is held out; the report
+//!   (printed, and written beside the weights as `<name>.metrics.json`) gives
 //!   its loss and the regression head's MAPE per property at the last step.
 
 use crate::error::{ExperimentError, Result};
@@ -387,7 +388,8 @@ pub fn train_psi(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
         sorted.sort_by(|a, b| a[k].total_cmp(&b[k]));
         sorted[sorted.len() / 2][k]
     });
-    Ok(Report {
+    let metrics = opts.out.with_extension("metrics.json");
+    let report = Report {
         train_sequences: fit.len(),
         held_out_sequences: test.len(),
         steps: sequences[0].dt_s.len(),
@@ -399,6 +401,9 @@ pub fn train_psi(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
         files: vec![
             opts.out.clone(),
             gentlegrip_visuotactile::file::header_path(&opts.out),
+            metrics.clone(),
         ],
-    })
+    };
+    crate::outputs::write_json(&metrics, &report)?;
+    Ok(report)
 }
