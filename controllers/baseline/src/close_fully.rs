@@ -1,7 +1,7 @@
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{
     BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, Setpoints,
-    SlipEstimate, StageError, TargetParams, TaskPhase, TickContext,
+    SlipEstimate, StageError, TargetParams, TickContext,
 };
 use serde::{Deserialize, Serialize};
 
@@ -37,13 +37,10 @@ impl ForceTarget for CloseFully {
         _slip: &[SlipEstimate],
         out: &mut Setpoints,
     ) -> Result<(), StageError> {
-        out.set_all(match ctx.task.phase {
-            TaskPhase::Idle => FingerSetpoint::Hold,
-            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {
-                FingerSetpoint::Position(ctx.gripper_spec.command_max)
-            }
-            TaskPhase::Release => FingerSetpoint::Open,
-        });
+        out.set_all(FingerSetpoint::in_phase(
+            ctx.task.phase,
+            FingerSetpoint::Position(ctx.gripper_spec.command_max),
+        ));
         out.wrist_angle_rad = ctx.task.wrist_angle_rad;
         Ok(())
     }

@@ -1,6 +1,6 @@
 use gentlegrip_core::{
     BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, Setpoints,
-    SlipEstimate, StageError, TargetParams, TaskPhase, TickContext,
+    SlipEstimate, StageError, TargetParams, TickContext,
 };
 
 gentlegrip_core::params! {
@@ -38,13 +38,8 @@ impl ForceTarget for ConstantForce {
         _slip: &[SlipEstimate],
         out: &mut Setpoints,
     ) -> Result<(), StageError> {
-        let setpoint = match ctx.task.phase {
-            TaskPhase::Idle => FingerSetpoint::Hold,
-            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {
-                FingerSetpoint::Force(self.force_n)
-            }
-            TaskPhase::Release => FingerSetpoint::Open,
-        };
+        let setpoint =
+            FingerSetpoint::in_phase(ctx.task.phase, FingerSetpoint::Force(self.force_n));
         out.set_all(setpoint);
         if self.opposed_first_finger
             && let FingerSetpoint::Force(f) = setpoint

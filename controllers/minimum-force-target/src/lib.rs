@@ -18,7 +18,7 @@
 
 use gentlegrip_core::{
     BuildContext, Estimates, FingerSetpoint, ForceTarget, Lifecycle, ParamsError, Provision,
-    Requirement, Setpoints, SlipEstimate, StageError, TargetParams, TaskPhase, TickContext,
+    Requirement, Setpoints, SlipEstimate, StageError, TargetParams, TickContext,
 };
 
 gentlegrip_core::params! {
@@ -66,14 +66,10 @@ impl ForceTarget for MinimumForceTarget {
         _slip: &[SlipEstimate],
         out: &mut Setpoints,
     ) -> Result<(), StageError> {
-        let setpoint = match ctx.task.phase {
-            TaskPhase::Idle => FingerSetpoint::Hold,
-            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {
-                FingerSetpoint::Force(self.force_for(estimates.belief.min_grip_force_n.get()))
-            }
-            TaskPhase::Release => FingerSetpoint::Open,
-        };
-        out.set_all(setpoint);
+        out.set_all(FingerSetpoint::in_phase(
+            ctx.task.phase,
+            FingerSetpoint::Force(self.force_for(estimates.belief.min_grip_force_n.get())),
+        ));
         out.wrist_angle_rad = ctx.task.wrist_angle_rad;
         Ok(())
     }

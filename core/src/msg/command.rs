@@ -15,6 +15,20 @@ pub enum FingerSetpoint {
     Position(f64),
 }
 
+impl FingerSetpoint {
+    /// The setpoint of a target that grips with `engaged` during a task:
+    /// hold while idle, `engaged` while grasping, lifting and holding, open
+    /// on release. Real-time safe.
+    pub fn in_phase(phase: crate::msg::TaskPhase, engaged: FingerSetpoint) -> Self {
+        use crate::msg::TaskPhase;
+        match phase {
+            TaskPhase::Idle => FingerSetpoint::Hold,
+            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => engaged,
+            TaskPhase::Release => FingerSetpoint::Open,
+        }
+    }
+}
+
 /// The force target's output: one [`FingerSetpoint`] per finger (a force, a position,
 /// open or hold) and an optional wrist angle. Named for what it holds: the
 /// [`crate::ForceTarget`] stage decides more than forces.
