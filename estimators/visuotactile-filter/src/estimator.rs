@@ -54,6 +54,9 @@ struct ClassEntry {
     name: ClassName,
     priors: [LogNormal; PROPERTIES],
     medians: [f64; PROPERTIES],
+    /// Where rejuvenation may move each property: the prior's ±4 σ band in
+    /// log space (`None`: the prior fixes it).
+    bands: [Option<(f64, f64)>; PROPERTIES],
     radius_m: f64,
     poisson_ratio: f64,
 }
@@ -134,6 +137,7 @@ impl EstimatorParams for VisuotactileFilterParams {
                         ParamsError::Invalid(format!("class name `{}` is too long", c.name))
                     })?,
                     medians: priors.map(|d| d.median()),
+                    bands: std::array::from_fn(|k| band(&priors[k], k)),
                     priors,
                     radius_m: c.radius_m.mean,
                     poisson_ratio: c.poisson_ratio,
@@ -200,6 +204,38 @@ impl Lifecycle for VisuotactileFilter {
 
 /// A rejuvenation or prior draw stays within ±4 σ of ln θ, as instances do.
 const DRAW_Z_LIMIT: f64 = 4.0;
+
+/// τ is moved in log space after this shift, Pa, so a zero τ can move.
+const TAU_SHIFT_PA: f64 = 10.0;
+
+fn shift(k: usize) -> f64 {
+    if k == 3 { TAU_SHIFT_PA } else { 0.0 }
+}
+
+/// The band of ln(θₖ + shift) rejuvenation stays in: the prior's ±4 σ
+/// (`None` for a property the prior fixes).
+fn band(d: &LogNormal, k: usize) -> Option<(f64, f64)> {
+    (d.sigma_ln() > 0.0).then(|| {
+        let (lo, hi) = (d.at_z(-DRAW_Z_LIMIT), d.at_z(DRAW_Z_LIMIT));
+        ((lo + shift(k)).ln(), (hi + shift(k)).ln())
+    })
+}
+
+/// θₖ moved by a factor e^(σz) (after the shift), kept in its band.
+fn jittered(
+    x: f64,
+    k: usize,
+    band: &Option<(f64, f64)>,
+    sigma: f64,
+    rng: &mut impl rand::Rng,
+) -> f64 {
+    let Some((lo, hi)) = *band else {
+        return x;
+    };
+    let z: f64 = rng.sample(StandardNormal);
+    let ln = ((x + shift(k)).ln() + sigma * z).clamp(lo, hi);
+    (ln.exp() - shift(k)).max(0.0)
+}
 
 impl VisuotactileFilter {
     fn lookup(&self, name: ClassName) -> Option<usize> {
@@ -280,12 +316,10 @@ impl ContactEstimator for VisuotactileFilter {
         if self.class != Some(class) {
             self.begin(class);
         }
-        if matches!(
-            ctx.task.phase,
-            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold
-        ) {
-            self.observe(ctx, frame, class)?;
-        }
+        // ψ runs from the first tick the class is known, before contact too,
+        // as it ran over its training grasps (from the approach on); the
+        // filter weighs its scores only while the task grips.
+        self.observe(ctx, frame, class)?;
         if let Some(b) = self.belief {
             let now = ctx.now;
             let e = &mut estimates.belief;
@@ -356,10 +390,17 @@ impl VisuotactileFilter {
                 "a non-finite load or image",
             ));
         }
+        if !matches!(
+            ctx.task.phase,
+            TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold
+        ) {
+            return Ok(());
+        }
         fwd.prepare_scores(&mut live.state);
         let gripping = ctx.task.phase == TaskPhase::Grasp;
         let entry = &self.classes[class];
         let medians = entry.medians;
+        let bands = entry.bands;
         let sigma = self.params.jitter;
         let (state, embedding) = (&mut live.state, &mut live.embedding);
         self.filter
@@ -376,12 +417,7 @@ impl VisuotactileFilter {
                 self.params.resample_below,
                 |p, rng| {
                     for (k, x) in p.iter_mut().enumerate() {
-                        let f = (sigma * rng.sample::<f64, _>(StandardNormal)).exp();
-                        *x = if k == 3 {
-                            ((*x + 10.0) * f - 10.0).max(0.0)
-                        } else {
-                            *x * f
-                        };
+                        *x = jittered(*x, k, &bands[k], sigma, rng);
                     }
                 },
             )
@@ -392,12 +428,26 @@ impl VisuotactileFilter {
         let params = &self.params;
         let force = |p: &[f64; PROPERTIES]| force_of(params, &entry, p);
         let min_force_n = self.filter.quantile(force, q);
-        let mean = self.filter.mean(force);
-        let sd = self.filter.mean(|p| (force(p) - mean).powi(2)).sqrt();
+        // Spread over the particles that can be held at all; if some cannot,
+        // the spread is unbounded.
+        let holdable = self
+            .filter
+            .mean(|p| f64::from(u8::from(force(p).is_finite())));
+        let finite_or_zero = |v: f64| if v.is_finite() { v } else { 0.0 };
+        let denominator = holdable.max(f64::MIN_POSITIVE);
+        let mean = self.filter.mean(|p| finite_or_zero(force(p))) / denominator;
+        let var = self
+            .filter
+            .mean(|p| finite_or_zero((force(p) - mean).powi(2)))
+            / denominator;
         self.belief = Some(Belief {
             theta,
             min_force_n,
-            min_force_sd_n: if sd.is_finite() { sd } else { 0.0 },
+            min_force_sd_n: if holdable < 1.0 - 1e-12 {
+                f64::INFINITY
+            } else {
+                var.sqrt()
+            },
         });
         Ok(())
     }

@@ -6,7 +6,9 @@
 //! 1. When the object's class is known (the task context's, from vision), N
 //!    particles θⱼ = (E, m, μ, τ) are drawn from its class prior p(θ | c)
 //!    (`gentlegrip-class-priors`).
-//! 2. Each new camera frame of each jaw is encoded by ψ's image encoder
+//! 2. From the first tick the class is known (before contact too, as over
+//!    ψ's training grasps), each new camera frame of each jaw is encoded by
+//!    ψ's image encoder
 //!    (the frame's luma averaged to ψ's input, less the jaw's first frame of
 //!    the grasp); the jaws' load-cell forces are averaged over the loop ticks
 //!    of one ψ step, and ψ's cell steps with the real Δt
@@ -24,7 +26,8 @@
 //! 5. When the effective sample size falls below `resample_below` · N:
 //!    systematic resampling, then rejuvenation (θ is static): every property
 //!    multiplied by e^(σz), z standard normal, σ = `jitter` (τ shifted by
-//!    10 Pa first, so a zero τ can move).
+//!    10 Pa first, so a zero τ can move), kept within the prior's ±4 σ; a
+//!    property the prior fixes stays fixed.
 //! 6. F_min from the particles: eq 5 per particle (the class's mean radius
 //!    against the pad, two jaws), its weighted `force_quantile` written as
 //!    the least holding force, the weighted means of E, m, μ, τ as the

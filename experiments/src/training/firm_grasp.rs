@@ -220,7 +220,7 @@ fn record(mut run: SimRun, arch: &Architecture) -> std::result::Result<Sequence,
     while !run.finished() && failure.is_none() {
         run.step_observed(&mut |r, _| {
             for (j, s) in sums.iter_mut().enumerate() {
-                *s += r.frame.taxels_of(j)[0].z as f32;
+                *s += r.frame.taxels_of(j).first().map_or(0.0, |f| f.z) as f32;
             }
             if last_image != Some(r.frame.image_sequence) {
                 last_image = Some(r.frame.image_sequence);

@@ -244,7 +244,11 @@ impl PsiForward {
 
     /// e(θ) of standardised properties into `out` (`contrast` values); a
     /// particle's embedding changes only when the particle moves. Real-time safe.
+    /// `out` must hold `contrast` values (else it is left as it was).
     pub fn embed_theta(&self, theta: &[f32; PROPERTIES], state: &mut PsiState, out: &mut [f32]) {
+        if out.len() != self.arch.contrast || state.theta_hidden.len() != self.arch.theta_hidden {
+            return;
+        }
         self.theta1.apply(theta, &mut state.theta_hidden);
         state.theta_hidden.iter_mut().for_each(|v| *v = v.max(0.0));
         self.theta2.apply(&state.theta_hidden, out);

@@ -26,7 +26,7 @@ pub const TAU_OFFSET_PA: f64 = 10.0;
 /// One simulated grasp.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sequence {
-    /// Seconds since the previous step, per step (the first: the loop period).
+    /// Seconds each step spans (the cell's step, 20 ms by default).
     pub dt_s: Vec<f32>,
     /// Each step's load per jaw, N, step-major (steps × jaws).
     pub loads_n: Vec<f32>,
