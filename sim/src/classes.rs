@@ -8,41 +8,24 @@
 
 use crate::error::SimError;
 use crate::object::{ObjectSpec, PhysicalRange};
-use gentlegrip_class_priors::{ClassPrior, LogNormal, PriorCatalog};
+use gentlegrip_class_priors::{ClassPrior, PriorCatalog};
 
 /// Draws lie within this many standard deviations of ln X: 4 keeps all but
 /// 6 in 100,000 draws of a property as the log-normal gives them.
 pub const DRAW_Z_LIMIT: f64 = 4.0;
 
-fn property_ranges(class: &ClassPrior) -> Vec<(&'static str, LogNormal, PhysicalRange)> {
-    let mut out = vec![
-        ("mass_kg", class.mass_kg.distribution(), ObjectSpec::MASS_KG),
-        ("width_m", class.width_m.distribution(), ObjectSpec::WIDTH_M),
-        (
-            "radius_m",
-            class.radius_m.distribution(),
-            ObjectSpec::RADIUS_M,
-        ),
-        (
-            "elastic_modulus_pa",
-            class.elastic_modulus_pa.distribution(),
-            ObjectSpec::ELASTIC_MODULUS_PA,
-        ),
-        (
-            "friction_static",
-            class.friction_static.distribution(),
-            ObjectSpec::FRICTION_STATIC,
-        ),
-        (
-            "shear_strength_pa",
-            class.shear_strength_pa.distribution(),
-            ObjectSpec::SHEAR_STRENGTH_PA,
-        ),
-    ];
-    if let Some(y) = &class.yield_force_n {
-        out.push(("yield_force_n", y.distribution(), ObjectSpec::FORCE_LIMIT_N));
-    }
-    out
+/// The physical range of the object field each prior of a class becomes.
+fn range_of(key: &str) -> Option<PhysicalRange> {
+    Some(match key {
+        "mass_kg" => ObjectSpec::MASS_KG,
+        "width_m" => ObjectSpec::WIDTH_M,
+        "radius_m" => ObjectSpec::RADIUS_M,
+        "elastic_modulus_pa" => ObjectSpec::ELASTIC_MODULUS_PA,
+        "friction_static" => ObjectSpec::FRICTION_STATIC,
+        "shear_strength_pa" => ObjectSpec::SHEAR_STRENGTH_PA,
+        "yield_force_n" => ObjectSpec::FORCE_LIMIT_N,
+        _ => return None,
+    })
 }
 
 /// Check that every instance `catalog` can draw is a valid object: each
@@ -56,7 +39,11 @@ pub fn check_catalog(catalog: &PriorCatalog) -> Result<(), SimError> {
             key: key.to_string(),
             why,
         };
-        for (key, d, range) in property_ranges(class) {
+        for (key, prior) in class.properties() {
+            let range = range_of(key).ok_or_else(|| {
+                invalid(key, "a prior the simulator has no object field for".into())
+            })?;
+            let d = prior.distribution();
             let (lo, hi) = (d.at_z(-DRAW_Z_LIMIT), d.at_z(DRAW_Z_LIMIT));
             if !(range.allows(lo) && range.allows(hi)) {
                 return Err(invalid(

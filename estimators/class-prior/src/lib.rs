@@ -26,7 +26,7 @@ use gentlegrip_core::{
     BuildContext, ClassName, ContactEstimator, ErrorKind, Estimates, EstimatorParams, Lifecycle,
     ParamsError, Provision, StageError, TactileFrame, TickContext,
 };
-use gentlegrip_minimum_force::{GRAVITY_M_PER_S2, HeldObject, Pad};
+use gentlegrip_minimum_force::{HeldObject, Pad};
 
 gentlegrip_core::params! {
     /// Parameters of [`ClassPriorEstimator`] (`class_prior`), paper 003's Class Prior baseline.
@@ -87,19 +87,11 @@ pub fn class_average_minimum_force_n(
     )
 }
 
-/// The catalog `p` names: its file if given, else the built-in one.
-pub fn load_catalog(
-    p: &ClassPriorParams,
-    ctx: &BuildContext<'_>,
-) -> Result<std::sync::Arc<PriorCatalog>, ParamsError> {
-    PriorCatalog::for_stage(&p.catalog, &p.catalog_file, ctx)
-}
-
 #[typetag::serde(name = "class_prior")]
 impl EstimatorParams for ClassPriorParams {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn ContactEstimator>, ParamsError> {
         self.check_ranges()?;
-        let catalog = load_catalog(self, ctx)?;
+        let catalog = PriorCatalog::for_stage(&self.catalog, &self.catalog_file, ctx)?;
         let mut classes = Vec::with_capacity(catalog.classes.len());
         for class in &catalog.classes {
             let min_force_n = class_average_minimum_force_n(class, self).map_err(|e| {
@@ -169,18 +161,7 @@ impl ContactEstimator for ClassPriorEstimator {
         };
         let c = &self.classes[i];
         let b = &mut estimates.belief;
-        b.elastic_modulus_pa
-            .set(c.mean.elastic_modulus_pa, c.sd.elastic_modulus_pa, ctx.now);
-        b.shear_strength_pa
-            .set(c.mean.shear_strength_pa, c.sd.shear_strength_pa, ctx.now);
-        for mu in b.friction.iter_mut() {
-            mu.set(c.mean.friction, c.sd.friction, ctx.now);
-        }
-        b.weight_n.set(
-            c.mean.mass_kg * GRAVITY_M_PER_S2,
-            c.sd.mass_kg * GRAVITY_M_PER_S2,
-            ctx.now,
-        );
+        c.mean.write_to(&c.sd, b, ctx.now);
         b.min_grip_force_n.set(c.min_force_n, 0.0, ctx.now);
         Ok(())
     }

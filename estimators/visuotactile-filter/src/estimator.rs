@@ -1,14 +1,14 @@
 //! The `visuotactile_filter` estimator: its parameters, the per-class
 //! priors it starts from, and the tick.
 
-use gentlegrip_class_priors::{LogNormal, PriorCatalog};
+use gentlegrip_class_priors::{LogNormal, PriorCatalog, Theta};
 use gentlegrip_core::read_capped::{CONFIG_FILE_MAX_BYTES, WEIGHTS_FILE_MAX_BYTES};
 use gentlegrip_core::{
     BuildContext, ClassName, ContactEstimator, ErrorKind, Estimates, EstimatorParams, Lifecycle,
     ParamsError, Provision, Requirement, StageError, StartContext, TactileFrame, TaskPhase,
     TaxelQuantity, TickContext, Time,
 };
-use gentlegrip_minimum_force::{GRAVITY_M_PER_S2, HeldObject, Pad};
+use gentlegrip_minimum_force::{HeldObject, Pad};
 use gentlegrip_particle_filter::ParticleFilter;
 use gentlegrip_visuotactile::file::{Header, header_path, parse_header};
 use gentlegrip_visuotactile::preprocess::{against_reference, block_luma};
@@ -70,6 +70,8 @@ struct Live {
     reference_set: Vec<bool>,
     load_sums: Vec<f64>,
     embedding: Vec<f32>,
+    /// Eq 5's least force of each particle, N (∞: cannot be held).
+    forces: Vec<f64>,
     /// Loop ticks summed into `load_sums` since ψ's last step.
     ticks: usize,
     /// Time since ψ's last step.
@@ -189,6 +191,7 @@ impl Lifecycle for VisuotactileFilter {
             reference_set: vec![false; a.jaws],
             load_sums: vec![0.0; a.jaws],
             embedding: vec![0.0; a.contrast],
+            forces: vec![0.0; self.filter.len()],
             ticks: 0,
             since_step: Time::ZERO,
             frame_size: (w, h),
@@ -321,15 +324,10 @@ impl ContactEstimator for VisuotactileFilter {
         // filter weighs its scores only while the task grips.
         self.observe(ctx, frame, class)?;
         if let Some(b) = self.belief {
-            let now = ctx.now;
             let e = &mut estimates.belief;
-            e.elastic_modulus_pa.set(b.theta[0], 0.0, now);
-            e.weight_n.set(b.theta[1] * GRAVITY_M_PER_S2, 0.0, now);
-            for mu in e.friction.iter_mut() {
-                mu.set(b.theta[2], 0.0, now);
-            }
-            e.shear_strength_pa.set(b.theta[3], 0.0, now);
-            e.min_grip_force_n.set(b.min_force_n, b.min_force_sd_n, now);
+            Theta::from_array(b.theta).write_to(&Theta::from_array([0.0; PROPERTIES]), e, ctx.now);
+            e.min_grip_force_n
+                .set(b.min_force_n, b.min_force_sd_n, ctx.now);
         }
         Ok(())
     }
@@ -423,22 +421,29 @@ impl VisuotactileFilter {
             )
             .map_err(filter_error)?;
         let theta = std::array::from_fn(|k| self.filter.mean(|p| p[k]));
-        let entry = self.classes[class].clone();
-        let q = self.params.force_quantile;
-        let params = &self.params;
-        let force = |p: &[f64; PROPERTIES]| force_of(params, &entry, p);
-        let min_force_n = self.filter.quantile(force, q);
+        // Eq 5 once per particle for the quantile and the spread.
+        let entry = &self.classes[class];
+        for (f, p) in live.forces.iter_mut().zip(self.filter.particles()) {
+            *f = force_of(&self.params, entry, p);
+        }
+        let min_force_n = self
+            .filter
+            .quantile_of(&live.forces, self.params.force_quantile);
         // Spread over the particles that can be held at all; if some cannot,
         // the spread is unbounded.
-        let holdable = self
-            .filter
-            .mean(|p| f64::from(u8::from(force(p).is_finite())));
-        let finite_or_zero = |v: f64| if v.is_finite() { v } else { 0.0 };
+        let holdable_forces = || {
+            live.forces
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.is_finite())
+                .map(|(i, f)| (self.filter.weight(i), *f))
+        };
+        let holdable: f64 = holdable_forces().map(|(w, _)| w).sum();
         let denominator = holdable.max(f64::MIN_POSITIVE);
-        let mean = self.filter.mean(|p| finite_or_zero(force(p))) / denominator;
-        let var = self
-            .filter
-            .mean(|p| finite_or_zero((force(p) - mean).powi(2)))
+        let mean = holdable_forces().map(|(w, f)| w * f).sum::<f64>() / denominator;
+        let var = holdable_forces()
+            .map(|(w, f)| w * (f - mean).powi(2))
+            .sum::<f64>()
             / denominator;
         self.belief = Some(Belief {
             theta,

@@ -192,12 +192,6 @@ fn share(grasps: &[&Grasp], f: fn(&Grasp) -> bool) -> f64 {
     100.0 * grasps.iter().filter(|g| f(g)).count() as f64 / grasps.len().max(1) as f64
 }
 
-impl Grasp {
-    fn success_flag(&self) -> bool {
-        self.success
-    }
-}
-
 impl Row {
     /// Table 1's metrics over `grasps` (all of one approach).
     pub fn of(approach: &str, grasps: &[&Grasp]) -> Self {
@@ -217,7 +211,7 @@ impl Row {
             overload_n: mean(&|g| g.hold_excess_n.max(0.0)),
             work_mj: mean(&|g| 1e3 * g.squeeze_work_j),
             impulse_n_s: mean(&|g| g.excess_impulse_n_s),
-            success_pct: share(grasps, Grasp::success_flag),
+            success_pct: share(grasps, |g| g.success),
             bruised_pct: share(grasps, Grasp::bruised),
         }
     }

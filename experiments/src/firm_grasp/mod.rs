@@ -154,6 +154,12 @@ fn load_catalog(arg: &str) -> Result<PriorCatalog> {
 /// paper's robot grasps only produce that fits its gripper).
 pub const PAD_CLEARANCE_M: f64 = 0.005;
 
+/// The widest instance drawn: the simulated jaw's opening less a clearance
+/// on each side, m.
+pub fn max_width_m() -> f64 {
+    JawModel::default().open_width_m - 2.0 * PAD_CLEARANCE_M
+}
+
 /// Draws of one instance before the experiment gives up on its class.
 const MAX_DRAWS: usize = 1_000;
 
@@ -197,8 +203,7 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
     }
     let start = std::time::Instant::now();
     let n = usize::try_from(opts.objects).unwrap_or(usize::MAX);
-    let max_width_m = JawModel::default().open_width_m - 2.0 * PAD_CLEARANCE_M;
-    let objects = draw_objects(&catalog, n, max_width_m, opts.seed)?;
+    let objects = draw_objects(&catalog, n, max_width_m(), opts.seed)?;
     let scenario = Arc::new(Scenario::builtin(SCENARIO)?);
     let example_object = objects
         .first()

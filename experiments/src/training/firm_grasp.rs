@@ -29,7 +29,7 @@ use crate::experiment::{Progress, ProgressFn};
 use gentlegrip_class_priors::{PriorCatalog, Theta};
 use gentlegrip_core::PipelineConfig;
 use gentlegrip_sim::batch::{PipelineSource, TrialSpec, run_trials_with, trial_seed};
-use gentlegrip_sim::{JawModel, ObjectSpec, Scenario, SimRun, check_catalog};
+use gentlegrip_sim::{ObjectSpec, Scenario, SimRun, check_catalog};
 use gentlegrip_visuotactile::preprocess::{against_reference, block_luma};
 use gentlegrip_visuotactile::train::{self, Sequence, Settings, Trained};
 use gentlegrip_visuotactile::{Architecture, PROPERTIES};
@@ -142,8 +142,8 @@ fn property_ranges(catalog: &PriorCatalog) -> [(f64, f64); PROPERTIES] {
 /// `n` training objects: even indices from the priors, odd ones from the
 /// Latin hypercube (properties only; size from the class drawn).
 pub fn draw_objects(catalog: &PriorCatalog, n: usize, seed: u64) -> Result<Vec<ObjectSpec>> {
-    let max_width_m = JawModel::default().open_width_m - 2.0 * crate::firm_grasp::PAD_CLEARANCE_M;
-    let mut objects = crate::firm_grasp::draw_objects(catalog, n, max_width_m, seed)?;
+    let max_width = crate::firm_grasp::max_width_m();
+    let mut objects = crate::firm_grasp::draw_objects(catalog, n, max_width, seed)?;
     let ranges = property_ranges(catalog);
     let cube: Vec<usize> = (1..n).step_by(2).collect();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x1A7E_C0BE);
@@ -322,29 +322,15 @@ fn mape(pred: &[[f64; PROPERTIES]], truth: &[[f64; PROPERTIES]]) -> [f64; PROPER
 
 /// The regression head's θ at the last step of each sequence.
 fn final_regressions(trained: &Trained, sequences: &[Sequence]) -> Result<Vec<[f64; PROPERTIES]>> {
+    let psi_error =
+        |e: gentlegrip_visuotactile::PsiError| ExperimentError::data("ψ", e.to_string());
     let fwd = gentlegrip_visuotactile::PsiForward::of(&trained.psi, &trained.architecture)
-        .map_err(|e| ExperimentError::data("ψ", e.to_string()))?;
-    let a = trained.architecture;
-    let px = a.image_pixels();
+        .map_err(psi_error)?;
+    let mut state = fwd.state();
     sequences
         .iter()
         .map(|q| {
-            let mut state = fwd.state();
-            let mut frame = 0;
-            for (t, dt) in q.dt_s.iter().enumerate() {
-                if q.image_steps.get(frame) == Some(&t) {
-                    for j in 0..a.jaws {
-                        let at = (frame * a.jaws + j) * px;
-                        fwd.encode(j, &q.images[at..at + px], &mut state)
-                            .map_err(|e| ExperimentError::data("ψ", e.to_string()))?;
-                    }
-                    frame += 1;
-                }
-                for j in 0..a.jaws {
-                    fwd.set_load(j, f64::from(q.loads_n[t * a.jaws + j]), &mut state);
-                }
-                fwd.step(*dt, &mut state);
-            }
+            fwd.replay(q, &mut state).map_err(psi_error)?;
             let mut z = [0.0f32; PROPERTIES];
             fwd.regress(&state, &mut z);
             Ok(trained.scaling.properties(&z))

@@ -54,6 +54,28 @@ impl Theta {
         ]
     }
 
+    /// Write these properties, with standard deviations `sd`, into an
+    /// object belief at `now`: E, τ, μ of every finger, and the weight m g.
+    /// Real-time safe.
+    pub fn write_to(
+        &self,
+        sd: &Theta,
+        belief: &mut gentlegrip_core::ObjectBelief,
+        now: gentlegrip_core::Time,
+    ) {
+        let g = gentlegrip_minimum_force::GRAVITY_M_PER_S2;
+        belief
+            .elastic_modulus_pa
+            .set(self.elastic_modulus_pa, sd.elastic_modulus_pa, now);
+        belief
+            .shear_strength_pa
+            .set(self.shear_strength_pa, sd.shear_strength_pa, now);
+        for mu in belief.friction.iter_mut() {
+            mu.set(self.friction, sd.friction, now);
+        }
+        belief.weight_n.set(self.mass_kg * g, sd.mass_kg * g, now);
+    }
+
     /// From [E, m, μ, τ].
     pub fn from_array(a: [f64; Self::DIM]) -> Self {
         Theta {

@@ -245,7 +245,6 @@ impl<const D: usize> ParticleFilter<D> {
     /// whose cumulative weight reaches q). Real-time safe: sorts a buffer
     /// made at construction.
     pub fn quantile(&mut self, f: impl Fn(&[f64; D]) -> f64, q: f64) -> f64 {
-        let q = if q.is_nan() { 0.5 } else { q.clamp(0.0, 1.0) };
         for ((slot, p), w) in self
             .pairs
             .iter_mut()
@@ -254,6 +253,25 @@ impl<const D: usize> ParticleFilter<D> {
         {
             *slot = (f(p), w.exp());
         }
+        self.quantile_of_pairs(q)
+    }
+
+    /// The weighted `q`-quantile of `values`, one per particle in particle
+    /// order (a caller that computed f(θ) once for several statistics); NaN
+    /// if there are not N of them. Real-time safe.
+    pub fn quantile_of(&mut self, values: &[f64], q: f64) -> f64 {
+        if values.len() != self.particles.len() {
+            return f64::NAN;
+        }
+        for ((slot, v), w) in self.pairs.iter_mut().zip(values).zip(&self.log_weights) {
+            *slot = (*v, w.exp());
+        }
+        self.quantile_of_pairs(q)
+    }
+
+    /// The quantile of the (value, weight) pairs just written.
+    fn quantile_of_pairs(&mut self, q: f64) -> f64 {
+        let q = if q.is_nan() { 0.5 } else { q.clamp(0.0, 1.0) };
         self.pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut cumulative = 0.0;
         for &(v, w) in self.pairs.iter().filter(|(_, w)| *w > 0.0) {

@@ -100,6 +100,10 @@ fn quantiles_means_and_refusals() {
     assert_eq!(filter.quantile(|t| t[0], 0.5), 5.0);
     assert_eq!(filter.quantile(|t| t[0], 0.0), 1.0);
     assert_eq!(filter.quantile(|t| t[0], 1.0), 10.0);
+    // The same from values computed once, in particle order; a wrong count is NaN.
+    let values: Vec<f64> = filter.particles().iter().map(|t| t[0]).collect();
+    assert_eq!(filter.quantile_of(&values, 0.5), 5.0);
+    assert!(filter.quantile_of(&values[1..], 0.5).is_nan());
     // Zero-weight particles are not quantiles: with 1 and 2 ruled out, the
     // smallest value is 3.
     let mut ruled_out = filter.clone();

@@ -6,6 +6,7 @@
 use crate::arch::{Architecture, PROPERTIES};
 use crate::error::PsiError;
 use crate::model::{LOAD_SCALE_N, Psi};
+use crate::train::Sequence;
 use gentlegrip_cfc::{Cfc, CfcMode, CfcState};
 use gentlegrip_lstm_step::Dense;
 use gentlegrip_lstm_step::kernels;
@@ -252,6 +253,44 @@ impl PsiForward {
         self.theta1.apply(theta, &mut state.theta_hidden);
         state.theta_hidden.iter_mut().for_each(|v| *v = v.max(0.0));
         self.theta2.apply(&state.theta_hidden, out);
+    }
+
+    /// Run a recorded sequence through ψ from rest, as training does: each
+    /// image entering at its step, then that step's loads and cell step.
+    /// Allocates nothing beyond `state`.
+    pub fn replay(&self, sequence: &Sequence, state: &mut PsiState) -> Result<(), PsiError> {
+        let (jaws, px) = (self.arch.jaws, self.arch.image_pixels());
+        let steps = sequence.dt_s.len();
+        if sequence.loads_n.len() != steps * jaws {
+            return Err(PsiError::Size {
+                what: "sequence loads",
+                got: sequence.loads_n.len(),
+                want: steps * jaws,
+            });
+        }
+        if sequence.images.len() != sequence.image_steps.len() * jaws * px {
+            return Err(PsiError::Size {
+                what: "sequence images",
+                got: sequence.images.len(),
+                want: sequence.image_steps.len() * jaws * px,
+            });
+        }
+        state.reset();
+        let mut frame = 0;
+        for (t, dt) in sequence.dt_s.iter().enumerate() {
+            if sequence.image_steps.get(frame) == Some(&t) {
+                for j in 0..jaws {
+                    let at = (frame * jaws + j) * px;
+                    self.encode(j, &sequence.images[at..at + px], state)?;
+                }
+                frame += 1;
+            }
+            for j in 0..jaws {
+                self.set_load(j, f64::from(sequence.loads_n[t * jaws + j]), state);
+            }
+            self.step(*dt, state);
+        }
+        Ok(())
     }
 
     /// s(h, θ) = ⟨g(h), e(θ)⟩ / √k for an embedding from [`Self::embed_theta`],

@@ -139,8 +139,19 @@ impl Lifecycle for SimGelSight {
             rng: ChaCha8Rng::seed_from_u64(feed.noise_seed ^ 0x10AD_CE11),
             next_image: Time::ZERO,
             images: 0,
-            last_images: vec![0; m.fingers * m.width_px * m.height_px * 3],
-            last_markers: vec![MarkerSample::default(); m.fingers * m.markers_per_finger()],
+            // Kept only where images come slower than the samples.
+            last_images: vec![
+                0;
+                usize::from(m.has_load_cell())
+                    * m.fingers
+                    * m.width_px
+                    * m.height_px
+                    * 3
+            ],
+            last_markers: vec![
+                MarkerSample::default();
+                usize::from(m.has_load_cell()) * m.fingers * m.markers_per_finger()
+            ],
             last_image_stamp: Time::ZERO,
         });
         Ok(())
