@@ -70,6 +70,7 @@ pub mod firm_grasp;
 pub mod friction_sensitivity;
 pub mod gelsight_frames;
 pub mod gentle_grasping;
+pub mod hybrid_g3;
 pub mod multi_finger;
 pub mod options;
 pub mod outputs;
@@ -88,7 +89,7 @@ pub use options::{OptionValue, OptionValues};
 /// Every experiment, in the order `gentlegrip experiment list` prints them. A new
 /// experiment is its own module plus one entry here.
 pub fn all() -> &'static [&'static dyn Experiment] {
-    static ALL: [&dyn Experiment; 8] = [
+    static ALL: [&dyn Experiment; 9] = [
         &gentle_grasping::GentleGrasping,
         &gentle_grasping::ablations::GentleGraspingAblations,
         &multi_finger::MultiFinger,
@@ -97,6 +98,7 @@ pub fn all() -> &'static [&'static dyn Experiment] {
         &friction_sensitivity::FrictionSensitivity,
         &slip_control::SlipControl,
         &firm_grasp::FirmGrasp,
+        &hybrid_g3::HybridG3,
     ];
     &ALL
 }

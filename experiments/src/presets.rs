@@ -81,7 +81,7 @@ macro_rules! preset {
     };
 }
 
-static ALL: [Preset; 16] = [
+static ALL: [Preset; 18] = [
     preset!("baseline-constant-force"),
     preset!("baseline-magnetic", CALIBRATION),
     preset!("baseline-robotiq-optoforce"),
@@ -94,6 +94,8 @@ static ALL: [Preset; 16] = [
     preset!("gentle-g1", CALIBRATION),
     preset!("gentle-g2", CALIBRATION),
     preset!("gentle-g3", CALIBRATION),
+    preset!("hybrid-g3-class-prior"),
+    preset!("hybrid-g3-visuotactile", FIRM_GRASP_MODELS),
     preset!("kaboli-alg1"),
     preset!("kaboli-alg2"),
     preset!("kaboli-builtin"),

@@ -23,6 +23,16 @@
 //! uses f_0. The slip flag s_c and α_d come from the pipeline's slip detector
 //! (`force_ratio`) for finger 0, the sensorised finger.
 //!
+//! **Seeded f_0 (issue 19's hybrid, no paper's).** With `f0_source =
+//! "minimum_grip_force"`, G2 and G3 take f_0 from the least holding force an
+//! estimator believes ([`gentlegrip_core::ObjectBelief::min_grip_force_n`]:
+//! paper 003's class prior or particle filter) instead of the released noise:
+//! while closing, f_0 = f̂_d = F̂_min(t) (the filter refines E as the jaws
+//! squeeze); at the start of the lift f_0 is frozen, so the steps δf, defined
+//! as fractions of f_0, scale with it; while lifting and holding f̂_d never
+//! falls below F̂_min(t) (the filter refines m, μ, τ from the lift). Without a
+//! belief (no class named) f_0 falls back to the released noise, as the paper.
+//!
 //! Parameters, with units and defaults: [`ForceSearchParams`].
 //!
 //! Deviation, stated: the linear form of the mapping onto [f_0/5, f_0/2] is ours;
@@ -35,6 +45,16 @@ use gentlegrip_core::{
 };
 use gentlegrip_noise_floor::ReleasedNoise;
 use serde::{Deserialize, Serialize};
+
+/// Where G2 and G3 take f_0 from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum F0Source {
+    /// The largest |f_z| of the released period plus `f0_margin_n` (Algorithm 1).
+    ReleasedNoise,
+    /// The estimated least holding force, F̂_min (ours: issue 19's hybrid).
+    MinimumGripForce,
+}
 
 /// Which of the paper's three methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,6 +81,9 @@ gentlegrip_core::params! {
         pub f0_window_s: f64 = 4.0 => float("s", 0.0, 60.0),
         /// f_0 when no released period was seen (ours).
         pub f0_default_n: f64 = 0.1 => float("N", 0.0, 10.0),
+        /// `"released_noise"` (the paper's f_0) or `"minimum_grip_force"` (f_0
+        /// and the floor of f̂_d from an estimator's F̂_min; see the crate docs).
+        pub f0_source: F0Source = F0Source::ReleasedNoise => text("released_noise"),
         /// G2's step as a fraction of f_0 (δf = f_0/5).
         pub g2_step_fraction: f64 = 0.2 => float("1", 0.0, 10.0),
         /// G2 steps f̂_d on a slip only while the measured normal force is below it
@@ -196,9 +219,15 @@ impl Lifecycle for ForceSearch {
 
 impl ForceTarget for ForceSearch {
     fn requirements(&self) -> Vec<Requirement> {
-        vec![Requirement::Estimate(
+        let mut needs = vec![Requirement::Estimate(
             gentlegrip_core::Provision::ContactForce,
-        )]
+        )];
+        if self.params.f0_source == F0Source::MinimumGripForce {
+            needs.push(Requirement::Estimate(
+                gentlegrip_core::Provision::MinimumGripForce,
+            ));
+        }
+        needs
     }
 
     fn process(
@@ -242,6 +271,17 @@ impl State {
             }
             TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {}
         }
+        // The hybrid's seed: F̂_min while the estimator has one (G2 and G3 only).
+        let seed = (p.f0_source == F0Source::MinimumGripForce && p.method != Method::G1)
+            .then(|| estimates.belief.min_grip_force_n.get())
+            .flatten()
+            .filter(|f| f.is_finite() && *f > 0.0);
+        let closing = ctx.task.phase == TaskPhase::Grasp;
+        if let (true, Some(f)) = (closing, seed) {
+            // While closing f_0 follows the belief; the lift freezes it.
+            self.f0_n = Some(f);
+            self.f_d_n = f;
+        }
         let f0 = *self
             .f0_n
             .get_or_insert(self.noise.floor_or(p.f0_margin_n, p.f0_default_n));
@@ -258,6 +298,10 @@ impl State {
             // Table 2's G2 rule: no new step while the force has not come below f̂_d.
             let below = fz < self.f_d_n;
             let g2_allows = p.method != Method::G2 || !p.g2_step_only_below_target || below;
+            if let (true, Some(f)) = (searching, seed) {
+                // The belief, refined while lifting, is a floor under the search.
+                self.f_d_n = self.f_d_n.max(f);
+            }
             if searching && s.is_slipping() && g2_allows {
                 let step = match p.method {
                     Method::G2 => p.g2_step_fraction * f0,
@@ -318,10 +362,22 @@ mod tests {
 
     /// One lift tick with finger 0 pressing `fz_n` and the detector flagging slip.
     fn slip_tick(search: &mut ForceSearch, fz_n: f64) -> f64 {
+        tick(search, TaskPhase::Lift, fz_n, None, true)
+    }
+
+    /// One tick in `phase`: finger 0 presses `fz_n`, an estimator believes
+    /// F_min = `belief` (if any), the detector flags slip if `slipping`.
+    fn tick(
+        search: &mut ForceSearch,
+        phase: TaskPhase,
+        fz_n: f64,
+        belief: Option<f64>,
+        slipping: bool,
+    ) -> f64 {
         use gentlegrip_core::{
             GripperSpec, GripperState, SensorSpec, SlipState, TaskContext, Time,
         };
-        let task = TaskContext::in_phase(TaskPhase::Lift);
+        let task = TaskContext::in_phase(phase);
         let gripper = GripperState::new(2);
         let sensor = SensorSpec::new("test", 2, 100.0);
         let spec = GripperSpec::stand_in(2, gentlegrip_core::CommandMode::PositionM, 0.0, 0.05);
@@ -336,8 +392,15 @@ mod tests {
         };
         let mut e = Estimates::new(2);
         e.contacts[0].set_force(nalgebra::Vector3::new(0.0, 0.0, fz_n), 0.01);
+        if let Some(f) = belief {
+            e.belief.min_grip_force_n.set(f, 0.0, Time::ZERO);
+        }
         let slip = [SlipEstimate {
-            state: SlipState::Slipping,
+            state: if slipping {
+                SlipState::Slipping
+            } else {
+                SlipState::Stable
+            },
             metric: 0.5,
             ..SlipEstimate::default()
         }; 2];
@@ -382,6 +445,55 @@ mod tests {
         g3.state.window = Vec::new();
         let a = slip_tick(&mut g3, 0.05);
         assert!(slip_tick(&mut g3, 0.5) > a);
+    }
+
+    #[test]
+    fn a_seeded_f0_follows_the_belief_while_closing_then_scales_the_steps() {
+        let seeded = || {
+            let mut s = ForceSearch::new(ForceSearchParams {
+                f0_source: F0Source::MinimumGripForce,
+                mean_window_s: 0.0,
+                ..ForceSearchParams::new(Method::G3)
+            });
+            s.state.window = Vec::new();
+            s
+        };
+        let mut s = seeded();
+        assert_eq!(tick(&mut s, TaskPhase::Grasp, 0.0, Some(2.0), false), 2.0);
+        // The filter refines its belief while the jaws squeeze: f_0 follows.
+        assert_eq!(tick(&mut s, TaskPhase::Grasp, 1.0, Some(2.5), false), 2.5);
+        assert_eq!(s.f0_n(), Some(2.5));
+        // Lifting: f_0 frozen at 2.5 N; a slip steps by G3's δf ∈ [f_0/5, f_0/2].
+        let stepped = tick(&mut s, TaskPhase::Lift, 2.5, Some(2.2), true);
+        assert_eq!(s.f0_n(), Some(2.5), "frozen by the lift");
+        assert!(
+            (2.5 + 0.5 - 1e-12..=2.5 + 1.25 + 1e-12).contains(&stepped),
+            "{stepped}"
+        );
+        // The belief is a floor under the search, not a ceiling.
+        assert_eq!(
+            tick(&mut s, TaskPhase::Lift, 2.5, Some(1.0), false),
+            stepped
+        );
+        assert_eq!(tick(&mut s, TaskPhase::Hold, 2.5, Some(4.0), false), 4.0);
+        // No belief (no class named): the paper's f_0 from the released noise
+        // (here none seen: f0_default_n).
+        let mut s = seeded();
+        assert_eq!(tick(&mut s, TaskPhase::Grasp, 0.0, None, false), 0.1);
+        // G1 ignores the seed; the unseeded search ignores the belief.
+        let mut g1 = ForceSearch::new(ForceSearchParams {
+            f0_source: F0Source::MinimumGripForce,
+            ..ForceSearchParams::new(Method::G1)
+        });
+        assert_eq!(tick(&mut g1, TaskPhase::Grasp, 0.0, Some(3.0), false), 1.0);
+        let mut plain = ForceSearch::new(ForceSearchParams::new(Method::G3));
+        assert_eq!(
+            tick(&mut plain, TaskPhase::Grasp, 0.0, Some(3.0), false),
+            0.1
+        );
+        // Seeding makes F̂_min a requirement the pipeline checks.
+        assert_eq!(seeded().requirements().len(), 2);
+        assert_eq!(plain.requirements().len(), 1);
     }
 
     #[test]

@@ -8,7 +8,13 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The built-in catalogs: (name, TOML text).
-const BUILTIN: &[(&str, &str)] = &[("produce", include_str!("../catalogs/produce.toml"))];
+const BUILTIN: &[(&str, &str)] = &[
+    ("produce", include_str!("../catalogs/produce.toml")),
+    (
+        "paper000-groups",
+        include_str!("../catalogs/paper000-groups.toml"),
+    ),
+];
 
 /// A named list of class priors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

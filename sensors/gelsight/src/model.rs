@@ -68,8 +68,13 @@ gentlegrip_core::params! {
         /// one the sensor samples at this rate, the force in one taxel per
         /// finger, and renders a new image only at the camera's `rate_hz`.
         pub load_cell_rate_hz: f64 = 0.0 => float("Hz", 0.0, 10_000.0),
-        /// The load cell's noise, one standard deviation (our assumption).
+        /// The load cell's noise, one standard deviation per axis (our assumption).
         pub load_cell_noise_n: f64 = 0.01 => float("N", 0.0, 10.0),
+        /// The load cell measures the shear too (a three-axis cell: the taxel
+        /// carries f_x, f_y, f_z in the pad frame); off, the normal force only
+        /// (paper 003's bending beam). On for pipelines whose slip detector reads
+        /// tangential force, such as paper 000's Δf_y/Δf_z (issue 19's hybrid).
+        pub load_cell_shear: bool = false => flag,
     }
 }
 

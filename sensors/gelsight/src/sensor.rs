@@ -15,7 +15,7 @@ use gentlegrip_core::{
     TactileSensor, Time,
 };
 use gentlegrip_marker_tracker::{TrackError, TrackerConfig};
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -200,10 +200,20 @@ impl TactileSensor for SimGelSight {
         frame.stamp = sample.stamp;
         frame.sequence = sample.sequence;
         if m.has_load_cell() {
-            // A bending-beam load cell behind the gel: the normal force only.
+            // A load cell behind the gel: the normal force (a bending beam), or
+            // all three axes (a three-axis cell).
             for (i, contact) in sample.state.fingers.iter().take(m.fingers).enumerate() {
-                let noise = m.load_cell_noise_n * live.rng.sample::<f64, _>(StandardNormal);
-                frame.taxels_of_mut(i)[0] = Vector3::new(0.0, 0.0, contact.normal_force_n + noise);
+                let mut noise = || m.load_cell_noise_n * live.rng.sample::<f64, _>(StandardNormal);
+                let shear = if m.load_cell_shear {
+                    Vector2::new(
+                        contact.shear_force_n.x + noise(),
+                        contact.shear_force_n.y + noise(),
+                    )
+                } else {
+                    Vector2::zeros()
+                };
+                let normal = contact.normal_force_n + noise();
+                frame.taxels_of_mut(i)[0] = Vector3::new(shear.x, shear.y, normal);
             }
             if sample.stamp < live.next_image {
                 if live.images > 0 {

@@ -126,6 +126,39 @@ fn with_a_load_cell_the_force_comes_at_250_hz_and_images_at_25() {
 }
 
 #[test]
+fn a_three_axis_load_cell_reads_the_shear_as_well() {
+    for shear in [false, true] {
+        let model = GelSightModel {
+            load_cell_rate_hz: 100.0,
+            load_cell_noise_n: 0.0,
+            load_cell_shear: shear,
+            markers: MarkerSource::True,
+            ..GelSightModel::default()
+        };
+        let mut sensor = SimGelSight::new(model);
+        let spec = sensor.spec();
+        let mut feed = attach_feed(&mut sensor, 2, 9).unwrap();
+        let mut frame = TactileFrame::for_spec(&spec);
+        let contact = FingerContact {
+            shear_force_n: Vector2::new(0.2, -0.7),
+            ..pressed(500)
+        };
+        let t = Time::from_millis(10);
+        feed.publish_with(t, |s| {
+            s.stamp = t;
+            s.fingers.iter_mut().for_each(|c| *c = contact);
+        });
+        assert_eq!(sensor.read(t, &mut frame).unwrap(), ReadStatus::Fresh);
+        for finger in 0..2 {
+            let f = frame.taxels_of(finger)[0];
+            let want = if shear { (0.2, -0.7) } else { (0.0, 0.0) };
+            assert_eq!((f.x, f.y), want, "shear {shear}");
+            assert!((f.z - contact.normal_force_n).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
 fn a_world_with_too_few_fingers_or_a_bad_contact_is_an_error() {
     let mut sensor = SimGelSight::new(GelSightModel::default());
     let mut frame = TactileFrame::for_spec(&sensor.spec());
