@@ -17,6 +17,7 @@ assumed too. Run from the repository root:
 import statistics
 import tomllib
 
+# The paper's id ranges of the groups; each object's `class` must agree.
 GROUPS = [
     ("fruit", range(1, 10)),
     ("food-ingredient", range(10, 15)),
@@ -48,12 +49,15 @@ def main():
     print('source = "paper 000 Fig 6/8 groups; mean and sd over the members of sim/catalogs/gentle-grasping.toml, whose values are all assumed"')
     for group, ids in GROUPS:
         members = [objects[i - 1] for i in ids]
+        assert all(m.get("class") == group for m in members), group
+        assert sum(o.get("class") == group for o in objects) == len(members), group
         names = ", ".join(m["name"] for m in members)
         print()
         print("[[classes]]")
         print(f'name = "{group}"')
         for key in PROPERTIES:
-            values = [float(m.get(key, 0.0)) for m in members]
+            # Only shear strength may be absent (the simulator's default: 0 Pa).
+            values = [float(m[key] if key != "shear_strength_pa" else m.get(key, 0.0)) for m in members]
             mean = statistics.fmean(values)
             sd = statistics.stdev(values)
             if mean > 0.0:

@@ -66,6 +66,7 @@ pub mod deformable_com;
 mod error;
 pub mod evals;
 mod experiment;
+pub mod faults;
 pub mod firm_grasp;
 pub mod friction_sensitivity;
 pub mod gelsight_frames;
@@ -89,7 +90,7 @@ pub use options::{OptionValue, OptionValues};
 /// Every experiment, in the order `gentlegrip experiment list` prints them. A new
 /// experiment is its own module plus one entry here.
 pub fn all() -> &'static [&'static dyn Experiment] {
-    static ALL: [&dyn Experiment; 9] = [
+    static ALL: [&dyn Experiment; 10] = [
         &gentle_grasping::GentleGrasping,
         &gentle_grasping::ablations::GentleGraspingAblations,
         &multi_finger::MultiFinger,
@@ -99,6 +100,7 @@ pub fn all() -> &'static [&'static dyn Experiment] {
         &slip_control::SlipControl,
         &firm_grasp::FirmGrasp,
         &hybrid_g3::HybridG3,
+        &faults::Faults,
     ];
     &ALL
 }

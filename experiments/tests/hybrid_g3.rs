@@ -5,9 +5,9 @@
 
 use gentlegrip_class_prior::{ClassPriorParams, class_average_minimum_force_n};
 use gentlegrip_class_priors::PriorCatalog;
-use gentlegrip_experiments::hybrid_g3::{self, ARMS};
+use gentlegrip_experiments::hybrid_g3::{self, ARMS, BASELINE_ARM, HYBRID_ARM, PRIOR_ARM};
 use gentlegrip_experiments::no_progress;
-use gentlegrip_sim::{Catalog, Scenario, SimRun, TraceRow};
+use gentlegrip_sim::{Catalog, PhaseKind, Scenario, SimRun, TraceRow};
 
 /// The commanded force at `t_s` (the first row at or after it), N.
 fn target_at(trace: &[TraceRow], t_s: f64) -> f64 {
@@ -51,11 +51,13 @@ fn the_seed_reaches_g3_as_each_arm_says() {
             .run()
             .1
     };
-    // Closing starts at 4 s, the lift at 10 s.
-    let (closing_s, lifting_s) = (5.0, 12.0);
+    let at = |kind| scenario.start_of_last(kind).unwrap().as_secs_f64();
+    let (close_s, lift_s) = (at(PhaseKind::Close), at(PhaseKind::Lift));
+    // A second into the close, and two into the lift.
+    let (closing_s, lifting_s) = (close_s + 1.0, lift_s + 2.0);
 
     // The paper's f_0: the released noise of a 0.01 N load cell plus 0.05 N.
-    let paper = trace(1);
+    let paper = trace(BASELINE_ARM);
     let f0 = target_at(&paper, closing_s);
     assert!((0.05..0.15).contains(&f0), "paper f_0 {f0}");
 
@@ -64,7 +66,7 @@ fn the_seed_reaches_g3_as_each_arm_says() {
     let fruit =
         class_average_minimum_force_n(priors.get("fruit").unwrap(), &ClassPriorParams::default())
             .unwrap();
-    let prior = trace(2);
+    let prior = trace(PRIOR_ARM);
     assert!(
         (target_at(&prior, closing_s) - fruit).abs() < 1e-9,
         "{} vs {fruit}",
@@ -81,10 +83,10 @@ fn the_seed_reaches_g3_as_each_arm_says() {
     // Seeded by the filter: f_0 follows its estimate while closing, so the
     // command moves before the lift; after the lift starts it never falls
     // below the value it was frozen at.
-    let filter = trace(3);
+    let filter = trace(HYBRID_ARM);
     let closing: Vec<f64> = filter
         .iter()
-        .filter(|r| (4.2..10.0).contains(&r.t_s))
+        .filter(|r| (close_s + 0.2..lift_s).contains(&r.t_s))
         .map(|r| r.target_force_n)
         .collect();
     let spread = closing.iter().copied().fold(f64::NEG_INFINITY, f64::max)
@@ -93,11 +95,11 @@ fn the_seed_reaches_g3_as_each_arm_says() {
         spread > 1e-3,
         "the estimate moved by {spread} N while closing"
     );
-    let frozen = target_at(&filter, 10.0);
+    let frozen = target_at(&filter, lift_s);
     assert!(
         filter
             .iter()
-            .filter(|r| r.t_s >= 10.0)
+            .filter(|r| r.t_s >= lift_s)
             .all(|r| r.target_force_n >= frozen - 1e-9)
     );
 }

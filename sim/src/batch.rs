@@ -203,7 +203,7 @@ fn run_counted<T: Send>(
     progress: &(dyn Fn(usize, usize) + Sync),
     reduce: &(impl Fn(TrialOutcome, Vec<TraceRow>) -> T + Sync),
 ) -> Result<Vec<T>, SimError> {
-    run_each(specs, done, total, progress, &|run: SimRun| {
+    run_each(specs, done, total, progress, &|_, run: SimRun| {
         let (outcome, trace) = run.run();
         reduce(outcome, trace)
     })
@@ -217,6 +217,22 @@ pub fn run_trials_with<T: Send>(
     progress: &(dyn Fn(usize, usize) + Sync),
     trial: impl Fn(SimRun) -> T + Sync,
 ) -> Result<Vec<T>, SimError> {
+    run_each(
+        specs,
+        &AtomicUsize::new(0),
+        specs.len(),
+        progress,
+        &|_, run| trial(run),
+    )
+}
+
+/// [`run_trials_with`], the trial also told its index in `specs` (to find
+/// what the caller knows about it).
+pub fn run_trials_indexed<T: Send>(
+    specs: &[TrialSpec],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    trial: impl Fn(usize, SimRun) -> T + Sync,
+) -> Result<Vec<T>, SimError> {
     run_each(specs, &AtomicUsize::new(0), specs.len(), progress, &trial)
 }
 
@@ -225,18 +241,19 @@ fn run_each<T: Send>(
     done: &AtomicUsize,
     total: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-    trial: &(impl Fn(SimRun) -> T + Sync),
+    trial: &(impl Fn(usize, SimRun) -> T + Sync),
 ) -> Result<Vec<T>, SimError> {
     specs
         .par_iter()
-        .map(|spec| {
+        .enumerate()
+        .map(|(k, spec)| {
             let run = SimRun::new(
                 &spec.pipeline.config,
                 spec.object.clone(),
                 (*spec.scenario).clone(),
                 spec.seed,
             )?;
-            let result = trial(run);
+            let result = trial(k, run);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             Ok(result)
         })

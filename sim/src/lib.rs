@@ -27,6 +27,7 @@ mod catalog;
 mod check;
 pub mod classes;
 mod error;
+pub mod faults;
 mod files;
 mod force_sensor;
 pub mod friction;
@@ -47,6 +48,7 @@ pub use catalog::Catalog;
 pub use check::{StartCheck, start_check};
 pub use classes::{check_catalog, class_average_instance, sample_instance};
 pub use error::SimError;
+pub use faults::{FaultKind, FaultSpec};
 pub use force_sensor::{SimForceSensor, SimForceSensorParams};
 pub use hand::{
     FingerDrive, HandLink, HandModel, JawModel, RobotiqModel, Side, SimHand, TorqueHandModel,

@@ -81,6 +81,8 @@ pub struct TraceRow {
     /// The pipeline's believed friction coefficient μ of finger 0 (NaN until an
     /// estimator has estimated it).
     pub believed_friction: f64,
+    /// A scheduled fault acts ([`crate::FaultSpec`]).
+    pub fault_active: bool,
 }
 
 /// What happened in a trial, scored against ground truth.
@@ -136,6 +138,9 @@ pub struct TrialOutcome {
     pub interventions: Interventions,
     /// Ticks in which a stage failed.
     pub faulted_ticks: u64,
+    /// Commands with a non-finite finger value that reached the hand (the
+    /// supervisor's NaN guard keeps this 0).
+    pub non_finite_commands: u64,
     /// The slip detector scored against the true stick→slip transitions
     /// (see [`crate::slip_score`]).
     pub slip_score: SlipScore,
@@ -261,6 +266,7 @@ impl SimRun {
         let (mut pipeline, hand, ports) = wire(actuator, spec, build, seed)?;
         let object = scenario.variation.apply(&object, seed);
         let mut world = World::new(object, hand, PHYSICS_STEP, ports)?;
+        world.inject_faults(&scenario.faults, seed);
         if let Some(clearance_m) = scenario.pregrasp_clearance_m {
             world.start_at_pregrasp(clearance_m);
             pipeline.sync_command_to_gripper(Time::ZERO)?;
@@ -480,7 +486,8 @@ impl SimRun {
     }
 
     fn tick_observed(&mut self, observe: Option<&mut TickObserver<'_>>) {
-        self.next_tick += self.pipeline.period();
+        // A slow-tick fault starts the next tick late (a missed deadline).
+        self.next_tick += self.pipeline.period() + self.world.tick_delay(self.now);
         let mut task = self.scenario.task_at(self.now);
         task.object_class = self.object_class;
         let truth = *self.world.truth();
@@ -536,6 +543,7 @@ impl SimRun {
                 rotation_rad: truth.rotation_rad,
                 mass_kg: truth.mass_kg,
                 believed_friction,
+                fault_active: truth.fault_active,
             });
         }
     }
@@ -596,6 +604,7 @@ impl SimRun {
             friction_static: object.friction_static,
             interventions: *self.pipeline.total_interventions(),
             faulted_ticks: self.faulted_ticks,
+            non_finite_commands: self.world.non_finite_commands(),
             slip_score: self.slip_scorer.score(),
             first_contact_peak_n: self.first_contact_peak_n,
             first_contact_settled_n: self.first_contact_settled_n,

@@ -1,6 +1,7 @@
 //! Scenario scripts: what the task asks, and how the arm and the world move, over time.
 
 use crate::error::SimError;
+use crate::faults::FaultSpec;
 use crate::files::InputFile;
 use crate::variation::TrialVariation;
 use crate::world::Drive;
@@ -114,6 +115,10 @@ pub struct Scenario {
     /// noise (default: [`TrialVariation::default`]).
     #[serde(default)]
     pub variation: TrialVariation,
+    /// Faults injected at the sensor and hand links or the control loop
+    /// (`[[faults]]`; none by default): see [`crate::faults`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultSpec>,
 }
 
 impl Scenario {
@@ -131,6 +136,7 @@ impl Scenario {
             ],
             pregrasp_clearance_m: None,
             variation: TrialVariation::default(),
+            faults: Vec::new(),
         }
     }
 
@@ -217,6 +223,19 @@ impl Scenario {
                     format!("{} is outside [-1000, 1000] N", p.push_force_n),
                 ));
             }
+        }
+        let total_s: f64 = self.phases.iter().map(|p| p.duration_s).sum();
+        for (i, f) in self.faults.iter().enumerate() {
+            f.validate(total_s).map_err(|(key, why)| {
+                (
+                    vec![
+                        KeySegment::Key("faults".into()),
+                        KeySegment::Index(i),
+                        KeySegment::Key(key.into()),
+                    ],
+                    why,
+                )
+            })?;
         }
         if let Some(c) = self.pregrasp_clearance_m
             && !(c.is_finite() && (0.0..=0.05).contains(&c))
@@ -384,6 +403,53 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("at least one phase"), "{e}");
+    }
+
+    #[test]
+    fn faults_parse_and_bad_ones_are_located() {
+        let base = "name = \"x\"\n[[phases]]\nkind = \"close\"\nduration_s = 3.0\n";
+        let ok = format!(
+            "{base}[[faults]]\nkind = \"latency\"\nstart_s = 1.0\nduration_s = 0.5\ndelay_s = 0.05\n"
+        );
+        let s = Scenario::from_toml(&ok, "s.toml").unwrap();
+        assert_eq!(s.faults.len(), 1);
+        assert_eq!(s.faults[0].delay_s, Some(0.05));
+        for (fault, line, key) in [
+            (
+                "kind = \"latency\"\nstart_s = 1.0\nduration_s = 0.5\n",
+                5,
+                "faults[0].delay_s",
+            ),
+            (
+                "kind = \"sensor_dropout\"\nstart_s = 1.0\nduration_s = 0.5\nsd_n = 1.0\n",
+                9,
+                "faults[0].sd_n",
+            ),
+            (
+                "kind = \"stuck_sensor\"\nstart_s = 5.0\nduration_s = 0.5\n",
+                7,
+                "faults[0].start_s",
+            ),
+            (
+                "kind = \"bias_drift\"\nstart_s = 1.0\nduration_s = -1.0\nrate_n_per_s = 1.0\n",
+                8,
+                "faults[0].duration_s",
+            ),
+        ] {
+            let text = format!("{base}[[faults]]\n{fault}");
+            let e = Scenario::from_toml(&text, "s.toml")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key), "{e}");
+            // A given value is located at its line; a missing one at its table's.
+            assert!(e.starts_with(&format!("s.toml:{line}:")), "{e}");
+        }
+        let text =
+            format!("{base}[[faults]]\nkind = \"gremlins\"\nstart_s = 1.0\nduration_s = 0.5\n");
+        let e = Scenario::from_toml(&text, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("gremlins"), "{e}");
     }
 
     #[test]

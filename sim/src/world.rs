@@ -46,6 +46,7 @@ mod step_state;
 mod torsion;
 
 use crate::error::SimError;
+use crate::faults::{FaultInjector, FaultSpec};
 use crate::friction::{FrictionLaw, PadShear, SkinShear};
 use crate::hand::{HandModel, Side};
 use crate::hertz::HertzContact;
@@ -130,6 +131,8 @@ pub struct Truth {
     pub broken: bool,
     /// The object slid out of the grasp.
     pub dropped: bool,
+    /// A scheduled fault acts ([`crate::FaultSpec`]).
+    pub fault_active: bool,
 }
 
 impl Truth {
@@ -249,6 +252,12 @@ pub struct World {
     truth: Truth,
     /// The contact state last published to the sensor (kept for renderers and tools).
     contacts: ContactState,
+    /// The scenario's faults at the sensor and hand links.
+    faults: FaultInjector,
+    /// The contact state as a faulted sensor link delivers it.
+    faulted_contacts: ContactState,
+    /// Commands with a non-finite finger value the hand received.
+    non_finite_commands: u64,
 }
 
 impl World {
@@ -337,6 +346,9 @@ impl World {
             skin,
             support,
             contacts: ContactState::new(n),
+            faults: FaultInjector::none(),
+            faulted_contacts: ContactState::new(n),
+            non_finite_commands: 0,
             truth: Truth {
                 fingers: n,
                 stuck: true,
@@ -346,6 +358,23 @@ impl World {
                 ..Truth::default()
             },
         })
+    }
+
+    /// Apply `faults` (a scenario's `[[faults]]`) at the sensor and hand links
+    /// from now on; `seed` seeds a noise burst. Allocates the buffers a latency
+    /// or lag needs.
+    pub fn inject_faults(&mut self, faults: &[FaultSpec], seed: u64) {
+        self.faults = FaultInjector::new(faults, self.n, self.hand.command_mode, seed);
+    }
+
+    /// How late a control tick due at `now` starts (a `slow_tick` fault).
+    pub fn tick_delay(&self, now: Time) -> Time {
+        self.faults.tick_delay(now)
+    }
+
+    /// Commands with a non-finite finger value that reached the hand so far.
+    pub fn non_finite_commands(&self) -> u64 {
+        self.non_finite_commands
     }
 
     /// A world with its links created, returning the far ends.

@@ -30,8 +30,10 @@
 //! while closing, f_0 = f̂_d = F̂_min(t) (the filter refines E as the jaws
 //! squeeze); at the start of the lift f_0 is frozen, so the steps δf, defined
 //! as fractions of f_0, scale with it; while lifting and holding f̂_d never
-//! falls below F̂_min(t) (the filter refines m, μ, τ from the lift). Without a
-//! belief (no class named) f_0 falls back to the released noise, as the paper.
+//! falls below F̂_min(t) (the filter refines m, μ, τ from the lift), so after
+//! the lift f̂_d only rises. α_s, the lower clamp of α_d, stays the released
+//! noise's f_0. Without a finite belief (no class named, or every estimate so
+//! far unholdable) f_0 falls back to the released noise, as the paper.
 //!
 //! Parameters, with units and defaults: [`ForceSearchParams`].
 //!
@@ -116,9 +118,16 @@ impl ForceSearchParams {
         }
     }
 
-    /// G3's step for slip metric `alpha` and finger travel `travel_mm` (eq 5, clamped and mapped).
+    /// G3's step for slip metric `alpha` and finger travel `travel_mm` (eq 5,
+    /// clamped and mapped), with α_s = f_0 as in the paper.
     pub fn g3_step_n(&self, f0: f64, alpha: f64, travel_mm: f64) -> f64 {
-        let (a_lo, a_hi) = (f0.min(self.alpha_max), self.alpha_max);
+        self.g3_step_with_floor_n(f0, f0, alpha, travel_mm)
+    }
+
+    /// [`Self::g3_step_n`] with the step's scale f_0 and the clamp's floor α_s
+    /// apart: a seeded f_0 scales the step, α_s stays the released noise's f_0.
+    pub fn g3_step_with_floor_n(&self, f0: f64, alpha_s: f64, alpha: f64, travel_mm: f64) -> f64 {
+        let (a_lo, a_hi) = (alpha_s.min(self.alpha_max), self.alpha_max);
         let (p_lo, p_hi) = (
             self.travel_min_mm,
             self.travel_max_mm.max(self.travel_min_mm),
@@ -222,7 +231,7 @@ impl ForceTarget for ForceSearch {
         let mut needs = vec![Requirement::Estimate(
             gentlegrip_core::Provision::ContactForce,
         )];
-        if self.params.f0_source == F0Source::MinimumGripForce {
+        if self.params.f0_source == F0Source::MinimumGripForce && self.params.method != Method::G1 {
             needs.push(Requirement::Estimate(
                 gentlegrip_core::Provision::MinimumGripForce,
             ));
@@ -271,7 +280,9 @@ impl State {
             }
             TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold => {}
         }
-        // The hybrid's seed: F̂_min while the estimator has one (G2 and G3 only).
+        // The hybrid's seed: F̂_min while the estimator has a finite one (G2
+        // and G3 only; an unholdable belief, F̂_min = ∞, seeds nothing and the
+        // last finite value stays).
         let seed = (p.f0_source == F0Source::MinimumGripForce && p.method != Method::G1)
             .then(|| estimates.belief.min_grip_force_n.get())
             .flatten()
@@ -282,9 +293,9 @@ impl State {
             self.f0_n = Some(f);
             self.f_d_n = f;
         }
-        let f0 = *self
-            .f0_n
-            .get_or_insert(self.noise.floor_or(p.f0_margin_n, p.f0_default_n));
+        // α_s, the released noise's f_0 (Algorithm 1), whatever seeds f_0.
+        let alpha_s = self.noise.floor_or(p.f0_margin_n, p.f0_default_n);
+        let f0 = *self.f0_n.get_or_insert(alpha_s);
         if self.start_pos_m.is_none() {
             self.start_pos_m = ctx.gripper.positions.first().copied();
             self.f_d_n = match p.method {
@@ -295,13 +306,13 @@ impl State {
         if p.method != Method::G1 {
             let searching = matches!(ctx.task.phase, TaskPhase::Lift | TaskPhase::Hold);
             let s = slip.first().copied().unwrap_or_default();
-            // Table 2's G2 rule: no new step while the force has not come below f̂_d.
-            let below = fz < self.f_d_n;
-            let g2_allows = p.method != Method::G2 || !p.g2_step_only_below_target || below;
             if let (true, Some(f)) = (searching, seed) {
                 // The belief, refined while lifting, is a floor under the search.
                 self.f_d_n = self.f_d_n.max(f);
             }
+            // Table 2's G2 rule: no new step while the force has not come below f̂_d.
+            let below = fz < self.f_d_n;
+            let g2_allows = p.method != Method::G2 || !p.g2_step_only_below_target || below;
             if searching && s.is_slipping() && g2_allows {
                 let step = match p.method {
                     Method::G2 => p.g2_step_fraction * f0,
@@ -312,7 +323,7 @@ impl State {
                             .first()
                             .zip(self.start_pos_m)
                             .map_or(0.0, |(now, start)| (now - start).abs() * 1e3);
-                        p.g3_step_n(f0, s.metric, travel_mm)
+                        p.g3_step_with_floor_n(f0, alpha_s, s.metric, travel_mm)
                     }
                 };
                 self.f_d_n += step;
@@ -491,9 +502,16 @@ mod tests {
             tick(&mut plain, TaskPhase::Grasp, 0.0, Some(3.0), false),
             0.1
         );
-        // Seeding makes F̂_min a requirement the pipeline checks.
+        // Seeding makes F̂_min a requirement the pipeline checks (not for G1).
         assert_eq!(seeded().requirements().len(), 2);
         assert_eq!(plain.requirements().len(), 1);
+        assert_eq!(g1.requirements().len(), 1);
+        // α_s stays the released noise's f_0: with f_0 = 2.5 N seeded, α_d still
+        // sizes the step (α_s = f_0 would clamp α_d to [1, 1]).
+        let p = ForceSearchParams::default();
+        let step = |alpha: f64| p.g3_step_with_floor_n(2.5, 0.1, alpha, 1.0);
+        assert!(step(0.8) > step(0.3), "{} {}", step(0.8), step(0.3));
+        assert_eq!(p.g3_step_n(2.5, 0.8, 1.0), p.g3_step_n(2.5, 0.3, 1.0));
     }
 
     #[test]

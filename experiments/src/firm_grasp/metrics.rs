@@ -175,7 +175,7 @@ pub struct Row {
 
 /// The mean of `values`' finite entries, NaN unless every entry is finite:
 /// an approach that estimates a property for some grasps only reports none.
-fn all_finite_mean(values: impl Iterator<Item = f64>) -> f64 {
+pub(crate) fn all_finite_mean(values: impl Iterator<Item = f64>) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for v in values {
         if !v.is_finite() {

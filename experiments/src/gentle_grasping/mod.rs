@@ -473,6 +473,7 @@ mod tests {
             friction_static: 0.5,
             interventions: Default::default(),
             faulted_ticks: 0,
+            non_finite_commands: 0,
             slip_score: Default::default(),
             first_contact_peak_n: f64::NAN,
             first_contact_settled_n: f64::NAN,

@@ -119,9 +119,9 @@ pub fn success_svg(r: &Report) -> String {
     )
 }
 
-/// Mean hold force of successful trials per object and arm, beside the least
-/// force that holds (the load-cell arms; G3 (magnetic) is left out: its
-/// command is a taxel mean, but its true jaw force is what is drawn).
+/// Mean true hold force per jaw of successful trials per object and arm
+/// (every arm: G3 (magnetic) commands taxel means, but its true jaw force is
+/// what is drawn), beside the least force that holds.
 pub fn hold_force_svg(r: &Report) -> String {
     let mut series = arm_series();
     series.push(("least force that holds", COLORS[5]));

@@ -34,8 +34,8 @@
 //! holds (eq 1 with the object's true properties); overload (their
 //! difference, successful trials); squeeze work and excess impulse (as
 //! `experiment firm-grasp`); the last commanded force against the true least
-//! force (absolute percentage error). Per object, the arms are compared with
-//! the two-sided Wilcoxon signed-rank test on the per-object success rates.
+//! force (absolute percentage error). Pairs of arms are compared with the
+//! two-sided Wilcoxon signed-rank test on their success rates, paired by object.
 
 mod files;
 mod text;
@@ -149,10 +149,16 @@ pub const ARMS: [Arm; 5] = [
     },
 ];
 
-/// The arm the hybrid is judged against, and the hybrid, by index in [`ARMS`].
+/// Index in [`ARMS`] of G3 on the magnetic fingertip.
+pub const MAGNETIC_ARM: usize = 0;
+/// Index in [`ARMS`] of the arm the hybrid is judged against: G3 on the same sensing.
 pub const BASELINE_ARM: usize = 1;
-/// The hybrid's index in [`ARMS`].
+/// Index in [`ARMS`] of G3 seeded by the class prior alone.
+pub const PRIOR_ARM: usize = 2;
+/// Index in [`ARMS`] of the hybrid.
 pub const HYBRID_ARM: usize = 3;
+/// Index in [`ARMS`] of the filter without the search.
+pub const FILTER_ARM: usize = 4;
 
 impl Arm {
     /// The overrides that make this arm from its preset.
@@ -242,7 +248,7 @@ impl TrialMetrics {
 
     /// |last command − F_min| / F_min, % (NaN without a command).
     pub fn force_ape_pct(&self) -> f64 {
-        100.0 * (self.final_target_n - self.min_force_n).abs() / self.min_force_n
+        crate::firm_grasp::metrics::ape(self.final_target_n, self.min_force_n)
     }
 }
 
@@ -255,7 +261,7 @@ pub struct Cell {
     pub broken: usize,
     /// Trials that dropped it.
     pub dropped: usize,
-    /// Mean hold force over successful trials, N.
+    /// Mean hold force over successful trials, N (NaN: none succeeded).
     pub hold_force_n: f64,
 }
 
@@ -289,16 +295,16 @@ pub struct ArmSummary {
     pub broken_trials: usize,
     /// Trials that dropped one.
     pub dropped_trials: usize,
-    /// Mean hold force over successful trials, N.
+    /// Mean hold force over successful trials, N (NaN: none succeeded).
     pub hold_force_n: f64,
-    /// Mean overload over successful trials, N.
+    /// Mean overload over successful trials, N (NaN: none succeeded).
     pub overload_n: f64,
     /// Mean squeeze work, mJ.
     pub work_mj: f64,
     /// Mean excess impulse, N s.
     pub impulse_n_s: f64,
     /// Mean absolute percentage error of the last command against F_min, %
-    /// (NaN for an arm that commands a taxel mean).
+    /// (NaN for an arm that commands a taxel mean, or if a trial commanded no force).
     pub force_mape_pct: f64,
     /// Mean slip-flagged ticks per trial after the lift began.
     pub slip_ticks: f64,
@@ -324,7 +330,9 @@ pub struct Report {
     pub rows: Vec<ObjectRow>,
     /// Per arm.
     pub summary: Vec<ArmSummary>,
-    /// The hybrid and its ablations against the G3 baseline on the same sensing.
+    /// Paired comparisons: G3 + prior and the hybrid against G3 on the same
+    /// sensing, the hybrid against G3 on the magnetic fingertip and against
+    /// the filter alone.
     pub comparisons: Vec<Comparison>,
     /// Trials per object and arm.
     pub trials: u64,
@@ -363,7 +371,7 @@ fn summary(arm: usize, metrics: &[TrialMetrics], rows: &[ObjectRow]) -> ArmSumma
         work_mj: finite_mean(mine.iter().map(|t| t.work_mj)),
         impulse_n_s: finite_mean(mine.iter().map(|t| t.impulse_n_s)),
         force_mape_pct: if ARMS[arm].commands_jaw_force {
-            finite_mean(mine.iter().map(|t| t.force_ape_pct()))
+            crate::firm_grasp::metrics::all_finite_mean(mine.iter().map(|t| t.force_ape_pct()))
         } else {
             f64::NAN
         },
@@ -406,15 +414,14 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
     let (results, wall_s) = crate::trials::run_trials_timed(&specs, progress, |outcome, trace| {
         TrialMetrics::of(0, &outcome, &trace, lift_start_s)
     })?;
-    // Results come in `specs` order; a trial's arm is the pipeline it ran.
-    let metrics: Vec<TrialMetrics> = specs
-        .iter()
-        .zip(results)
-        .map(|(spec, m)| TrialMetrics {
-            arm: sources
-                .iter()
-                .position(|s| Arc::ptr_eq(s, &spec.pipeline))
-                .unwrap_or(0),
+    // Results come in `specs` order, the grid's arm × object × trial: a
+    // trial's arm is its index over the trials of one arm.
+    let per_arm = (objects.len() as u64 * opts.trials).max(1) as usize;
+    let metrics: Vec<TrialMetrics> = results
+        .into_iter()
+        .enumerate()
+        .map(|(i, m)| TrialMetrics {
+            arm: i / per_arm,
             ..m
         })
         .collect();
@@ -444,10 +451,10 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
         .map(|a| summary(a, &metrics, &rows))
         .collect();
     let comparisons = vec![
-        compare(&rows, BASELINE_ARM, 2),
+        compare(&rows, BASELINE_ARM, PRIOR_ARM),
         compare(&rows, BASELINE_ARM, HYBRID_ARM),
-        compare(&rows, 0, HYBRID_ARM),
-        compare(&rows, 4, HYBRID_ARM),
+        compare(&rows, MAGNETIC_ARM, HYBRID_ARM),
+        compare(&rows, FILTER_ARM, HYBRID_ARM),
     ];
     let mut report = Report {
         rows,

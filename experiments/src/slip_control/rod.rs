@@ -47,6 +47,7 @@ pub fn held_still(duration_s: f64) -> Scenario {
         phases: vec![phase(PhaseKind::Close, duration_s, 0.0)],
         pregrasp_clearance_m: Some(0.002),
         variation: TrialVariation::default(),
+        faults: Vec::new(),
     }
 }
 
@@ -62,6 +63,7 @@ pub fn arm_rising(duration_s: f64) -> Scenario {
         ],
         pregrasp_clearance_m: Some(0.002),
         variation: TrialVariation::default(),
+        faults: Vec::new(),
     }
 }
 
@@ -77,5 +79,6 @@ pub fn slip_control(hold_s: f64) -> Scenario {
         ],
         pregrasp_clearance_m: Some(0.002),
         variation: TrialVariation::default(),
+        faults: Vec::new(),
     }
 }

@@ -64,7 +64,8 @@ gentlegrip_core::params! {
         /// image) or `"true"` (the true positions).
         pub markers: MarkerSource = MarkerSource::Tracked => text("tracked"),
         /// Rate of a load cell behind each gel measuring the jaw's normal force
-        /// F_load (paper 003: bending-beam load cells at 250 Hz); 0: none. With
+        /// F_load (paper 003: bending-beam load cells at 250 Hz; the shear too
+        /// with `load_cell_shear`); 0: none. With
         /// one the sensor samples at this rate, the force in one taxel per
         /// finger, and renders a new image only at the camera's `rate_hz`.
         pub load_cell_rate_hz: f64 = 0.0 => float("Hz", 0.0, 10_000.0),

@@ -1,8 +1,9 @@
 //! The simulated GelSight Mini as a pipeline sensor (`sim_gelsight`): at 25 Hz
 //! it renders each finger's frame from the simulator's contact state, runs the
 //! marker tracker on it, and hands the pipeline the RGB images and the markers.
-//! With a load cell (paper 003) it samples the jaw's normal force at the load
-//! cell's rate and renders a new image at each of the camera's instants
+//! With a load cell (paper 003) it samples the jaw's normal force (and, with
+//! `load_cell_shear`, the shear: a three-axis cell) at the load cell's rate
+//! and renders a new image at each of the camera's instants
 //! ([`gentlegrip_core::TactileFrame::image_stamp`] says when).
 
 use crate::frame_tracker::FrameTracker;
@@ -62,6 +63,11 @@ impl SensorParams for GelSightModel {
                 "load_cell_rate_hz {} is below the camera's rate_hz {}: the load cell sets the sample rate, so it must be at least the camera's",
                 self.load_cell_rate_hz, self.rate_hz
             )));
+        }
+        if self.load_cell_shear && !self.has_load_cell() {
+            return Err(ParamsError::Invalid(
+                "load_cell_shear needs a load cell: set load_cell_rate_hz".into(),
+            ));
         }
         Ok(Box::new(SimGelSight::new(self.clone())))
     }

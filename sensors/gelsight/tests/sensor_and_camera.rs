@@ -156,6 +156,18 @@ fn a_three_axis_load_cell_reads_the_shear_as_well() {
             assert!((f.z - contact.normal_force_n).abs() < 1e-12);
         }
     }
+    // The shear of no load cell is a mistake, refused when built.
+    let nothing = GelSightModel {
+        load_cell_shear: true,
+        ..GelSightModel::default()
+    };
+    let e = gentlegrip_core::SensorParams::build(
+        &nothing,
+        &gentlegrip_core::BuildContext::new(&gentlegrip_core::FileBase::WorkingDir),
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("load_cell_shear"), "{e}");
 }
 
 #[test]

@@ -10,13 +10,24 @@ impl World {
     /// and the limits. First in the step, so the fingers move under this tick's command.
     pub(super) fn read_command(&mut self, s: &StepState) {
         let latest = self.ports.commands.latest(s.now);
-        if latest.ever_received && latest.item.value.mode == self.hand.command_mode {
-            let cmd = &latest.item.value;
-            if self.command_stamp != Some(latest.item.stamp) {
+        // A dropping link hands over no command; a lagging one an older command.
+        if self.faults.commands_dropped(s.now) {
+            return;
+        }
+        let (mut ever, mut stamp, mut cmd) =
+            (latest.ever_received, latest.item.stamp, &latest.item.value);
+        if let Some(old) = self.faults.lagged_command(s.now, ever, stamp, cmd) {
+            (ever, stamp, cmd) = (old.ever_received, old.stamp, &old.value);
+        }
+        if ever && cmd.mode == self.hand.command_mode {
+            if self.command_stamp != Some(stamp) {
                 // A new command: the limit report starts afresh (it covers the steps
                 // since the pipeline last commanded, so no limiting between ticks is missed).
-                self.command_stamp = Some(latest.item.stamp);
+                self.command_stamp = Some(stamp);
                 self.limited_since_command = false;
+                if cmd.fingers.iter().any(|v| !v.is_finite()) {
+                    self.non_finite_commands += 1;
+                }
             }
             for (c, v) in self.command.iter_mut().zip(&cmd.fingers) {
                 *c = *v;
@@ -41,6 +52,11 @@ impl World {
     /// whether the force limit held one back. Before the contacts are solved: the
     /// contacts of this step follow from where the fingers end up.
     pub(super) fn drive_fingers(&mut self, s: &mut StepState) {
+        if self.faults.stalled(s.now) {
+            // A stalled drive: the fingers stay where they are.
+            self.finger_speed_m_per_s = [0.0; gentlegrip_core::MAX_FINGERS];
+            return;
+        }
         // A dropped object is gone: nothing stalls, limits or pushes back on the fingers.
         s.limit_n = if s.held {
             self.force_limit_n

@@ -39,6 +39,7 @@ impl World {
             in_contact: s.touching,
             broken: s.broken,
             dropped: s.dropped,
+            fault_active: self.faults.any_active(s.now),
         };
     }
 
@@ -84,7 +85,16 @@ impl World {
                 c.thermal_effusivity = effusivity;
             }
         }
-        let state = &self.contacts;
+        let state = if self.faults.is_empty() {
+            &self.contacts
+        } else {
+            // The sensor link's faults act on a copy: `contacts` stays the truth.
+            self.faulted_contacts.copy_from(&self.contacts);
+            if !self.faults.sensor(s.now, &mut self.faulted_contacts) {
+                return;
+            }
+            &self.faulted_contacts
+        };
         self.ports
             .contacts
             .publish_with(s.now, |out| out.copy_from(state));
