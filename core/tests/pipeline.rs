@@ -13,6 +13,10 @@ fn build(text: &str) -> Pipeline {
         .expect("pipeline builds")
 }
 
+/// The runner tests measure wall time: one at a time, so the CPU-load test's
+/// busy threads do not starve another's loop.
+static RUNNER_TESTS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn ms(t: u64) -> Time {
     Time::from_millis(t)
 }
@@ -149,6 +153,7 @@ fn slip_raises_the_target() {
 
 #[test]
 fn runner_ticks_at_rate_and_stops_cleanly() {
+    let _one_at_a_time = RUNNER_TESTS.lock().unwrap_or_else(|e| e.into_inner());
     let p = build(BASE);
     let (mut tx, rx) = gentlegrip_core::handoff::handoff(TaskContext::default());
     tx.publish(Time::ZERO, TaskContext::in_phase(TaskPhase::Grasp));
@@ -164,6 +169,7 @@ fn runner_ticks_at_rate_and_stops_cleanly() {
 
 #[test]
 fn runner_counts_deadline_misses() {
+    let _one_at_a_time = RUNNER_TESTS.lock().unwrap_or_else(|e| e.into_inner());
     // A target that takes 3 ms per tick cannot keep a 1 kHz loop: every tick overruns.
     let text = BASE
         .replace("control_rate_hz = 100.0", "control_rate_hz = 1000.0")
@@ -264,4 +270,63 @@ fn rates_the_supervisor_cannot_keep_safe_are_refused_with_the_reason() {
         "{e}"
     );
     assert!(builder(50.0, tick_only, patient).is_ok());
+}
+
+#[test]
+fn runner_under_cpu_load_counts_misses_skips_missed_slots_and_stops_cleanly() {
+    let _one_at_a_time = RUNNER_TESTS.lock().unwrap_or_else(|e| e.into_inner());
+    // Busy threads, twice the cores, compete with the loop for the CPU while a
+    // 1 kHz pipeline whose target takes 3 ms overruns every tick.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let hogs: Vec<_> = (0..2 * cores)
+        .map(|_| {
+            let stop = std::sync::Arc::clone(&stop);
+            std::thread::spawn(move || {
+                let mut x = 0u64;
+                while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+                }
+            })
+        })
+        .collect();
+    let text = BASE
+        .replace("control_rate_hz = 100.0", "control_rate_hz = 1000.0")
+        .replace(
+            "type = \"test_step_target\"",
+            "type = \"test_step_target\"\ndelay_us = 3000",
+        );
+    let sent: Sent = Default::default();
+    let mut resources = Resources::new();
+    resources.insert(sent.clone());
+    let p = PipelineConfig::from_toml(&text, "<test>")
+        .unwrap()
+        .build(&mut resources)
+        .unwrap();
+    let (_tx, rx) = gentlegrip_core::handoff::handoff(TaskContext::in_phase(TaskPhase::Grasp));
+    let started = std::time::Instant::now();
+    let runner = FixedRateRunner::spawn(p, rx).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    let (p, report) = runner.stop();
+    let wall_ms = started.elapsed().as_secs_f64() * 1e3;
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    for h in hogs {
+        h.join().unwrap();
+    }
+    // Counted: every tick overran; no burst to catch up: at most one tick per
+    // 3 ms of wall time (the target's own delay), not one per missed 1 ms slot.
+    assert!(report.ticks >= 1, "{report:?}");
+    assert_eq!(report.deadline_misses, report.ticks, "{report:?}");
+    assert!(
+        (report.ticks as f64) <= wall_ms / 3.0 + 1.0,
+        "{report:?} in {wall_ms} ms"
+    );
+    assert_eq!(p.ticks(), report.ticks);
+    assert_eq!(report.faulted_ticks, 0);
+    // Stopped, the gripper holds the last command the supervisor let through.
+    let last = sent.lock().unwrap().clone();
+    assert!(
+        !last.is_empty() && last.iter().all(|f| f.is_finite()),
+        "{last:?}"
+    );
 }

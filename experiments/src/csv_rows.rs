@@ -4,9 +4,11 @@
 //! one field.
 //!
 //! Numbers are written as Rust's `Display` writes them (`1`, `0.5`,
-//! `0.00003516353926669979`, `NaN`), the tables' format since they were first
+//! `0.00003516353926669979`), the tables' format since they were first
 //! written: put `#[serde(serialize_with = "display")]` on every float field
-//! (the `csv` crate's own float format would write `1.0` and `3.5e-5`).
+//! (the `csv` crate's own float format would write `1.0` and `3.5e-5`). A
+//! value that is not a number (NaN, ±inf: "none", "not measured") is an empty
+//! cell, so no table holds a token a spreadsheet or a CSV reader chokes on.
 
 use crate::error::{ExperimentError, Result};
 use serde::{Serialize, Serializer};
@@ -14,9 +16,14 @@ use std::fmt::Display;
 use std::io::Write;
 use std::path::Path;
 
-/// Serialise a value as its `Display` text: for `#[serde(serialize_with)]`.
+/// Serialise a value as its `Display` text, a non-finite number as an empty
+/// cell: for `#[serde(serialize_with)]`.
 pub fn display<T: Display, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
-    s.collect_str(value)
+    let text = value.to_string();
+    match text.as_str() {
+        "NaN" | "inf" | "-inf" => s.serialize_str(""),
+        _ => s.serialize_str(&text),
+    }
 }
 
 /// A CSV table written one row at a time to `W`; the header comes from the first
@@ -107,15 +114,21 @@ mod tests {
                 mass_kg: f64::NAN,
                 lifted: false,
             },
+            Row {
+                object: "w",
+                mass_kg: f64::NEG_INFINITY,
+                lifted: false,
+            },
         ])
         .unwrap();
         assert_eq!(
             text,
-            "object,mass_kg,lifted\n\"a,\"\"b\"\"\nc\",0.5,true\nx,1,false\ny,0.000035,false\nz,NaN,false\n"
+            "object,mass_kg,lifted\n\"a,\"\"b\"\"\nc\",0.5,true\nx,1,false\ny,0.000035,false\nz,,false\nw,,false\n"
         );
         let mut r = csv::Reader::from_reader(text.as_bytes());
         let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
-        assert_eq!(rows.len(), 4);
+        assert_eq!(rows.len(), 5);
+        assert_eq!(&rows[3][1], "", "no value: an empty cell");
         assert_eq!(&rows[0][0], name);
     }
 }

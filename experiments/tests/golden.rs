@@ -14,6 +14,7 @@ use gentlegrip_lstm_slip_material::train::TrainSettings;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
+mod common;
 #[path = "golden/compare.rs"]
 mod compare;
 use compare::{check_csv, check_json, scratch};
@@ -56,6 +57,7 @@ fn gentle_grasping_reports_as_before() {
     check_json("gentle-grasping", &read_json(&out.join("report.json")));
     check_csv("gentle-grasping-objects", &out.join("objects.csv"));
     check_csv("gentle-grasping-trials", &out.join("trials.csv"));
+    assert!(common::assert_no_non_finite(&out) >= 3);
 }
 
 #[test]
@@ -65,6 +67,7 @@ fn deformable_com_reports_as_before() {
     check_json("deformable-com", &read_json(&out.join("report.json")));
     check_csv("deformable-com-objects", &out.join("objects.csv"));
     check_csv("deformable-com-trials", &out.join("trials.csv"));
+    assert!(common::assert_no_non_finite(&out) >= 3);
 }
 
 #[test]
@@ -82,6 +85,7 @@ fn multi_finger_reports_as_before() {
         .unwrap();
     let report = e.run(&values, &no_progress).unwrap();
     check_json("multi-finger", &read_json(&out.join("report.json")));
+    assert!(common::assert_no_non_finite(&out) >= 1);
     let typed = report
         .as_any()
         .downcast_ref::<multi_finger::Report>()

@@ -256,34 +256,48 @@ pub struct CsvRow<'a> {
     /// Its class.
     pub class: &'a str,
     /// Commanded force per jaw at the end, N.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub force_n: f64,
     /// True F_min per jaw, N.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub true_min_force_n: f64,
     /// Believed E, Pa.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub elastic_modulus_pa: f64,
     /// True E, Pa.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub true_elastic_modulus_pa: f64,
     /// Believed m, kg.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub mass_kg: f64,
     /// True m, kg.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub true_mass_kg: f64,
     /// Believed μ.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub friction: f64,
     /// True μ.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub true_friction: f64,
     /// Believed τ, Pa.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub shear_strength_pa: f64,
     /// True τ, Pa.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub true_shear_strength_pa: f64,
     /// f_g − F_min, N.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub hold_excess_n: f64,
     /// Squeeze work, J.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub squeeze_work_j: f64,
     /// Excess impulse, N s.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub excess_impulse_n_s: f64,
     /// Success.
     pub success: bool,
     /// Permanent indentation, m.
+    #[serde(serialize_with = "crate::csv_rows::display")]
     pub permanent_indentation_m: f64,
 }
 

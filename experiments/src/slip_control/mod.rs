@@ -218,6 +218,15 @@ pub fn scripts() -> [(&'static str, PositionScript); 3] {
 
 /// Run the experiment.
 pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
+    // The ranges the options declare, checked before anything runs (a data run
+    // shorter than 3 s leaves the arm-rising script no time to rise).
+    for (name, value) in [
+        ("friction", opts.friction),
+        ("collect_s", opts.collect_s),
+        ("hold_s", opts.hold_s),
+    ] {
+        crate::options::check_named(&OPTIONS, name, value, &value)?;
+    }
     let mut out = opts.out.as_deref().map(OutDir::create).transpose()?;
     let preset = crate::presets::get("gelsight-slip-lqr")?.config()?;
     let rod = metal_rod(opts.friction);

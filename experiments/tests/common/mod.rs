@@ -67,3 +67,55 @@ pub fn random_text(rng: &mut Rng, n: usize) -> String {
     let bytes: Vec<u8> = (0..n).map(|_| (rng.next() & 0xFF) as u8).collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
+
+/// Panic if any CSV or JSON file under `dir` (recursively) holds a value
+/// that is not a number — a CSV cell `NaN`, `inf` or `-inf`, or a JSON
+/// token `NaN` / `Infinity` (issue 16, item 1: no report or table carries
+/// one; "no value" is an empty cell or `null`). Returns the files scanned.
+pub fn assert_no_non_finite(dir: &std::path::Path) -> usize {
+    let mut scanned = 0;
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+            let text = match ext {
+                "csv" | "json" => std::fs::read_to_string(&path).unwrap(),
+                _ => continue,
+            };
+            scanned += 1;
+            if ext == "csv" {
+                let mut r = csv::ReaderBuilder::new()
+                    .has_headers(false)
+                    .flexible(true)
+                    .from_reader(text.as_bytes());
+                for (row, record) in r.records().enumerate() {
+                    let record = record.unwrap();
+                    for (col, cell) in record.iter().enumerate() {
+                        let bad = matches!(
+                            cell.trim(),
+                            "NaN" | "nan" | "inf" | "-inf" | "Infinity" | "-Infinity"
+                        );
+                        assert!(
+                            !bad,
+                            "{}:{}: column {}: `{cell}`",
+                            path.display(),
+                            row + 1,
+                            col + 1
+                        );
+                    }
+                }
+            } else {
+                // Strict JSON has no NaN or Infinity: a file that parses holds none.
+                if let Err(e) = serde_json::from_str::<serde_json::Value>(&text) {
+                    panic!("{}: not strict JSON: {e}", path.display());
+                }
+            }
+        }
+    }
+    scanned
+}
