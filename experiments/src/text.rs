@@ -10,6 +10,15 @@ pub fn pm(v: (f64, f64), digits: usize) -> String {
     }
 }
 
+/// A number with `digits` decimals, or "–" when it is not a number (no value).
+pub fn num(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
 /// A share 0–1 as a whole percentage ("37%"), or "–" when it is not a number.
 pub fn pct(v: f64) -> String {
     if v.is_finite() {

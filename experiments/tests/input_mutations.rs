@@ -184,3 +184,71 @@ fn every_input_kind_gives_a_typed_error_or_a_valid_value() {
         eprintln!("{}: {loaded} loaded, {refused} refused", kind.name);
     }
 }
+
+/// One random edit of `bytes`: truncated, bytes flipped, or noise inserted.
+fn mutate_bytes(bytes: &[u8], rng: &mut Rng) -> Vec<u8> {
+    let mut out = bytes.to_vec();
+    let at = rng.below(out.len());
+    match rng.below(3) {
+        0 => out.truncate(at),
+        1 => {
+            for _ in 0..1 + rng.below(16) {
+                let i = rng.below(out.len());
+                out[i] ^= (rng.next() & 0xFF) as u8 | 1;
+            }
+        }
+        _ => {
+            let noise: Vec<u8> = (0..1 + rng.below(64))
+                .map(|_| (rng.next() & 0xFF) as u8)
+                .collect();
+            out.splice(at..at, noise);
+        }
+    }
+    out
+}
+
+#[test]
+fn corrupted_weights_files_give_a_typed_error_or_load() {
+    let read = |p: &str| std::fs::read(root().join(p)).unwrap();
+    let psi_header =
+        gentlegrip_visuotactile::file::parse_header(&read("models/firm-grasp-psi.json")).unwrap();
+    let psi = read("models/firm-grasp-psi.bpk");
+    let lstm_header =
+        gentlegrip_slip_severity::train::parse_header(&read("models/lsds-severity.json")).unwrap();
+    let lstm = read("models/lsds-severity.bpk");
+    // The committed files load as they are.
+    assert!(gentlegrip_visuotactile::Trained::from_bytes(&psi_header, psi.clone(), "psi").is_ok());
+    assert!(
+        gentlegrip_slip_severity::train::Trained::from_bytes(&lstm_header, lstm.clone(), "lstm")
+            .is_ok()
+    );
+    let mut rng = Rng(0xB9C);
+    let (mut loaded, mut refused) = (0, 0);
+    for round in 0..30 {
+        let name = format!("corrupt {round}");
+        let a = gentlegrip_visuotactile::Trained::from_bytes(
+            &psi_header,
+            mutate_bytes(&psi, &mut rng),
+            &name,
+        );
+        let b = gentlegrip_slip_severity::train::Trained::from_bytes(
+            &lstm_header,
+            mutate_bytes(&lstm, &mut rng),
+            &name,
+        );
+        for ok in [a.is_ok(), b.is_ok()] {
+            if ok {
+                loaded += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        if let Err(e) = a {
+            assert!(
+                e.to_string().contains(&name),
+                "the error names the file: {e}"
+            );
+        }
+    }
+    assert!(refused > 0, "{loaded} loaded, {refused} refused");
+}

@@ -105,8 +105,18 @@ impl PhysicalRange {
         if self.allows(v) {
             Ok(())
         } else {
-            Err((key, format!("{v} is outside {}", self.text())))
+            Err((key, format!("{} is outside {}", shown(v), self.text())))
         }
+    }
+}
+
+/// A value as a message shows it: plain in [1e-4, 1e6), else scientific
+/// (`1e308`, not 309 digits).
+fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 

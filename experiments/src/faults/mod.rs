@@ -28,17 +28,16 @@ pub use text::text;
 
 use crate::csv_rows::display;
 use crate::error::Result;
-use crate::experiment::{Progress, ProgressFn};
+use crate::experiment::ProgressFn;
 use crate::options::OptionValues;
 use crate::sim_options::SEED_SPEC;
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_core::{Interventions, Time};
-use gentlegrip_sim::batch::{PipelineSource, TrialSpec, run_trials_indexed, trial_seed};
+use gentlegrip_sim::batch::{PipelineSource, TrialSpec, trial_seed};
 use gentlegrip_sim::{Catalog, FaultKind, FaultSpec, ObjectSpec, Scenario, SimRun};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::Instant;
 
 /// Seeds per cell by default.
 pub const DEFAULT_SEEDS: u64 = 2;
@@ -474,18 +473,8 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
             }
         }
     }
-    let started = Instant::now();
-    let report = |done: usize, total: usize| {
-        progress(Progress {
-            done: done as u64,
-            total: total as u64,
-            label: "trials",
-            detail: "",
-        });
-    };
-    report(0, specs.len());
     // A trial finds its preset and fault by its index: specs and labels line up.
-    let results = run_trials_indexed(&specs, &report, |k, run| {
+    let (results, wall_s) = crate::trials::run_trials_indexed_timed(&specs, progress, |k, run| {
         let (preset, fault) = labels[k];
         trial(
             run,
@@ -494,7 +483,6 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
             specs[k].pipeline.config.supervisor.max_force_n,
         )
     })?;
-    let wall_s = started.elapsed().as_secs_f64();
     let mut cells = Vec::new();
     for (name, _) in &sources {
         for (fault, _) in &faults {

@@ -2,15 +2,8 @@
 //! that dropped or broke more than without the fault.
 
 use super::Report;
+use crate::text::num;
 use std::fmt::Write as _;
-
-fn num(x: f64, digits: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.digits$}")
-    } else {
-        "–".into()
-    }
-}
 
 /// The summary table and the cells worth a look.
 pub fn text(r: &Report) -> String {

@@ -2,15 +2,8 @@
 
 use super::Report;
 use super::metrics::PAPER_TABLE_1;
+use crate::text::num as cell;
 use std::fmt::Write as _;
-
-fn cell(x: f64, digits: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.digits$}")
-    } else {
-        "–".into()
-    }
-}
 
 /// Table 1 with the paper's figures beside ours.
 pub fn text(r: &Report) -> String {

@@ -1,15 +1,8 @@
 //! The report as text: the arms' summary, the paired tests, the per-object table.
 
 use super::{ARMS, Report};
+use crate::text::num;
 use std::fmt::Write as _;
-
-fn num(x: f64, digits: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.digits$}")
-    } else {
-        "–".into()
-    }
-}
 
 /// The summary per arm, the Wilcoxon tests and the success rate per object.
 pub fn text(r: &Report) -> String {
