@@ -92,13 +92,21 @@ impl Norm {
     }
 }
 
+/// e^x to about 2 ulp, branch-free so the loops over it vectorise (libm's
+/// `expf` is a call the compiler cannot vectorise: it was most of the time
+/// of the softmax and the GELU).
+#[inline(always)]
+fn fast_exp(x: f32) -> f32 {
+    gentlegrip_lstm_step::kernels::exp::<false>(x)
+}
+
 /// erf(x) within 1.5e-7 (Abramowitz & Stegun 7.1.26).
 fn erf(x: f32) -> f32 {
     let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
     let poly = t
         * (0.254_829_6
             + t * (-0.284_496_74 + t * (1.421_413_7 + t * (-1.453_152_1 + t * 1.061_405_4))));
-    let y = 1.0 - poly * (-x * x).exp();
+    let y = 1.0 - poly * fast_exp(-x * x);
     if x < 0.0 { -y } else { y }
 }
 
@@ -360,7 +368,7 @@ impl VitForward {
                 }
                 let mut sum = 0.0;
                 for v in row.iter_mut() {
-                    *v = (*v - max).exp();
+                    *v = fast_exp(*v - max);
                     sum += *v;
                 }
                 for v in row.iter_mut() {

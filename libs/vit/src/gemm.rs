@@ -8,7 +8,9 @@
 /// Rows of a register tile under AVX2 (4 × 32 floats: 16 of its 16 vector registers)
 /// and portably.
 const TILE_ROWS: usize = 4;
-/// Rows of a register tile under AVX-512 (8 × 32 floats: 16 of its 32 registers).
+/// Rows of a register tile under AVX-512 (8 × 32 floats: 16 of its 32
+/// registers, written with intrinsics: the compiler's own vectorisation of the
+/// generic tile reached about 30 GFLOPS).
 const TILE_ROWS_512: usize = 8;
 /// Outputs of a register tile.
 const TILE_COLS: usize = 32;
@@ -112,10 +114,105 @@ fn gemm_avx2_fma(x: &[f32], w: &[f32], y: &mut [f32], rows: usize, k: usize, n: 
     gemm::<true, TILE_ROWS>(x, w, y, rows, k, n);
 }
 
+/// y ← y + X W over the rows `rows` and columns `cols` of y, inner values
+/// `ks`: the edges the register tiles leave.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the three ranges and the matrices' shapes
+fn edge<const FMA: bool>(
+    x: &[f32],
+    w: &[f32],
+    y: &mut [f32],
+    k: usize,
+    n: usize,
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+    ks: std::ops::Range<usize>,
+) {
+    if cols.is_empty() {
+        return;
+    }
+    for r in rows {
+        for i in ks.clone() {
+            let xv = x[r * k + i];
+            let wrow = &w[i * n + cols.start..i * n + cols.end];
+            for (yv, wv) in y[r * n + cols.start..r * n + cols.end].iter_mut().zip(wrow) {
+                *yv = madd::<FMA>(xv, *wv, *yv);
+            }
+        }
+    }
+}
+
+/// One 8 × 32 tile of y (rows r0.., columns c0..) over the inner values
+/// `ks`, in sixteen AVX-512 registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[allow(clippy::too_many_arguments)] // the matrices, their shapes and the tile's place
+fn tile_avx512(
+    x: &[f32],
+    w: &[f32],
+    y: &mut [f32],
+    k: usize,
+    n: usize,
+    r0: usize,
+    c0: usize,
+    ks: std::ops::Range<usize>,
+) {
+    use std::arch::x86_64::{_mm512_fmadd_ps, _mm512_loadu_ps, _mm512_set1_ps, _mm512_storeu_ps};
+    const R: usize = TILE_ROWS_512;
+    let mut acc = [[std::arch::x86_64::_mm512_setzero_ps(); 2]; R];
+    for (r, a) in acc.iter_mut().enumerate() {
+        let row = &y[(r0 + r) * n + c0..][..TILE_COLS];
+        // SAFETY: `row` holds 32 floats: two loads of 16.
+        unsafe {
+            a[0] = _mm512_loadu_ps(row.as_ptr());
+            a[1] = _mm512_loadu_ps(row[16..].as_ptr());
+        }
+    }
+    for i in ks {
+        let wrow = &w[i * n + c0..][..TILE_COLS];
+        // SAFETY: `wrow` holds 32 floats: two loads of 16.
+        let (w0, w1) = unsafe {
+            (
+                _mm512_loadu_ps(wrow.as_ptr()),
+                _mm512_loadu_ps(wrow[16..].as_ptr()),
+            )
+        };
+        for (r, a) in acc.iter_mut().enumerate() {
+            let xv = _mm512_set1_ps(x[(r0 + r) * k + i]);
+            a[0] = _mm512_fmadd_ps(xv, w0, a[0]);
+            a[1] = _mm512_fmadd_ps(xv, w1, a[1]);
+        }
+    }
+    for (r, a) in acc.iter().enumerate() {
+        let row = &mut y[(r0 + r) * n + c0..][..TILE_COLS];
+        // SAFETY: `row` holds 32 floats: two stores of 16.
+        unsafe {
+            _mm512_storeu_ps(row.as_mut_ptr(), a[0]);
+            _mm512_storeu_ps(row[16..].as_mut_ptr(), a[1]);
+        }
+    }
+}
+
+/// The product with 8 × 32 AVX-512 register tiles and FMA edges.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
 fn gemm_avx512(x: &[f32], w: &[f32], y: &mut [f32], rows: usize, k: usize, n: usize) {
-    gemm::<true, TILE_ROWS_512>(x, w, y, rows, k, n);
+    let (full_rows, full_cols) = (
+        rows / TILE_ROWS_512 * TILE_ROWS_512,
+        n / TILE_COLS * TILE_COLS,
+    );
+    let mut k0 = 0;
+    while k0 < k {
+        let ks = k0..k0 + K_BLOCK.min(k - k0);
+        for r0 in (0..full_rows).step_by(TILE_ROWS_512) {
+            for c0 in (0..full_cols).step_by(TILE_COLS) {
+                tile_avx512(x, w, y, k, n, r0, c0, ks.clone());
+            }
+        }
+        edge::<true>(x, w, y, k, n, 0..full_rows, full_cols..n, ks.clone());
+        edge::<true>(x, w, y, k, n, full_rows..rows, 0..n, ks.clone());
+        k0 = ks.end;
+    }
 }
 
 /// y ← y + X W on `kernel` (X [rows][k], W [k][n], y [rows][n]); the slices
