@@ -263,6 +263,13 @@ impl<T> History<T> {
     }
 }
 
+/// The contact state a stuck sensor repeats, and whether it was taken yet.
+#[derive(Debug, Clone)]
+struct Frozen {
+    state: ContactState,
+    taken: bool,
+}
+
 /// The newest command as the hand would have taken it: ever received, its stamp, its value.
 #[derive(Debug, Clone)]
 pub(crate) struct SeenCommand {
@@ -276,8 +283,9 @@ pub(crate) struct SeenCommand {
 pub(crate) struct FaultInjector {
     faults: Vec<FaultSpec>,
     rng: ChaCha8Rng,
-    /// Per fault, the contact state a stuck sensor repeats (taken at its start).
-    stuck: Vec<Option<ContactState>>,
+    /// Per fault, the contact state a stuck sensor repeats (taken at the
+    /// window's first step; a fault has one window).
+    stuck: Vec<Option<Frozen>>,
     contacts: Option<History<ContactState>>,
     commands: Option<History<SeenCommand>>,
 }
@@ -317,7 +325,12 @@ impl FaultInjector {
         FaultInjector {
             stuck: faults
                 .iter()
-                .map(|f| (f.kind == FaultKind::StuckSensor).then(|| ContactState::new(fingers)))
+                .map(|f| {
+                    (f.kind == FaultKind::StuckSensor).then(|| Frozen {
+                        state: ContactState::new(fingers),
+                        taken: false,
+                    })
+                })
                 .collect(),
             faults: faults.to_vec(),
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0xFA17_5EED),
@@ -383,22 +396,18 @@ impl FaultInjector {
         let mut publish = true;
         for (f, stuck) in self.faults.iter().zip(&mut self.stuck) {
             if !f.is_active(now) {
-                if let Some(s) = stuck {
-                    // Armed again for a later fault window.
-                    s.stamp = Time::ZERO;
-                }
                 continue;
             }
             match f.kind {
                 FaultKind::SensorDropout => publish = false,
                 FaultKind::StuckSensor => {
                     if let Some(frozen) = stuck {
-                        if frozen.stamp == Time::ZERO {
-                            frozen.copy_from(state);
-                            frozen.stamp = now.max(Time::from_nanos(1));
+                        if !frozen.taken {
+                            frozen.state.copy_from(state);
+                            frozen.taken = true;
                         }
                         let stamp = state.stamp;
-                        state.copy_from(frozen);
+                        state.copy_from(&frozen.state);
                         state.stamp = stamp;
                     }
                 }
@@ -483,6 +492,14 @@ mod tests {
             };
         }
         s
+    }
+
+    #[test]
+    fn every_kinds_name_is_the_one_a_scenario_file_writes() {
+        for kind in FaultKind::ALL {
+            let written = serde_json::to_string(&kind).unwrap();
+            assert_eq!(written, format!("\"{}\"", kind.name()));
+        }
     }
 
     #[test]

@@ -347,15 +347,7 @@ pub fn train_psi(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
     let simulated_s = started.elapsed().as_secs_f64();
     let held = (sequences.len() / 5).max(1);
     let (fit, test) = sequences.split_at(sequences.len() - held);
-    let report_epoch = |epoch: usize, epochs: usize, loss: f64| {
-        let detail = format!("loss {loss:.4}");
-        progress(Progress {
-            done: epoch as u64,
-            total: epochs as u64,
-            label: "training",
-            detail: &detail,
-        });
-    };
+    let report_epoch = super::epoch_reporter(progress);
     let settings = Settings {
         seed: opts.seed,
         ..opts.settings.clone()

@@ -4,7 +4,7 @@
 //! severity format works; the paper trains on some runs and tests on another.
 
 use crate::error::{ExperimentError, Result};
-use crate::experiment::{Progress, ProgressFn};
+use crate::experiment::ProgressFn;
 use gentlegrip_datasets::lsds::SeverityRun;
 use gentlegrip_slip_severity::train::{self, Kind, Scores, Settings, Trained};
 use serde::Serialize;
@@ -58,15 +58,7 @@ fn fit_error(what: &str, e: impl std::error::Error + Send + Sync + 'static) -> E
 pub fn train_severity(opts: &TrainOptions, progress: &ProgressFn<'_>) -> Result<TrainReport> {
     crate::outputs::ready_file(&opts.out)?;
     let runs = load_runs(&opts.runs)?;
-    let report_epoch = |epoch: usize, epochs: usize, loss: f64| {
-        let detail = format!("loss {loss:.4}");
-        progress(Progress {
-            done: epoch as u64,
-            total: epochs as u64,
-            label: "training",
-            detail: &detail,
-        });
-    };
+    let report_epoch = super::epoch_reporter(progress);
     let model =
         train::train(&runs, &opts.settings, &report_epoch).map_err(|e| fit_error("severity", e))?;
     model

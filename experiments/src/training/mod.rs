@@ -6,3 +6,19 @@ pub mod biotac_detector;
 pub mod firm_grasp;
 pub mod lsds_severity;
 pub mod lsds_slip;
+
+/// An epoch reporter for the libraries' training loops (`(epoch, epochs,
+/// loss)`), shown as the stage `training` with the loss as its detail.
+pub(crate) fn epoch_reporter<'a>(
+    progress: &'a crate::experiment::ProgressFn<'a>,
+) -> impl Fn(usize, usize, f64) + 'a {
+    move |epoch, epochs, loss| {
+        let detail = format!("loss {loss:.4}");
+        progress(crate::experiment::Progress {
+            done: epoch as u64,
+            total: epochs as u64,
+            label: "training",
+            detail: &detail,
+        });
+    }
+}

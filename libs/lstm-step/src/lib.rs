@@ -75,6 +75,16 @@ impl Dense {
         self.output
     }
 
+    /// W, row-major [input][output].
+    pub fn weights(&self) -> &[f32] {
+        &self.w
+    }
+
+    /// b, one value per output.
+    pub fn bias(&self) -> &[f32] {
+        &self.b
+    }
+
     /// y ← x W + b (`y` has [`Self::output`] values). Real-time safe.
     pub fn apply(&self, x: &[f32], y: &mut [f32]) {
         y.copy_from_slice(&self.b);

@@ -9,44 +9,17 @@
 use crate::error::VitError;
 use crate::gemm::{self, Kernel};
 use crate::model::{Block, Vit};
-use gentlegrip_burn::burn::nn::{LayerNorm, Linear};
+use gentlegrip_burn::burn::nn::LayerNorm;
+use gentlegrip_lstm_step::Dense;
 
-/// A copied linear layer: W [in][out] row-major (burn's layout) and b.
-#[derive(Debug, Clone, PartialEq)]
-struct Dense {
-    input: usize,
-    output: usize,
-    w: Vec<f32>,
-    b: Vec<f32>,
-}
-
-impl Dense {
-    fn of(l: &Linear) -> Self {
-        let [input, output] = l.weight.val().dims();
-        let v = |d: gentlegrip_burn::burn::tensor::TensorData| {
-            d.try_to_vec::<f32>().unwrap_or_default()
-        };
-        Dense {
-            input,
-            output,
-            w: v(l.weight.val().to_data()),
-            b: l.bias
-                .as_ref()
-                .map_or_else(|| vec![0.0; output], |b| v(b.val().to_data())),
-        }
+/// y ← X W + b for `rows` rows of a copied linear layer, one product over
+/// all of them.
+fn linear_rows(dense: &Dense, kernel: Kernel, x: &[f32], rows: usize, y: &mut [f32]) {
+    let n = dense.output();
+    for row in y[..rows * n].chunks_exact_mut(n) {
+        row.copy_from_slice(dense.bias());
     }
-
-    fn output(&self) -> usize {
-        self.output
-    }
-
-    /// y ← X W + b for `rows` rows.
-    fn apply(&self, kernel: Kernel, x: &[f32], rows: usize, y: &mut [f32]) {
-        for row in y[..rows * self.output].chunks_exact_mut(self.output) {
-            row.copy_from_slice(&self.b);
-        }
-        gemm::accumulate(kernel, x, &self.w, y, rows, self.input, self.output);
-    }
+    gemm::accumulate(kernel, x, dense.weights(), y, rows, dense.input(), n);
 }
 
 /// LayerNorm's ε (burn's and PyTorch's default).
@@ -286,7 +259,7 @@ impl VitForward {
         let d = self.dim;
         let b = &mut self.buf;
         self.head_norm.apply(&b.x[..d], &mut b.normed[..d]);
-        self.head.apply(self.kernel, &b.normed[..d], 1, logits);
+        linear_rows(&self.head, self.kernel, &b.normed[..d], 1, logits);
         Ok(())
     }
 
@@ -328,8 +301,13 @@ impl VitForward {
         let patches = side * side;
         self.patch_norm
             .apply_rows(&b.patches, &mut b.patches_normed);
-        self.patch_embed
-            .apply(self.kernel, &b.patches_normed, patches, &mut b.x[d..]);
+        linear_rows(
+            &self.patch_embed,
+            self.kernel,
+            &b.patches_normed,
+            patches,
+            &mut b.x[d..],
+        );
         for (x, pos) in b.x.iter_mut().zip(&self.positions) {
             *x += pos;
         }
@@ -344,7 +322,7 @@ impl VitForward {
         let (h, dh) = (blk.heads, blk.dim_head);
         let inner = h * dh;
         blk.attn_norm.apply_rows(&b.x, &mut b.normed);
-        blk.qkv.apply(self.kernel, &b.normed, t_count, &mut b.qkv);
+        linear_rows(&blk.qkv, self.kernel, &b.normed, t_count, &mut b.qkv);
         let (tn, kernel) = (t_count, self.kernel);
         for head in 0..h {
             // This head's q, kᵀ and v, contiguous, so both products are GEMMs.
@@ -381,19 +359,22 @@ impl VitForward {
                 b.attended[t * inner + head * dh..][..dh].copy_from_slice(&b.o[t * dh..][..dh]);
             }
         }
-        blk.attn_out
-            .apply(self.kernel, &b.attended, t_count, &mut b.projected);
+        linear_rows(
+            &blk.attn_out,
+            self.kernel,
+            &b.attended,
+            t_count,
+            &mut b.projected,
+        );
         for (x, r) in b.x.iter_mut().zip(&b.projected) {
             *x += r;
         }
         blk.ff_norm.apply_rows(&b.x, &mut b.normed);
-        blk.ff1
-            .apply(self.kernel, &b.normed, t_count, &mut b.hidden);
+        linear_rows(&blk.ff1, self.kernel, &b.normed, t_count, &mut b.hidden);
         for v in &mut b.hidden {
             *v = gelu(*v);
         }
-        blk.ff2
-            .apply(self.kernel, &b.hidden, t_count, &mut b.projected);
+        linear_rows(&blk.ff2, self.kernel, &b.hidden, t_count, &mut b.projected);
         for (x, r) in b.x.iter_mut().zip(&b.projected) {
             *x += r;
         }
