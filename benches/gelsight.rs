@@ -21,6 +21,7 @@ fn bench(c: &mut Criterion) {
         normal_force_n: 2.0,
         contact_radius_m: 3e-3,
         indentation_m: 0.6e-3,
+        pad_indentation_m: 0.6e-3,
         shear_displacement_m: Vector2::new(0.02e-3, 0.15e-3),
         load_ratio: 0.6,
         ..FingerContact::default()

@@ -282,6 +282,40 @@ enum Train {
         #[arg(long, default_value = "models/firm-grasp-psi.bpk")]
         out: PathBuf,
     },
+    /// Paper 002's ViT (shifted-patch tokens, locality self-attention) classifying
+    /// GelSight frames as hard or deformable, on simulated frames of the 20
+    /// `vit-train` objects (10 position steps 12 s apart, §4.2.1); scored on the 10
+    /// `vit-unseen` objects and, labelled leaky, on a random fifth of the training
+    /// objects' frames. About 7 minutes on 2 cores with the defaults.
+    VitMaterial {
+        /// The weights file to write (`.json` header and `.metrics.json` beside it).
+        #[arg(long, default_value = "models/vit-material.bpk")]
+        out: PathBuf,
+        /// Frames per position step and object (1 to 12).
+        #[arg(long, default_value_t = 2)]
+        frames_per_step: usize,
+        /// Simulated runs per object (1 to 20).
+        #[arg(long, default_value_t = 1)]
+        runs_per_object: usize,
+        /// Epochs (the paper: 10; at most 1,000).
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=1_000))]
+        epochs: u64,
+        /// Frames per batch (the authors: 32).
+        #[arg(long, default_value_t = 32)]
+        batch: usize,
+        /// Adam learning rate (the authors: 3e-5), times 0.7 after every epoch.
+        #[arg(long, default_value_t = 3e-5)]
+        learning_rate: f64,
+        /// Hidden width of each block's MLP (the authors' code: 2048).
+        #[arg(long, default_value_t = 2048)]
+        mlp_dim: usize,
+        /// Seed of the runs, the split, the augmentation and the initial weights.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores; at most 256).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
     /// BioTac episodes of the 12 `biotac-materials` objects.
     BiotacDetector {
@@ -348,6 +382,19 @@ enum SeverityKind {
 
 #[derive(Subcommand)]
 enum Eval {
+    /// Score a trained ViT (`train vit-material`) on fresh simulated frames of the 10
+    /// unseen objects: accuracy and confusion matrix beside the paper's 77.4 %.
+    VitMaterial {
+        /// The weights file.
+        #[arg(long, default_value = "models/vit-material.bpk")]
+        weights: PathBuf,
+        /// Frames per position step and object (1 to 12).
+        #[arg(long, default_value_t = 2)]
+        frames_per_step: usize,
+        /// Seed of the runs (other than the training seed: fresh camera noise).
+        #[arg(long, default_value_t = 1000)]
+        seed: u64,
+    },
     /// Score a slip-severity model (`train lsds-severity`) on LSDS severity runs:
     /// MAE, RMSE and R² after the paper's 5-sample moving average.
     LsdsSeverity {
@@ -940,6 +987,67 @@ fn dispatch(command: Command) -> Result<()> {
             for f in &r.files {
                 emitln!("  wrote {}", f.display());
             }
+        }
+        Command::Train(Train::VitMaterial {
+            out,
+            frames_per_step,
+            runs_per_object,
+            epochs,
+            batch,
+            learning_rate,
+            mlp_dim,
+            seed,
+            threads,
+        }) => {
+            use gentlegrip_experiments::training::vit_material as vm;
+            set_threads(threads)?;
+            let options = vm::Options {
+                frames_per_step,
+                runs_per_object,
+                seed,
+                architecture: gentlegrip_vit::VitArchitecture {
+                    mlp_dim,
+                    ..Default::default()
+                },
+                settings: gentlegrip_vit::train::Settings {
+                    epochs: epochs as usize,
+                    batch,
+                    learning_rate,
+                    ..Default::default()
+                },
+                out,
+            };
+            let r = with_bars(|progress| vm::train_vit(&options, progress)).map_err(cli_error)?;
+            emitln!(
+                "ViT trained on {} frames ({:.0} s simulating, {:.0} s training, {:.0} s scoring): loss {:.4}",
+                r.train_frames,
+                r.wall_s.0,
+                r.wall_s.1,
+                r.wall_s.2,
+                r.train_loss
+            );
+            emit!(
+                "{}",
+                vm::text(&r.unseen, &r.unseen_objects, Some(&r.leaky_validation))
+            );
+            for f in &r.files {
+                emitln!("  wrote {}", f.display());
+            }
+        }
+        Command::Eval(Eval::VitMaterial {
+            weights,
+            frames_per_step,
+            seed,
+        }) => {
+            use gentlegrip_experiments::training::vit_material as vm;
+            let options = vm::Options {
+                frames_per_step,
+                seed,
+                ..Default::default()
+            };
+            let r = with_bars(|progress| vm::eval_vit(&weights, &options, progress))
+                .map_err(cli_error)?;
+            emit!("{}", vm::text(&r.unseen, &r.unseen_objects, None));
         }
         Command::Eval(Eval::LsdsSeverity { model, test }) => {
             let s = gentlegrip_experiments::training::lsds_severity::eval_severity(&model, &test)

@@ -209,7 +209,7 @@ fn unknown_type_fails_listing_known_types() {
         &[
             "target.type",
             "constnat_force",
-            "known force target types: close_fully, constant_force",
+            "known force target types: close_fully, confidence_force, constant_force",
         ],
     );
 }

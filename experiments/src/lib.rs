@@ -38,6 +38,7 @@ use gentlegrip_admittance as _;
 use gentlegrip_baseline as _;
 use gentlegrip_biotac as _;
 use gentlegrip_class_prior as _;
+use gentlegrip_confidence_force as _;
 use gentlegrip_force_ratio as _;
 use gentlegrip_force_search as _;
 use gentlegrip_friction_weight as _;
@@ -59,6 +60,7 @@ use gentlegrip_slip_lqr as _;
 use gentlegrip_tangential_increment as _;
 use gentlegrip_taxel_force as _;
 use gentlegrip_visuotactile_filter as _;
+use gentlegrip_vit_material as _;
 
 pub mod biotac_detector_grid;
 pub mod csv_rows;
@@ -82,6 +84,7 @@ pub mod slip_control;
 pub mod text;
 pub mod training;
 pub mod trials;
+pub mod vit_grasp;
 
 pub use error::{ExperimentError, Result};
 pub use experiment::{Experiment, ExperimentReport, Progress, ProgressFn, no_progress};
@@ -90,7 +93,7 @@ pub use options::{OptionValue, OptionValues};
 /// Every experiment, in the order `gentlegrip experiment list` prints them. A new
 /// experiment is its own module plus one entry here.
 pub fn all() -> &'static [&'static dyn Experiment] {
-    static ALL: [&dyn Experiment; 10] = [
+    static ALL: [&dyn Experiment; 11] = [
         &gentle_grasping::GentleGrasping,
         &gentle_grasping::ablations::GentleGraspingAblations,
         &multi_finger::MultiFinger,
@@ -100,6 +103,7 @@ pub fn all() -> &'static [&'static dyn Experiment] {
         &slip_control::SlipControl,
         &firm_grasp::FirmGrasp,
         &hybrid_g3::HybridG3,
+        &vit_grasp::VitGrasp,
         &faults::Faults,
     ];
     &ALL

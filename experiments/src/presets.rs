@@ -68,6 +68,17 @@ const FIRM_GRASP_MODELS: &[(&str, &[u8])] = &[
     ),
 ];
 
+const VIT_MODEL: &[(&str, &[u8])] = &[
+    (
+        "../models/vit-material.bpk",
+        include_bytes!("../../models/vit-material.bpk"),
+    ),
+    (
+        "../models/vit-material.json",
+        include_bytes!("../../models/vit-material.json"),
+    ),
+];
+
 macro_rules! preset {
     ($name:literal) => {
         preset!($name, &[])
@@ -81,7 +92,7 @@ macro_rules! preset {
     };
 }
 
-static ALL: [Preset; 18] = [
+static ALL: [Preset; 19] = [
     preset!("baseline-constant-force"),
     preset!("baseline-magnetic", CALIBRATION),
     preset!("baseline-robotiq-optoforce"),
@@ -100,6 +111,7 @@ static ALL: [Preset; 18] = [
     preset!("kaboli-alg2"),
     preset!("kaboli-builtin"),
     preset!("kaboli-minimum-force"),
+    preset!("vit-confidence-gelsight", VIT_MODEL),
 ];
 
 /// Every preset, sorted by name.

@@ -13,13 +13,17 @@ mod common;
 use gentlegrip_experiments::no_progress;
 
 /// Each experiment's short mode: (name, options as text).
-const SHORT: [(&str, &[(&str, &str)]); 5] = [
+const SHORT: [(&str, &[(&str, &str)]); 6] = [
     (
         "gentle-grasping-ablations",
         &[("trials", "1"), ("objects", "orange,potato-chip")],
     ),
     ("firm-grasp", &[("objects", "3")]),
     ("hybrid-g3", &[("trials", "1"), ("objects", "orange,mug")]),
+    (
+        "vit-grasp",
+        &[("trials", "1"), ("objects", "steel-rod,ripe-tomato")],
+    ),
     ("faults", &[("seeds", "1"), ("presets", "gentle-g3")]),
     ("slip-control", &[("collect_s", "3"), ("hold_s", "1")]),
 ];

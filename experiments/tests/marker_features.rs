@@ -32,6 +32,7 @@ fn contact_at(ms: u64) -> FingerContact {
         normal_force_n: 2.0 * press,
         contact_radius_m: 3e-3 * press.sqrt(),
         indentation_m: 0.6e-3 * press,
+        pad_indentation_m: 0.6e-3 * press,
         shear_displacement_m: Vector2::new(0.0, if slide { 0.12e-3 } else { 0.18e-3 * shear }),
         load_ratio: if slide { 1.0 } else { 0.8 * shear },
         ..FingerContact::default()

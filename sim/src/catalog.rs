@@ -162,6 +162,8 @@ impl InputFile for Catalog {
             "biotac-materials",
             include_str!("../catalogs/biotac-materials.toml"),
         ),
+        ("vit-train", include_str!("../catalogs/vit-train.toml")),
+        ("vit-unseen", include_str!("../catalogs/vit-unseen.toml")),
     ];
 
     fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {

@@ -421,6 +421,7 @@ impl FaultInjector {
                         c.location_m.fill(f64::NAN);
                         c.slip_velocity_m_per_s.fill(f64::NAN);
                         c.indentation_m = f64::NAN;
+                        c.pad_indentation_m = f64::NAN;
                         c.shear_displacement_m.fill(f64::NAN);
                         c.load_ratio = f64::NAN;
                     }

@@ -19,6 +19,12 @@ pub struct HertzContact {
     pub effective_radius_m: f64,
     /// Effective shear modulus G* in pascals, 1/G* = (2 − ν_o)/G_o + (2 − ν_g)/G_g.
     pub effective_shear_modulus_pa: f64,
+    /// The pad's part of the approach d, in [0, 1]: its compliance over the
+    /// pair's, ((1 − ν_g²)/E_g) · E*. Both surfaces carry the same pressure,
+    /// so each is pressed in by its own compliance's share of d (Johnson,
+    /// *Contact Mechanics*, 1985, §4.2): 1 against a rigid object, near 0
+    /// against one much softer than the pad.
+    pub pad_share: f64,
 }
 
 impl HertzContact {
@@ -32,8 +38,8 @@ impl HertzContact {
         nu_pad: f64,
         r_pad_m: f64,
     ) -> Self {
-        let inv_e =
-            (1.0 - nu_object * nu_object) / e_object_pa + (1.0 - nu_pad * nu_pad) / e_pad_pa;
+        let pad_compliance = (1.0 - nu_pad * nu_pad) / e_pad_pa;
+        let inv_e = (1.0 - nu_object * nu_object) / e_object_pa + pad_compliance;
         let r = if r_object_m.is_infinite() {
             r_pad_m
         } else if r_pad_m.is_infinite() {
@@ -48,6 +54,7 @@ impl HertzContact {
             effective_modulus_pa: 1.0 / inv_e,
             effective_radius_m: r,
             effective_shear_modulus_pa: 1.0 / inv_g,
+            pad_share: (pad_compliance / inv_e).clamp(0.0, 1.0),
         }
     }
 
@@ -145,6 +152,17 @@ pub fn mindlin_displacement_fraction(q: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_pad_takes_its_compliances_share_of_the_approach() {
+        let rigid = HertzContact::new(1e12, 0.3, 0.02, 1e6, 0.48, 0.02);
+        assert!((rigid.pad_share - 1.0).abs() < 1e-5);
+        let same = HertzContact::new(1e6, 0.48, 0.02, 1e6, 0.48, 0.02);
+        assert!((same.pad_share - 0.5).abs() < 1e-12);
+        // A sponge of 30 kPa against a 1 MPa pad: the pad takes about 3 %.
+        let soft = HertzContact::new(3e4, 0.3, 0.02, 1e6, 0.48, 0.02);
+        assert!((0.02..0.04).contains(&soft.pad_share), "{}", soft.pad_share);
+    }
     use super::*;
     use approx::assert_relative_eq;
 

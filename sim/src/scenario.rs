@@ -369,6 +369,8 @@ impl InputFile for Scenario {
             include_str!("../scenarios/multi-finger-disturbance.toml"),
         ),
         ("firm-grasp", include_str!("../scenarios/firm-grasp.toml")),
+        ("vit-press", include_str!("../scenarios/vit-press.toml")),
+        ("vit-grasp", include_str!("../scenarios/vit-grasp.toml")),
     ];
 
     fn check(&self, text: &str, origin: &str) -> Result<(), SimError> {

@@ -14,12 +14,18 @@
 //!   and let the gripper's own force limit stop it — paper 001's built-in adaptive
 //!   grasp baseline.
 //!
+//! - [`PositionSteps`] (`position_steps`, a [`ForceTarget`](gentlegrip_core::ForceTarget)): from the first
+//!   touch, close in equal position steps at a fixed interval — paper 002's
+//!   protocol for recording the ViT's training frames.
+//!
 //! None detects slip nor estimates the object.
 
 mod close_fully;
 mod constant_force;
 mod force_to_position;
+mod position_steps;
 
 pub use close_fully::CloseFully;
 pub use constant_force::ConstantForce;
 pub use force_to_position::ForceToPosition;
+pub use position_steps::{PositionSteps, PositionStepsTarget};

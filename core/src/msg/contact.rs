@@ -21,8 +21,14 @@ pub struct FingerContact {
     pub location_m: Vector2<f64>,
     /// Sliding velocity of the object over the pad, m/s (zero while stuck).
     pub slip_velocity_m_per_s: Vector2<f64>,
-    /// Normal indentation in metres.
+    /// Normal indentation in metres: the approach of object and pad, both
+    /// surfaces together.
     pub indentation_m: f64,
+    /// The pad surface's own depression at the contact's centre, metres: the
+    /// pad's share of `indentation_m` (equal to it against a rigid object, a
+    /// small part of it against an object much softer than the pad). What a
+    /// sensor that images its skin (GelSight) sees.
+    pub pad_indentation_m: f64,
     /// Tangential displacement of the pad surface relative to the pad base,
     /// metres (x lateral, y along lift). Below capacity it follows
     /// Cattaneo–Mindlin partial slip, so it grows faster as the load nears

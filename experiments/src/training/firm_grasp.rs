@@ -25,7 +25,7 @@
 //!   its loss and the regression head's MAPE per property at the last step.
 
 use crate::error::{ExperimentError, Result};
-use crate::experiment::{Progress, ProgressFn};
+use crate::experiment::ProgressFn;
 use gentlegrip_class_priors::{PriorCatalog, Theta};
 use gentlegrip_core::PipelineConfig;
 use gentlegrip_sim::batch::{PipelineSource, TrialSpec, run_trials_with, trial_seed};
@@ -293,14 +293,7 @@ pub fn simulate(
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let report = |done: usize, total: usize| {
-        progress(Progress {
-            done: done as u64,
-            total: total as u64,
-            label: "simulating",
-            detail: "",
-        });
-    };
+    let report = super::simulation_reporter(progress);
     report(0, specs.len());
     run_trials_with(&specs, &report, |run| record(run, arch))?
         .into_iter()

@@ -6,9 +6,11 @@ pub mod biotac_detector;
 pub mod firm_grasp;
 pub mod lsds_severity;
 pub mod lsds_slip;
+pub mod vit_material;
 
 /// An epoch reporter for the libraries' training loops (`(epoch, epochs,
-/// loss)`), shown as the stage `training` with the loss as its detail.
+/// loss)`, or batches for a loop whose epochs are long), shown as the stage
+/// `training` with the loss as its detail.
 pub(crate) fn epoch_reporter<'a>(
     progress: &'a crate::experiment::ProgressFn<'a>,
 ) -> impl Fn(usize, usize, f64) + 'a {
@@ -19,6 +21,21 @@ pub(crate) fn epoch_reporter<'a>(
             total: epochs as u64,
             label: "training",
             detail: &detail,
+        });
+    }
+}
+
+/// A trial reporter for the simulation that builds a training set (`(done,
+/// total)` trials), shown as the stage `simulating`.
+pub(crate) fn simulation_reporter<'a>(
+    progress: &'a crate::experiment::ProgressFn<'a>,
+) -> impl Fn(usize, usize) + Sync + 'a {
+    move |done, total| {
+        progress(crate::experiment::Progress {
+            done: done as u64,
+            total: total as u64,
+            label: "simulating",
+            detail: "",
         });
     }
 }

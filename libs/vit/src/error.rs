@@ -31,6 +31,27 @@ pub enum VitError {
         /// Values the model takes.
         expected: usize,
     },
+    /// A camera frame of another length than its stated size's RGB bytes.
+    #[error("a frame of {len} bytes, a {width} × {height} RGB frame has {}", width * height * 3)]
+    FrameLength {
+        /// Bytes given.
+        len: usize,
+        /// The frame's width, px.
+        width: usize,
+        /// Its height, px.
+        height: usize,
+    },
+    /// Training settings or data that cannot train a network.
+    #[error("ViT training: {0}")]
+    Training(String),
+    /// A weights file or its header that cannot be read or does not fit.
+    #[error("{file}: {why}")]
+    File {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        why: String,
+    },
     /// A logits buffer of another length than the model's classes.
     #[error("{len} logits asked of a {classes}-class model")]
     LogitsLength {

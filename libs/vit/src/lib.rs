@@ -33,10 +33,13 @@
 
 mod arch;
 mod error;
+pub mod file;
 mod forward;
 pub mod gemm;
+pub mod image;
 mod model;
 mod torch;
+pub mod train;
 
 pub use arch::VitArchitecture;
 pub use error::VitError;

@@ -358,9 +358,9 @@ fn gel_contact(c: &FingerContact) -> Result<GelContact, RenderError> {
             field: "contact_radius_m",
         });
     }
-    if !finite_non_negative(c.indentation_m) {
+    if !finite_non_negative(c.pad_indentation_m) {
         return Err(RenderError::InvalidContact {
-            field: "indentation_m",
+            field: "pad_indentation_m",
         });
     }
     if !(c.shear_displacement_m.iter().all(|v| v.is_finite())
@@ -371,10 +371,12 @@ fn gel_contact(c: &FingerContact) -> Result<GelContact, RenderError> {
             field: "shear_displacement_m, location_m or load_ratio",
         });
     }
-    let touching = c.in_contact && c.contact_radius_m > 0.0 && c.indentation_m > 0.0;
+    // The gel shows its own depression, not the object's: a soft object
+    // flattens against the gel and leaves a shallow, wide print.
+    let touching = c.in_contact && c.contact_radius_m > 0.0 && c.pad_indentation_m > 0.0;
     Ok(GelContact {
         radius_m: if touching { c.contact_radius_m } else { 0.0 },
-        indentation_m: if touching { c.indentation_m } else { 0.0 },
+        indentation_m: if touching { c.pad_indentation_m } else { 0.0 },
         shear_m: c.shear_displacement_m,
         load_ratio: c.load_ratio,
     })

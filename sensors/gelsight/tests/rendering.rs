@@ -13,6 +13,7 @@ fn contact(radius_mm: f64, depth_mm: f64, shear_mm: [f64; 2], load_ratio: f64) -
         normal_force_n: 2.0,
         contact_radius_m: radius_mm * 1e-3,
         indentation_m: depth_mm * 1e-3,
+        pad_indentation_m: depth_mm * 1e-3,
         shear_displacement_m: Vector2::new(shear_mm[0], shear_mm[1]) * 1e-3,
         load_ratio,
         ..FingerContact::default()
@@ -65,6 +66,7 @@ impl Rig {
                 in_contact: to.in_contact,
                 contact_radius_m: mix(from.contact_radius_m, to.contact_radius_m),
                 indentation_m: mix(from.indentation_m, to.indentation_m),
+                pad_indentation_m: mix(from.pad_indentation_m, to.pad_indentation_m),
                 shear_displacement_m: from.shear_displacement_m
                     + f * (to.shear_displacement_m - from.shear_displacement_m),
                 location_m: from.location_m + f * (to.location_m - from.location_m),
@@ -225,6 +227,7 @@ fn bad_input_is_a_typed_error_not_a_panic() {
     for bad in [
         FingerContact {
             indentation_m: f64::NAN,
+            pad_indentation_m: f64::NAN,
             ..ok
         },
         FingerContact {

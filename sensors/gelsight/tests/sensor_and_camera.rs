@@ -15,6 +15,7 @@ fn pressed(ms: u64) -> FingerContact {
         normal_force_n: 2.0 * f,
         contact_radius_m: 3e-3 * f.sqrt(),
         indentation_m: 0.6e-3 * f,
+        pad_indentation_m: 0.6e-3 * f,
         shear_displacement_m: Vector2::new(0.0, 0.1e-3 * f),
         load_ratio: 0.5 * f,
         ..FingerContact::default()
@@ -186,6 +187,7 @@ fn a_world_with_too_few_fingers_or_a_bad_contact_is_an_error() {
     feed.publish_with(Time::ZERO, |s| {
         s.fingers[1] = FingerContact {
             indentation_m: f64::NAN,
+            pad_indentation_m: f64::NAN,
             ..pressed(500)
         };
     });

@@ -80,6 +80,9 @@ impl World {
                     Vector2::zeros()
                 };
                 c.indentation_m = s.d[i];
+                // The pad is pressed by its share of the elastic approach; a yielded
+                // object's permanent dent is the object's own.
+                c.pad_indentation_m = (s.d[i] - s.perm[i]).max(0.0) * hertz.pad_share;
                 c.shear_displacement_m = Vector2::new(0.0, pad.skin_m + micro);
                 c.load_ratio = if f > 0.0 { s.load_ratio[i] } else { 0.0 };
                 c.thermal_effusivity = effusivity;
