@@ -141,7 +141,15 @@ impl Arm {
     /// The arm's pipeline under `opts`.
     pub fn source(&self, opts: &Options) -> Result<Arc<PipelineSource>> {
         let mut overrides = self.overrides();
-        overrides.extend(opts.pipeline_overrides.iter().cloned());
+        // A fixed arm has its own target: the options' target keys (the
+        // rule's thresholds and forces) are the ViT arm's alone.
+        let fixed = self.fixed_force_n.is_some();
+        overrides.extend(
+            opts.pipeline_overrides
+                .iter()
+                .filter(|(key, _)| !(fixed && key.starts_with("target")))
+                .cloned(),
+        );
         crate::presets::source_with(PRESET, opts.pipelines.as_deref(), &overrides)
     }
 }
@@ -312,7 +320,8 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
             summary.push(summarise(arm.name, class, &t));
         }
     }
-    let rule: toml::Table = toml::from_str(crate::presets::get(PRESET)?.text)
+    // The levels as the ViT arm's pipeline sets them (its folder, its overrides).
+    let rule = serde_json::to_value(&sources[0].config.target)
         .map_err(|e| crate::error::ExperimentError::data(PRESET, e.to_string()))?;
     let strong = rule_force(&rule, "strong_force_n");
     let light = rule_force(&rule, "light_force_n");
@@ -375,12 +384,11 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
     Ok(report)
 }
 
-/// A force of the preset's `confidence_force` target, N (NaN if absent).
-fn rule_force(preset: &toml::Table, key: &str) -> f64 {
-    preset
-        .get("target")
-        .and_then(|t| t.get(key))
-        .and_then(toml::Value::as_float)
+/// A force of the ViT arm's `confidence_force` target, N (NaN if absent).
+fn rule_force(target: &serde_json::Value, key: &str) -> f64 {
+    target
+        .get(key)
+        .and_then(serde_json::Value::as_f64)
         .unwrap_or(f64::NAN)
 }
 

@@ -92,6 +92,8 @@ impl ForceTarget for PositionStepsTarget {
             TaskPhase::Grasp | TaskPhase::Lift | TaskPhase::Hold
         );
         if !engaged {
+            // Idle or released: the next grasp starts its own staircase.
+            self.start = None;
             out.set_all(FingerSetpoint::in_phase(
                 ctx.task.phase,
                 FingerSetpoint::Hold,

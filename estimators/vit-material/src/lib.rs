@@ -210,9 +210,15 @@ impl ContactEstimator for VitMaterial {
             ));
         }
         let probabilities = &mut estimates.belief.class_probabilities;
-        if probabilities.len() == self.logits.len() {
-            softmax(&self.logits, probabilities);
+        if probabilities.len() != self.logits.len() {
+            // Another estimator declared the belief's classes first: writing
+            // ours there would mislabel them.
+            return Err(StageError::new(
+                ErrorKind::InvalidData,
+                "the object belief's classes are not the ViT's labels",
+            ));
         }
+        softmax(&self.logits, probabilities);
         Ok(())
     }
 }

@@ -423,6 +423,12 @@ pub fn train_vit(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
             })
         })
         .collect();
+    if samples.len() < 2 {
+        return Err(ExperimentError::data(
+            "the simulated GelSight frames",
+            "fewer than two training frames: nothing to split",
+        ));
+    }
     let (fit_idx, held_idx) = leaky_split(samples.len(), opts.seed);
     let fit: Vec<Sample> = fit_idx.iter().map(|&i| samples[i].clone()).collect();
     let settings = Settings {

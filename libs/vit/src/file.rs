@@ -47,8 +47,20 @@ pub fn parse_header(bytes: &[u8]) -> Result<Header, String> {
     Ok(header)
 }
 
+/// A weights path whose header would be the file itself (`x.json`).
+fn check_weights_path(path: &Path) -> Result<(), VitError> {
+    if header_path(path) == path {
+        return Err(VitError::File {
+            file: path.display().to_string(),
+            why: "a weights file may not end in .json: its header goes there".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Write `vit`'s weights to `path` and `header` beside it.
 pub fn save(vit: &Vit, header: &Header, path: &Path) -> Result<(), VitError> {
+    check_weights_path(path)?;
     gentlegrip_burn::save(vit.clone(), path).map_err(|e| VitError::File {
         file: path.display().to_string(),
         why: e.to_string(),
@@ -67,6 +79,7 @@ pub fn save(vit: &Vit, header: &Header, path: &Path) -> Result<(), VitError> {
 /// Read what [`save`] wrote: a missing or bad header, or weights for
 /// another architecture, are typed errors naming the file.
 pub fn load(path: &Path) -> Result<(Vit, Header), VitError> {
+    check_weights_path(path)?;
     let hp = header_path(path);
     let header_error = |why: String| VitError::File {
         file: hp.display().to_string(),
@@ -151,6 +164,8 @@ mod tests {
             ..header
         };
         assert!(parse_header(serde_json::to_string(&one).unwrap().as_bytes()).is_err());
+        // Weights named like their header.
+        assert!(save(&vit, &one, &dir.join("w.json")).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

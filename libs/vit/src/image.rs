@@ -12,7 +12,11 @@
 //!   `RandomResizedCrop` with its defaults: area 8–100 %, aspect 3/4–4/3,
 //!   ten tries then the centre) and an optional horizontal flip.
 //!
-//! Sampling is at pixel centres (`align_corners = False`), edges clamped.
+//! Sampling is at pixel centres (`align_corners = False`), edges clamped
+//! to the image. Not torchvision to the letter (docs/design-notes.md): it
+//! truncates the resized width and rounds the crop's start (≈ 0.3 px apart
+//! from ours on a 320 × 240 frame) and antialiases a downscale; its random
+//! crop clamps at the crop's edges, ours at the image's.
 
 use crate::error::VitError;
 use rand::{Rng, RngExt};

@@ -1,7 +1,8 @@
 //! Training the ViT: cross-entropy on labelled frames, the authors' settings
 //! as the defaults (Adam at 3e-5, the rate × 0.7 after every epoch, batches
 //! of 32, random resized crops and horizontal flips; vit-pytorch's recipe,
-//! which the authors' notebook follows).
+//! which the authors' notebook follows). Adam's ε is burn's default (1e-5),
+//! not PyTorch's 1e-8.
 
 use crate::arch::VitArchitecture;
 use crate::error::VitError;
