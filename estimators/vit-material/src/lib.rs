@@ -20,9 +20,9 @@
 //!   nothing of the object. The probabilities then persist until the next
 //!   classified frame or a reset.
 //! - **Real time.** The forward allocates nothing and equals burn's
-//!   (`VitForward`); it costs about 25 ms a frame on one core at the paper's
+//!   (`VitForward`); it costs about 12 ms a frame on one core at the paper's
 //!   size (MLP width 2048; `cargo bench -p gentlegrip-benches --bench vit`),
-//!   so at 25 fps it takes most of a core. `every_nth_frame` thins the work
+//!   so at 25 fps it takes a third of a core. `every_nth_frame` thins the work
 //!   for a loop that cannot afford it. The result is in the same tick as
 //!   its frame: not a tick late.
 //!

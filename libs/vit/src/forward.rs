@@ -1,29 +1,82 @@
 //! The ViT's forward pass without burn and without allocating: the trained
-//! weights copied once into plain row-major arrays, every buffer sized at
-//! construction, every linear layer one product over all tokens
-//! ([`crate::gemm`], its kernel chosen at run time), so a control tick can
-//! classify a frame. Numerics: burn's sums in another order, the exact GELU through an
-//! erf within 1.5e-7 (Abramowitz & Stegun 7.1.26); equal to burn's forward to
+//! weights copied once into packed arrays ([`crate::gemm::PackedWeights`]),
+//! every buffer sized at construction, every linear layer one product over
+//! all tokens ([`crate::gemm`], its kernel chosen at run time), the patch
+//! LayerNorm and embedding folded into one product over each patch's window
+//! ([`crate::patch_embedding`]), so a control tick can classify a frame.
+//! Numerics: burn's sums in another order, the exact GELU through an erf
+//! within 1.5e-7 (Abramowitz & Stegun 7.1.26); equal to burn's forward to
 //! float rounding (test: logits within 1e-4).
 
 use crate::error::VitError;
-use crate::gemm::{self, Kernel};
+use crate::gemm::{self, Kernel, Operands, PackedWeights};
+use crate::lanes;
 use crate::model::{Block, Vit};
+use crate::patch_embedding::{EPSILON, PatchEmbedding};
 use gentlegrip_burn::burn::nn::LayerNorm;
 use gentlegrip_lstm_step::Dense;
 
-/// y ← X W + b for `rows` rows of a copied linear layer, one product over
-/// all of them.
-fn linear_rows(dense: &Dense, kernel: Kernel, x: &[f32], rows: usize, y: &mut [f32]) {
-    let n = dense.output();
-    for row in y[..rows * n].chunks_exact_mut(n) {
-        row.copy_from_slice(dense.bias());
-    }
-    gemm::accumulate(kernel, x, dense.weights(), y, rows, dense.input(), n);
+/// A linear layer packed for the products.
+#[derive(Debug, Clone, PartialEq)]
+struct PackedDense {
+    w: PackedWeights,
+    b: Vec<f32>,
 }
 
-/// LayerNorm's ε (burn's and PyTorch's default).
-const EPSILON: f32 = 1e-5;
+impl PackedDense {
+    fn of(d: &Dense) -> Self {
+        Self::columns(d, 0..d.output())
+    }
+
+    /// Columns `cols` of a copied linear layer.
+    fn columns(d: &Dense, cols: std::ops::Range<usize>) -> Self {
+        let (n, w) = (d.output(), d.weights());
+        let mut packed = PackedWeights::zeros(d.input(), cols.len());
+        packed.fill(|i, j| w.get(i * n + cols.start + j).copied().unwrap_or(0.0));
+        PackedDense {
+            w: packed,
+            b: d.bias().get(cols).unwrap_or(&[]).to_vec(),
+        }
+    }
+
+    fn output(&self) -> usize {
+        self.b.len()
+    }
+
+    /// y ← X W + b for `rows` rows, one product over all of them.
+    fn apply(&self, kernel: Kernel, x: &[f32], rows: usize, y: &mut [f32]) {
+        self.apply_strided(kernel, x, rows, y, self.output());
+    }
+
+    /// y ← X W + b with y's rows `y_stride` apart (q and the keys and
+    /// values are written into one row per token).
+    fn apply_strided(
+        &self,
+        kernel: Kernel,
+        x: &[f32],
+        rows: usize,
+        y: &mut [f32],
+        y_stride: usize,
+    ) {
+        let n = self.output();
+        for r in 0..rows {
+            if let Some(row) = y.get_mut(r * y_stride..r * y_stride + n) {
+                row.copy_from_slice(&self.b);
+            }
+        }
+        gemm::accumulate(
+            kernel,
+            Operands {
+                x,
+                x_stride: self.w.k(),
+                w: &self.w,
+                y,
+                y_stride,
+                rows,
+            },
+        );
+    }
+}
 
 /// A copied LayerNorm: γ and β.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,8 +109,8 @@ impl Norm {
     /// y ← LayerNorm(x), one row.
     fn apply(&self, x: &[f32], y: &mut [f32]) {
         let n = x.len() as f32;
-        let mean = x.iter().sum::<f32>() / n;
-        let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f32>() / n;
+        let mean = lanes::fold(x, 0.0, |a, b| a + b) / n;
+        let var = lanes::fold_map(x, 0.0, |v| (v - mean) * (v - mean), |a, b| a + b) / n;
         let inv = 1.0 / (var + EPSILON).sqrt();
         for (((y, x), g), b) in y.iter_mut().zip(x).zip(&self.gamma).zip(&self.beta) {
             *y = (x - mean) * inv * g + b;
@@ -69,35 +122,105 @@ impl Norm {
 /// `expf` is a call the compiler cannot vectorise: it was most of the time
 /// of the softmax and the GELU).
 #[inline(always)]
-fn fast_exp(x: f32) -> f32 {
-    gentlegrip_lstm_step::kernels::exp::<false>(x)
+fn fast_exp<const FMA: bool>(x: f32) -> f32 {
+    gentlegrip_lstm_step::kernels::exp::<FMA>(x)
 }
 
 /// erf(x) within 1.5e-7 (Abramowitz & Stegun 7.1.26).
-fn erf(x: f32) -> f32 {
+#[inline(always)]
+fn erf<const FMA: bool>(x: f32) -> f32 {
     let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
     let poly = t
         * (0.254_829_6
             + t * (-0.284_496_74 + t * (1.421_413_7 + t * (-1.453_152_1 + t * 1.061_405_4))));
-    let y = 1.0 - poly * fast_exp(-x * x);
+    let y = 1.0 - poly * fast_exp::<FMA>(-x * x);
     if x < 0.0 { -y } else { y }
 }
 
-/// The exact GELU, x Φ(x).
-fn gelu(x: f32) -> f32 {
-    0.5 * x * (1.0 + erf(x * std::f32::consts::FRAC_1_SQRT_2))
+/// The exact GELU, x Φ(x), over every value.
+#[inline(always)]
+fn gelu_all<const FMA: bool>(values: &mut [f32]) {
+    for v in values {
+        *v = 0.5 * *v * (1.0 + erf::<FMA>(*v * std::f32::consts::FRAC_1_SQRT_2));
+    }
+}
+
+/// Each row of `rows` [n][n] scaled by `scale`, its diagonal masked (LSA:
+/// a token does not attend to itself), then softmax.
+#[inline(always)]
+fn masked_softmax_rows<const FMA: bool>(rows: &mut [f32], n: usize, scale: f32) {
+    for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+        row[i] = f32::NEG_INFINITY;
+        let max = lanes::fold(row, f32::NEG_INFINITY, f32::max) * scale;
+        // The scale is positive (an exponential), so it commutes with max.
+        for v in row.iter_mut() {
+            *v = fast_exp::<FMA>(*v * scale - max);
+        }
+        let inv = 1.0 / lanes::fold(row, 0.0, |a, b| a + b);
+        for v in row.iter_mut() {
+            *v *= inv;
+        }
+    }
+}
+
+/// The element-wise passes compiled for AVX2 + FMA, so their loops run 8
+/// lanes wide rather than a default build's 4.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    /// # Safety
+    /// The CPU has AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn gelu_all(values: &mut [f32]) {
+        super::gelu_all::<true>(values);
+    }
+
+    /// # Safety
+    /// The CPU has AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn masked_softmax_rows(rows: &mut [f32], n: usize, scale: f32) {
+        super::masked_softmax_rows::<true>(rows, n, scale);
+    }
+}
+
+/// Whether `kernel` is AVX2 + FMA on a CPU that has them.
+fn runs_avx2(kernel: Kernel) -> bool {
+    kernel == Kernel::Avx2Fma && kernel.supported()
+}
+
+/// GELU over every value on `kernel`.
+fn gelu(kernel: Kernel, values: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if runs_avx2(kernel) {
+        // SAFETY: checked just above.
+        return unsafe { avx2::gelu_all(values) };
+    }
+    let _ = kernel;
+    gelu_all::<false>(values);
+}
+
+/// The masked, scaled softmax of each row on `kernel`.
+fn masked_softmax(kernel: Kernel, rows: &mut [f32], n: usize, scale: f32) {
+    #[cfg(target_arch = "x86_64")]
+    if runs_avx2(kernel) {
+        // SAFETY: checked just above.
+        return unsafe { avx2::masked_softmax_rows(rows, n, scale) };
+    }
+    let _ = kernel;
+    masked_softmax_rows::<false>(rows, n, scale);
 }
 
 #[derive(Debug, Clone, PartialEq)]
 struct PlainBlock {
     attn_norm: Norm,
-    qkv: Dense,
+    /// The queries' columns of the q, k, v map, and the keys' and values'.
+    q: PackedDense,
+    kv: PackedDense,
     /// exp(t): the LSA scale.
     scale: f32,
-    attn_out: Dense,
+    attn_out: PackedDense,
     ff_norm: Norm,
-    ff1: Dense,
-    ff2: Dense,
+    ff1: PackedDense,
+    ff2: PackedDense,
     heads: usize,
     dim_head: usize,
 }
@@ -110,14 +233,21 @@ impl PlainBlock {
             .to_data()
             .try_to_vec::<f32>()
             .unwrap_or_default();
+        // burn's q, k, v map split by columns: the last block needs keys and
+        // values of every token but the query of the class token alone.
+        let qkv = Dense::of(&b.qkv);
+        let inner = b.heads * b.dim_head;
+        let q = PackedDense::columns(&qkv, 0..inner);
+        let kv = PackedDense::columns(&qkv, inner..3 * inner);
         PlainBlock {
             attn_norm: Norm::of(&b.attn_norm),
-            qkv: Dense::of(&b.qkv),
+            q,
+            kv,
             scale: t.first().copied().unwrap_or(0.0).exp(),
-            attn_out: Dense::of(&b.attn_out),
+            attn_out: PackedDense::of(&Dense::of(&b.attn_out)),
             ff_norm: Norm::of(&b.ff_norm),
-            ff1: Dense::of(&b.ff1),
-            ff2: Dense::of(&b.ff2),
+            ff1: PackedDense::of(&Dense::of(&b.ff1)),
+            ff2: PackedDense::of(&Dense::of(&b.ff2)),
             heads: b.heads,
             dim_head: b.dim_head,
         }
@@ -127,24 +257,21 @@ impl PlainBlock {
 /// The buffers of one forward pass, sized once.
 #[derive(Debug, Clone, PartialEq)]
 struct Buffers {
-    /// Every patch's shifted values, [patches][p² × 5c].
-    patches: Vec<f32>,
-    /// Their LayerNorm.
-    patches_normed: Vec<f32>,
+    /// Every patch's window, [patches][(p + 2)² c].
+    windows: Vec<f32>,
+    /// Each patch's feature mean and 1/σ.
+    moments: Vec<(f32, f32)>,
     /// Tokens [T][dim].
     x: Vec<f32>,
     /// The tokens' LayerNorm, [T][dim].
     normed: Vec<f32>,
     /// q, k, v of every token, [T][3 · inner].
     qkv: Vec<f32>,
-    /// One head's queries [T][d_h], keys transposed [d_h][T], values [T][d_h].
-    q: Vec<f32>,
-    kt: Vec<f32>,
-    v: Vec<f32>,
+    /// One head's keys transposed [d_h][T] and values [T][d_h], packed.
+    keys: PackedWeights,
+    values: PackedWeights,
     /// One head's attention weights [T][T].
     probs: Vec<f32>,
-    /// One head's output [T][d_h].
-    o: Vec<f32>,
     /// Attention output [T][inner].
     attended: Vec<f32>,
     /// A projection back to the width, [T][dim].
@@ -161,13 +288,12 @@ pub struct VitForward {
     channels: usize,
     dim: usize,
     classes: usize,
-    patch_norm: Norm,
-    patch_embed: Dense,
+    patch_embedding: PatchEmbedding,
     cls_token: Vec<f32>,
     positions: Vec<f32>,
     blocks: Vec<PlainBlock>,
     head_norm: Norm,
-    head: Dense,
+    head: PackedDense,
     kernel: Kernel,
     buf: Buffers,
 }
@@ -180,38 +306,44 @@ impl VitForward {
         };
         let blocks: Vec<PlainBlock> = vit.blocks.iter().map(PlainBlock::of).collect();
         let dim = vit.patch_embed.weight.val().dims()[1];
-        let patch_values = vit.patch_size * vit.patch_size * 5 * vit.channels;
         let side = vit.image_size / vit.patch_size;
         let tokens = side * side + 1;
         let inner = blocks.first().map_or(0, |b| b.heads * b.dim_head);
         let dim_head = blocks.first().map_or(0, |b| b.dim_head);
         let mlp = blocks.first().map_or(0, |b| b.ff1.output());
         let classes = vit.head.weight.val().dims()[1];
+        let (norm, embed) = (Norm::of(&vit.patch_norm), Dense::of(&vit.patch_embed));
+        let patch_embedding = PatchEmbedding::fold(
+            vit.patch_size,
+            vit.channels,
+            &norm.gamma,
+            &norm.beta,
+            embed.weights(),
+            embed.bias(),
+        );
+        let window = patch_embedding.window();
         VitForward {
             image_size: vit.image_size,
             patch_size: vit.patch_size,
             channels: vit.channels,
             dim,
             classes,
-            patch_norm: Norm::of(&vit.patch_norm),
-            patch_embed: Dense::of(&vit.patch_embed),
+            patch_embedding,
             cls_token: v3(vit.cls_token.val()),
             positions: v3(vit.positions.val()),
             blocks,
             head_norm: Norm::of(&vit.head_norm),
-            head: Dense::of(&vit.head),
+            head: PackedDense::of(&Dense::of(&vit.head)),
             kernel: Kernel::detect(),
             buf: Buffers {
-                patches: vec![0.0; (tokens - 1) * patch_values],
-                patches_normed: vec![0.0; (tokens - 1) * patch_values],
+                windows: vec![0.0; (tokens - 1) * window],
+                moments: vec![(0.0, 0.0); tokens - 1],
                 x: vec![0.0; tokens * dim],
                 normed: vec![0.0; tokens * dim],
                 qkv: vec![0.0; tokens * 3 * inner],
-                q: vec![0.0; tokens * dim_head],
-                kt: vec![0.0; tokens * dim_head],
-                v: vec![0.0; tokens * dim_head],
+                keys: PackedWeights::zeros(dim_head, tokens),
+                values: PackedWeights::zeros(tokens, dim_head),
                 probs: vec![0.0; tokens * tokens],
-                o: vec![0.0; tokens * dim_head],
                 attended: vec![0.0; tokens * inner],
                 projected: vec![0.0; tokens * dim],
                 hidden: vec![0.0; tokens * mlp],
@@ -259,123 +391,95 @@ impl VitForward {
         let d = self.dim;
         let b = &mut self.buf;
         self.head_norm.apply(&b.x[..d], &mut b.normed[..d]);
-        linear_rows(&self.head, self.kernel, &b.normed[..d], 1, logits);
+        self.head.apply(self.kernel, &b.normed[..d], 1, logits);
         Ok(())
     }
 
-    /// The class token and each shifted patch's embedding, plus the positions.
+    /// The class token and each patch's embedding, plus the positions.
     fn tokens(&mut self, image: &[f32]) {
-        let (s, p, c, d) = (self.image_size, self.patch_size, self.channels, self.dim);
+        let (s, p, d) = (self.image_size, self.patch_size, self.dim);
         let side = s / p;
-        // The image and its four one-pixel shifts (right, left, down, up),
-        // zero where a shift leaves a gap, as (row, column) offsets read.
-        const SHIFTS: [(isize, isize); 5] = [(0, 0), (0, -1), (0, 1), (-1, 0), (1, 0)];
+        let emb = &self.patch_embedding;
+        let window = emb.window();
         let b = &mut self.buf;
         b.x[..d].copy_from_slice(&self.cls_token);
         for gy in 0..side {
             for gx in 0..side {
-                // 'p1 p2 c' order: patch row, patch column, then the stacked channel.
-                let values = p * p * 5 * c;
-                let patch = &mut b.patches[(gy * side + gx) * values..][..values];
-                let mut k = 0;
-                for py in 0..p {
-                    for px in 0..p {
-                        let (y, x) = ((gy * p + py) as isize, (gx * p + px) as isize);
-                        for (dy, dx) in SHIFTS {
-                            let (sy, sx) = (y + dy, x + dx);
-                            let inside =
-                                (0..s as isize).contains(&sy) && (0..s as isize).contains(&sx);
-                            for ch in 0..c {
-                                patch[k] = if inside {
-                                    image[(ch * s + sy as usize) * s + sx as usize]
-                                } else {
-                                    0.0
-                                };
-                                k += 1;
-                            }
-                        }
-                    }
-                }
+                let patch = gy * side + gx;
+                let w = &mut b.windows[patch * window..][..window];
+                emb.gather(image, s, gy, gx, w);
+                b.moments[patch] = emb.moments(w);
             }
         }
-        let patches = side * side;
-        self.patch_norm
-            .apply_rows(&b.patches, &mut b.patches_normed);
-        linear_rows(
-            &self.patch_embed,
-            self.kernel,
-            &b.patches_normed,
-            patches,
-            &mut b.x[d..],
-        );
+        emb.embed(self.kernel, &b.windows, &b.moments, &mut b.x[d..]);
         for (x, pos) in b.x.iter_mut().zip(&self.positions) {
             *x += pos;
         }
     }
 
-    /// One block: x ← x + LSA(x), then x ← x + MLP(x).
+    /// One block: x ← x + LSA(x), then x ← x + MLP(x). The last block
+    /// updates the class token alone: the head reads nothing else, so the
+    /// other tokens' queries, attention rows and MLP would be thrown away
+    /// (12 % of the network's multiply–adds at the paper's size).
     fn block(&mut self, k: usize) {
         let blk = &self.blocks[k];
         let b = &mut self.buf;
         let d = self.dim;
-        let t_count = b.x.len() / d;
+        let tn = b.x.len() / d;
+        let rows = if k + 1 == self.blocks.len() { 1 } else { tn };
         let (h, dh) = (blk.heads, blk.dim_head);
         let inner = h * dh;
+        let kernel = self.kernel;
         blk.attn_norm.apply_rows(&b.x, &mut b.normed);
-        linear_rows(&blk.qkv, self.kernel, &b.normed, t_count, &mut b.qkv);
-        let (tn, kernel) = (t_count, self.kernel);
+        blk.q
+            .apply_strided(kernel, &b.normed, rows, &mut b.qkv, 3 * inner);
+        blk.kv
+            .apply_strided(kernel, &b.normed, tn, &mut b.qkv[inner..], 3 * inner);
+        b.attended[..rows * inner].fill(0.0);
         for head in 0..h {
-            // This head's q, kᵀ and v, contiguous, so both products are GEMMs.
-            for t in 0..tn {
-                let row = &b.qkv[t * 3 * inner..][..3 * inner];
-                b.q[t * dh..][..dh].copy_from_slice(&row[head * dh..][..dh]);
-                b.v[t * dh..][..dh].copy_from_slice(&row[2 * inner + head * dh..][..dh]);
-                for (e, kv) in row[inner + head * dh..][..dh].iter().enumerate() {
-                    b.kt[e * tn + t] = *kv;
-                }
-            }
-            b.probs[..tn * tn].fill(0.0);
-            gemm::accumulate(kernel, &b.q, &b.kt, &mut b.probs, tn, dh, tn);
-            for (i, row) in b.probs[..tn * tn].chunks_exact_mut(tn).enumerate() {
-                // LSA: a token does not attend to itself.
-                row[i] = f32::NEG_INFINITY;
-                let mut max = f32::NEG_INFINITY;
-                for v in row.iter_mut() {
-                    *v *= blk.scale;
-                    max = max.max(*v);
-                }
-                let mut sum = 0.0;
-                for v in row.iter_mut() {
-                    *v = fast_exp(*v - max);
-                    sum += *v;
-                }
-                for v in row.iter_mut() {
-                    *v /= sum;
-                }
-            }
-            b.o[..tn * dh].fill(0.0);
-            gemm::accumulate(kernel, &b.probs, &b.v, &mut b.o, tn, tn, dh);
-            for t in 0..tn {
-                b.attended[t * inner + head * dh..][..dh].copy_from_slice(&b.o[t * dh..][..dh]);
-            }
+            // This head's kᵀ and v packed straight out of the q, k, v rows;
+            // its q read in place (stride 3 · inner).
+            let qkv = &b.qkv;
+            b.keys.fill_transposed(&qkv[inner + head * dh..], 3 * inner);
+            b.values.fill_rows(&qkv[2 * inner + head * dh..], 3 * inner);
+            let probs = &mut b.probs[..rows * tn];
+            probs.fill(0.0);
+            gemm::accumulate(
+                kernel,
+                Operands {
+                    x: &qkv[head * dh..],
+                    x_stride: 3 * inner,
+                    w: &b.keys,
+                    y: probs,
+                    y_stride: tn,
+                    rows,
+                },
+            );
+            masked_softmax(kernel, probs, tn, blk.scale);
+            gemm::accumulate(
+                kernel,
+                Operands {
+                    x: probs,
+                    x_stride: tn,
+                    w: &b.values,
+                    y: &mut b.attended[head * dh..],
+                    y_stride: inner,
+                    rows,
+                },
+            );
         }
-        linear_rows(
-            &blk.attn_out,
-            self.kernel,
-            &b.attended,
-            t_count,
-            &mut b.projected,
-        );
-        for (x, r) in b.x.iter_mut().zip(&b.projected) {
+        let (x, projected) = (&mut b.x[..rows * d], &mut b.projected[..rows * d]);
+        blk.attn_out.apply(kernel, &b.attended, rows, projected);
+        for (x, r) in x.iter_mut().zip(projected.iter()) {
             *x += r;
         }
-        blk.ff_norm.apply_rows(&b.x, &mut b.normed);
-        linear_rows(&blk.ff1, self.kernel, &b.normed, t_count, &mut b.hidden);
-        for v in &mut b.hidden {
-            *v = gelu(*v);
-        }
-        linear_rows(&blk.ff2, self.kernel, &b.hidden, t_count, &mut b.projected);
-        for (x, r) in b.x.iter_mut().zip(&b.projected) {
+        let normed = &mut b.normed[..rows * d];
+        blk.ff_norm.apply_rows(x, normed);
+        let hidden = &mut b.hidden[..rows * blk.ff1.output()];
+        blk.ff1.apply(kernel, normed, rows, hidden);
+        gelu(kernel, hidden);
+        blk.ff2.apply(kernel, hidden, rows, projected);
+        for (x, r) in x.iter_mut().zip(projected.iter()) {
             *x += r;
         }
     }

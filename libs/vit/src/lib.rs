@@ -37,7 +37,9 @@ pub mod file;
 mod forward;
 pub mod gemm;
 pub mod image;
+mod lanes;
 mod model;
+mod patch_embedding;
 mod torch;
 pub mod train;
 
