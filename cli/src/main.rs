@@ -315,6 +315,11 @@ enum Train {
         /// Worker threads (default: all cores; at most 256).
         #[arg(long)]
         threads: Option<usize>,
+        /// Where the training computes: `cpu`, or `gpu` (burn's wgpu backend:
+        /// Vulkan, Metal or DirectX 12; a build with `--features wgpu`). The
+        /// simulation and the scoring stay on the CPU.
+        #[arg(long, default_value = "cpu")]
+        backend: gentlegrip_burn::Backend,
     },
     /// Paper 004's LSTM encoder–decoder with slip and material heads, on simulated
     /// BioTac episodes of the 12 `biotac-materials` objects.
@@ -998,9 +1003,13 @@ fn dispatch(command: Command) -> Result<()> {
             mlp_dim,
             seed,
             threads,
+            backend,
         }) => {
             use gentlegrip_experiments::training::vit_material as vm;
             set_threads(threads)?;
+            // Open the backend before minutes of simulation, not after.
+            gentlegrip_burn::training_device_on(backend)
+                .with_context(|| format!("--backend {backend}"))?;
             let options = vm::Options {
                 frames_per_step,
                 runs_per_object,
@@ -1013,6 +1022,7 @@ fn dispatch(command: Command) -> Result<()> {
                     epochs: epochs as usize,
                     batch,
                     learning_rate,
+                    backend,
                     ..Default::default()
                 },
                 out,

@@ -1100,3 +1100,19 @@ fn lqr_prints_the_theses_gain_poles_and_zeros_and_refuses_bad_weights() {
     let o = gentlegrip(&["lqr", "--model", path.to_str().unwrap(), "--r", "1"]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// Without the `wgpu` feature, `--backend gpu` says how to get one, at once.
+#[cfg(not(feature = "wgpu"))]
+#[test]
+fn train_vit_material_names_a_gpu_backend_it_cannot_open_before_simulating() {
+    let o = gentlegrip(&["train", "vit-material", "--backend", "gpu"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("--backend gpu") && e.contains("`wgpu` feature"),
+        "{e}"
+    );
+    let o = gentlegrip(&["train", "vit-material", "--backend", "tpu"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("cpu or gpu"), "{}", stderr(&o));
+}

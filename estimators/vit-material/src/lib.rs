@@ -33,9 +33,9 @@ use gentlegrip_core::{
     BuildContext, ContactEstimator, ErrorKind, Estimates, EstimatorParams, Lifecycle, ParamsError,
     Provision, Requirement, StageError, StartContext, TactileFrame, TickContext,
 };
-use gentlegrip_vit::VitForward;
 use gentlegrip_vit::file::{Header, from_bytes, header_path, parse_header};
 use gentlegrip_vit::image::FrameResizer;
+use gentlegrip_vit::{VitForward, softmax};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -139,17 +139,6 @@ impl VitMaterial {
     }
 }
 
-/// Softmax of `logits` into `out` (same length). Real-time safe.
-fn softmax(logits: &[f32], out: &mut [f64]) {
-    let top = logits.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    let mut sum = 0.0;
-    for (o, &l) in out.iter_mut().zip(logits) {
-        *o = f64::from(l - top).exp();
-        sum += *o;
-    }
-    out.iter_mut().for_each(|o| *o /= sum);
-}
-
 impl ContactEstimator for VitMaterial {
     fn requirements(&self) -> Vec<Requirement> {
         vec![
@@ -228,18 +217,3 @@ gentlegrip_core::register_plugin!(VitMaterialParams, kind: Estimator, name: "vit
     equation: "p = softmax(ViT(crop₂₂₄(frame))), C = max p",
     summary: "hard / deformable probabilities of the object from one finger's GelSight frame",
     params: VitMaterialParams::PARAMS);
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn softmax_sums_to_one_and_keeps_the_order() {
-        let mut p = [0.0; 2];
-        softmax(&[2.0, 0.0], &mut p);
-        assert!((p[0] + p[1] - 1.0).abs() < 1e-12);
-        assert!((p[0] - 1.0 / (1.0 + (-2.0f64).exp())).abs() < 1e-6);
-        softmax(&[1000.0, -1000.0], &mut p);
-        assert!(p.iter().all(|v| v.is_finite()));
-    }
-}

@@ -330,19 +330,11 @@ fn classify(fwd: &mut VitForward, frames: &[&[u8]]) -> Result<Vec<(usize, [f64; 
                     format!("{} bytes, not 224 × 224 RGB", rgb.len()),
                 ));
             }
-            for i in 0..px {
-                for c in 0..3 {
-                    input[c * px + i] = f32::from(rgb[i * 3 + c]) / 255.0;
-                }
-            }
+            gentlegrip_vit::image::bytes_to_channel_major(rgb, &mut input);
             fwd.forward(&input, &mut logits)
                 .map_err(|e| ExperimentError::data("the ViT", e.to_string()))?;
-            let top = logits[0].max(logits[1]);
-            let e = [
-                f64::from(logits[0] - top).exp(),
-                f64::from(logits[1] - top).exp(),
-            ];
-            let p = [e[0] / (e[0] + e[1]), e[1] / (e[0] + e[1])];
+            let mut p = [0.0; 2];
+            gentlegrip_vit::softmax(&logits, &mut p);
             Ok((usize::from(p[1] > p[0]), p))
         })
         .collect()

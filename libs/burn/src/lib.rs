@@ -6,7 +6,10 @@
 //! every model repeats (seeded shuffles, mini-batches).
 //!
 //! burn is re-exported ([`burn`]) so every plugin crate uses exactly this version.
-//! Other backends would come in behind features here; none is enabled.
+//! Training can run on a GPU instead ([`Backend::Gpu`], [`training_device_on`]):
+//! burn's wgpu backend (Vulkan, Metal or DirectX 12), behind this crate's `wgpu`
+//! feature, off by default. Inference stays on the CPU: the control tick runs
+//! the allocation-free forwards, not burn.
 //!
 //! Weight files are burn records (burnpack). [`load`] tells a missing file, an
 //! unreadable, truncated or oversized one, one written for another architecture,
@@ -28,6 +31,97 @@ pub fn device() -> Device {
 /// The training device: the flex CPU backend with automatic differentiation.
 pub fn training_device() -> Device {
     Device::flex().autodiff()
+}
+
+/// Where a training run computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[non_exhaustive]
+pub enum Backend {
+    /// burn's flex CPU backend: nothing to install, every default.
+    #[default]
+    Cpu,
+    /// A GPU through burn's wgpu backend (Vulkan, Metal or DirectX 12): the
+    /// adapter wgpu ranks first (a discrete GPU before an integrated one),
+    /// or the one `CUBECL_WGPU_DEFAULT_DEVICE` names. Needs the `wgpu` feature.
+    Gpu,
+}
+
+impl std::str::FromStr for Backend {
+    type Err = BackendError;
+
+    fn from_str(s: &str) -> Result<Self, BackendError> {
+        match s {
+            "cpu" => Ok(Backend::Cpu),
+            "gpu" => Ok(Backend::Gpu),
+            other => Err(BackendError::Unknown(other.to_string())),
+        }
+    }
+}
+
+impl std::fmt::Display for Backend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Backend::Cpu => "cpu",
+            Backend::Gpu => "gpu",
+        })
+    }
+}
+
+/// Why a training backend cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BackendError {
+    /// A name that is not a backend.
+    #[error("no backend `{0}` (cpu or gpu)")]
+    Unknown(String),
+    /// The GPU backend was asked for in a build without it.
+    #[error(
+        "this build has no GPU backend: build with the `wgpu` feature (cargo … --features wgpu)"
+    )]
+    NotBuilt,
+    /// No GPU adapter could be opened.
+    #[error("no GPU could be opened through wgpu ({0})")]
+    Unavailable(String),
+}
+
+/// The training device on `backend`, with automatic differentiation. The
+/// GPU is opened and tried with one small computation here, so a machine
+/// without one answers with an error rather than a panic mid-training.
+pub fn training_device_on(backend: Backend) -> Result<Device, BackendError> {
+    match backend {
+        Backend::Cpu => Ok(training_device()),
+        Backend::Gpu => gpu_device().map(|d| d.autodiff()),
+    }
+}
+
+#[cfg(feature = "wgpu")]
+fn gpu_device() -> Result<Device, BackendError> {
+    use burn::tensor::{DeviceKind, TensorData};
+    let device = Device::wgpu(DeviceKind::DefaultDevice);
+    // wgpu panics when it finds no adapter; one computation here finds out.
+    let probe = std::panic::catch_unwind(|| {
+        let t = Tensor::<1>::from_data(TensorData::new(vec![1.0f32, 2.0], [2]), &device);
+        t.sum().try_into_scalar::<f32>().unwrap_or(f32::NAN)
+    });
+    match probe {
+        Ok(3.0) => Ok(device),
+        Ok(v) => Err(BackendError::Unavailable(format!(
+            "a test sum gave {v}, not 3"
+        ))),
+        Err(panic) => Err(BackendError::Unavailable(
+            panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "the wgpu runtime panicked".into()),
+        )),
+    }
+}
+
+#[cfg(not(feature = "wgpu"))]
+fn gpu_device() -> Result<Device, BackendError> {
+    Err(BackendError::NotBuilt)
 }
 
 /// Why a weight file cannot be written or used.
@@ -248,6 +342,26 @@ mod tests {
             }
         );
         assert!(e.to_string().contains("nan.bpk"), "{e}");
+    }
+
+    #[test]
+    fn backends_parse_print_and_a_missing_gpu_is_an_error() {
+        for b in [Backend::Cpu, Backend::Gpu] {
+            assert_eq!(b.to_string().parse::<Backend>(), Ok(b));
+        }
+        assert!(
+            "tpu"
+                .parse::<Backend>()
+                .unwrap_err()
+                .to_string()
+                .contains("cpu or gpu")
+        );
+        assert!(training_device_on(Backend::Cpu).is_ok());
+        #[cfg(not(feature = "wgpu"))]
+        assert_eq!(
+            training_device_on(Backend::Gpu).err(),
+            Some(BackendError::NotBuilt)
+        );
     }
 
     #[test]

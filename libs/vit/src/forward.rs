@@ -145,8 +145,8 @@ fn gelu_all<const FMA: bool>(values: &mut [f32]) {
     }
 }
 
-/// Each row of `rows` [n][n] scaled by `scale`, its diagonal masked (LSA:
-/// a token does not attend to itself), then softmax.
+/// Each row of `rows` [r][n] scaled by `scale`, row i's column i masked
+/// (LSA: a token does not attend to itself), then softmax.
 #[inline(always)]
 fn masked_softmax_rows<const FMA: bool>(rows: &mut [f32], n: usize, scale: f32) {
     for (i, row) in rows.chunks_exact_mut(n).enumerate() {
@@ -259,8 +259,8 @@ impl PlainBlock {
 struct Buffers {
     /// Every patch's window, [patches][(p + 2)² c].
     windows: Vec<f32>,
-    /// Each patch's feature mean and 1/σ.
-    moments: Vec<(f32, f32)>,
+    /// Each patch's features' 1/σ.
+    inv_sigma: Vec<f32>,
     /// Tokens [T][dim].
     x: Vec<f32>,
     /// The tokens' LayerNorm, [T][dim].
@@ -278,6 +278,19 @@ struct Buffers {
     projected: Vec<f32>,
     /// The MLP's hidden values, [T][mlp].
     hidden: Vec<f32>,
+}
+
+/// Class probabilities of `logits` (softmax, in f64, shifted by the largest
+/// logit so no exponential overflows) into `out` (as many values; extra ones
+/// on either side are left alone). Real-time safe.
+pub fn softmax(logits: &[f32], out: &mut [f64]) {
+    let top = logits.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let mut sum = 0.0;
+    for (o, &l) in out.iter_mut().zip(logits) {
+        *o = f64::from(l - top).exp();
+        sum += *o;
+    }
+    out.iter_mut().take(logits.len()).for_each(|o| *o /= sum);
 }
 
 /// The allocation-free forward over a [`Vit`]'s weights.
@@ -337,7 +350,7 @@ impl VitForward {
             kernel: Kernel::detect(),
             buf: Buffers {
                 windows: vec![0.0; (tokens - 1) * window],
-                moments: vec![(0.0, 0.0); tokens - 1],
+                inv_sigma: vec![0.0; tokens - 1],
                 x: vec![0.0; tokens * dim],
                 normed: vec![0.0; tokens * dim],
                 qkv: vec![0.0; tokens * 3 * inner],
@@ -408,10 +421,10 @@ impl VitForward {
                 let patch = gy * side + gx;
                 let w = &mut b.windows[patch * window..][..window];
                 emb.gather(image, s, gy, gx, w);
-                b.moments[patch] = emb.moments(w);
+                b.inv_sigma[patch] = emb.normalise(w);
             }
         }
-        emb.embed(self.kernel, &b.windows, &b.moments, &mut b.x[d..]);
+        emb.embed(self.kernel, &b.windows, &b.inv_sigma, &mut b.x[d..]);
         for (x, pos) in b.x.iter_mut().zip(&self.positions) {
             *x += pos;
         }
@@ -420,7 +433,7 @@ impl VitForward {
     /// One block: x ← x + LSA(x), then x ← x + MLP(x). The last block
     /// updates the class token alone: the head reads nothing else, so the
     /// other tokens' queries, attention rows and MLP would be thrown away
-    /// (12 % of the network's multiply–adds at the paper's size).
+    /// (43.6 M of the network's 441.5 M multiply–adds at the paper's size).
     fn block(&mut self, k: usize) {
         let blk = &self.blocks[k];
         let b = &mut self.buf;
@@ -482,5 +495,20 @@ impl VitForward {
         for (x, r) in x.iter_mut().zip(projected.iter()) {
             *x += r;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn softmax_sums_to_one_and_keeps_the_order() {
+        let mut p = [0.0; 2];
+        softmax(&[2.0, 0.0], &mut p);
+        assert!((p[0] + p[1] - 1.0).abs() < 1e-12);
+        assert!((p[0] - 1.0 / (1.0 + (-2.0f64).exp())).abs() < 1e-6);
+        softmax(&[1000.0, -1000.0], &mut p);
+        assert!(p.iter().all(|v| v.is_finite()));
     }
 }

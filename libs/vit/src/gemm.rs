@@ -4,12 +4,13 @@
 //! W is packed once ([`PackedWeights`]: panels of [`PANEL`] columns, each
 //! panel's rows contiguous), so the inner loop reads it as one stream. The
 //! register tile is BLIS's for 16-register AVX2 machines: up to 6 rows × 16
-//! columns of y in twelve 8-lane registers, two loads of W and one broadcast
-//! of X per inner value, twelve fused multiply–adds. The inner dimension goes
+//! columns of y in twelve 8-lane registers; per inner value two loads of W,
+//! six broadcasts of X (one a row) and twelve fused multiply–adds. The inner dimension goes
 //! in blocks of [`K_BLOCK`] values so a panel's block (16 KiB) stays in L1
 //! while every row block passes over it. Rows are split into blocks of 5 or 6
-//! (50 tokens: 6·5 + 4·5), never a thin remainder block that would leave
-//! the FMA units waiting on latency.
+//! (50 tokens: 5·6 + 4·5; from about 25 rows up no block is thinner than 5),
+//! not a thin remainder block that would leave the FMA units waiting on
+//! latency.
 //!
 //! Chosen at run time ([`Kernel`], the LSTM's: a library cannot assume the
 //! `target-cpu` its users build with): AVX2 + FMA with intrinsics, or a
@@ -60,6 +61,9 @@ impl PackedWeights {
     #[inline(always)]
     pub fn fill(&mut self, mut value: impl FnMut(usize, usize) -> f32) {
         let k = self.k;
+        if k == 0 {
+            return;
+        }
         for (p, panel) in self.data.chunks_exact_mut(k * PANEL).enumerate() {
             let c0 = p * PANEL;
             let width = PANEL.min(self.n - c0);
@@ -76,6 +80,9 @@ impl PackedWeights {
     /// Rows past `src`'s end read as zeros. Real-time safe.
     pub fn fill_rows(&mut self, src: &[f32], stride: usize) {
         let (k, n) = (self.k, self.n);
+        if k == 0 {
+            return;
+        }
         for (p, panel) in self.data.chunks_exact_mut(k * PANEL).enumerate() {
             let c0 = p * PANEL;
             let width = PANEL.min(n - c0);
@@ -144,14 +151,21 @@ pub struct Operands<'a> {
 }
 
 impl Operands<'_> {
-    /// Whether every row the product reads or writes is inside its slice.
+    /// Whether every row the product reads or writes is inside its slice
+    /// (in checked arithmetic: a stride near `usize::MAX` must not wrap
+    /// around into a pass).
     fn fits(&self) -> bool {
         let (k, n) = (self.w.k, self.w.n);
+        let span = |stride: usize, width: usize| {
+            (self.rows - 1)
+                .checked_mul(stride)
+                .and_then(|v| v.checked_add(width))
+        };
         self.rows == 0
             || (self.x_stride >= k
                 && self.y_stride >= n
-                && (self.rows - 1) * self.x_stride + k <= self.x.len()
-                && (self.rows - 1) * self.y_stride + n <= self.y.len())
+                && span(self.x_stride, k).is_some_and(|e| e <= self.x.len())
+                && span(self.y_stride, n).is_some_and(|e| e <= self.y.len()))
     }
 }
 
@@ -182,16 +196,35 @@ fn row_blocks(rows: usize) -> impl Iterator<Item = (usize, usize)> {
     })
 }
 
+/// `$tile::<R>($args)` for a row block of `$len` rows, R its const twin.
+macro_rules! by_rows {
+    ($len:expr, $tile:ident, ($($arg:expr),*)) => {
+        match $len {
+            6 => $tile::<6>($($arg),*),
+            5 => $tile::<5>($($arg),*),
+            4 => $tile::<4>($($arg),*),
+            3 => $tile::<3>($($arg),*),
+            2 => $tile::<2>($($arg),*),
+            _ => $tile::<1>($($arg),*),
+        }
+    };
+}
+
 /// The loop nest both kernels share: inner blocks, then panels, then row
-/// blocks; `tile(r0, rows, c0, width, ks)` does one tile.
+/// blocks; `tile(r0, rows, c0, width, k0, kb)` does the tile of rows
+/// r0..r0 + rows and columns c0..c0 + width over inner values k0..k0 + kb.
 #[inline(always)]
-fn product(op: &Operands<'_>, mut tile: impl FnMut(usize, usize, usize, usize, usize, usize)) {
-    let (k, n) = (op.w.k, op.w.n);
+fn product(
+    w: &PackedWeights,
+    rows: usize,
+    mut tile: impl FnMut(usize, usize, usize, usize, usize, usize),
+) {
+    let (k, n) = (w.k, w.n);
     let mut k0 = 0;
     while k0 < k {
         let kb = K_BLOCK.min(k - k0);
         for c0 in (0..n).step_by(PANEL) {
-            for (r0, len) in row_blocks(op.rows) {
+            for (r0, len) in row_blocks(rows) {
                 tile(r0, len, c0, PANEL.min(n - c0), k0, kb);
             }
         }
@@ -231,21 +264,9 @@ fn tile_portable<const R: usize>(
 }
 
 fn product_portable(mut op: Operands<'_>) {
-    let shape = Operands {
-        x: &[],
-        x_stride: 0,
-        w: op.w,
-        y: &mut [],
-        y_stride: 0,
-        rows: op.rows,
-    };
-    product(&shape, |r0, len, c0, width, k0, kb| match len {
-        6 => tile_portable::<6>(&mut op, r0, c0, width, k0, kb),
-        5 => tile_portable::<5>(&mut op, r0, c0, width, k0, kb),
-        4 => tile_portable::<4>(&mut op, r0, c0, width, k0, kb),
-        3 => tile_portable::<3>(&mut op, r0, c0, width, k0, kb),
-        2 => tile_portable::<2>(&mut op, r0, c0, width, k0, kb),
-        _ => tile_portable::<1>(&mut op, r0, c0, width, k0, kb),
+    let (w, rows) = (op.w, op.rows);
+    product(w, rows, |r0, len, c0, width, k0, kb| {
+        by_rows!(len, tile_portable, (&mut op, r0, c0, width, k0, kb))
     });
 }
 
@@ -256,7 +277,6 @@ fn product_portable(mut op: Operands<'_>) {
 /// c0 < n, k0 + kb ≤ k.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-#[allow(clippy::too_many_arguments)]
 unsafe fn tile_avx2<const R: usize>(
     op: &mut Operands<'_>,
     r0: usize,
@@ -330,25 +350,11 @@ unsafe fn tile_avx2<const R: usize>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn product_avx2(mut op: Operands<'_>) {
-    let shape = Operands {
-        x: &[],
-        x_stride: 0,
-        w: op.w,
-        y: &mut [],
-        y_stride: 0,
-        rows: op.rows,
-    };
+    let (w, rows) = (op.w, op.rows);
     // SAFETY (every arm): the caller's CPU and fit; `product` keeps each tile
     // inside rows, n and k.
-    product(&shape, |r0, len, c0, width, k0, kb| unsafe {
-        match len {
-            6 => tile_avx2::<6>(&mut op, r0, c0, width, k0, kb),
-            5 => tile_avx2::<5>(&mut op, r0, c0, width, k0, kb),
-            4 => tile_avx2::<4>(&mut op, r0, c0, width, k0, kb),
-            3 => tile_avx2::<3>(&mut op, r0, c0, width, k0, kb),
-            2 => tile_avx2::<2>(&mut op, r0, c0, width, k0, kb),
-            _ => tile_avx2::<1>(&mut op, r0, c0, width, k0, kb),
-        }
+    product(w, rows, |r0, len, c0, width, k0, kb| unsafe {
+        by_rows!(len, tile_avx2, (&mut op, r0, c0, width, k0, kb))
     });
 }
 
@@ -446,6 +452,29 @@ mod tests {
         assert_eq!(short.get(0, 2), src[2 * stride]);
         assert_eq!(short.get(0, 3), 0.0);
         assert_eq!(t.get(0, n), 0.0);
+    }
+
+    #[test]
+    fn a_stride_that_would_wrap_around_does_not_fit() {
+        let w = PackedWeights::of(&[1.0; 2], 1, 2);
+        let mut y = vec![7.0f32; 2];
+        accumulate(
+            Kernel::detect(),
+            Operands {
+                x: &[1.0],
+                x_stride: 1 << 63,
+                w: &w,
+                y: &mut y,
+                y_stride: 2,
+                rows: 3,
+            },
+        );
+        assert_eq!(y, [7.0; 2]);
+        // k = 0 packs and multiplies nothing, and does not panic.
+        let mut empty = PackedWeights::zeros(0, 4);
+        empty.fill(|_, _| 1.0);
+        empty.fill_rows(&[], 4);
+        empty.fill_transposed(&[], 4);
     }
 
     #[test]

@@ -183,14 +183,32 @@ pub fn random_resized_crop(
 pub fn resized_bytes(resizer: &FrameResizer, rgb: &[u8]) -> Result<Vec<u8>, VitError> {
     let mut chw = vec![0.0f32; resizer.input_len()];
     resizer.resize(rgb, &mut chw)?;
-    let n = resizer.side * resizer.side;
-    let mut out = vec![0u8; 3 * n];
-    for i in 0..n {
-        for c in 0..3 {
-            out[i * 3 + c] = (chw[c * n + i] * 255.0).round().clamp(0.0, 255.0) as u8;
+    let mut out = vec![0u8; chw.len()];
+    channel_major_to_bytes(&chw, &mut out);
+    Ok(out)
+}
+
+/// Row-major RGB bytes (`rgb`, 3 per pixel) into the network's input:
+/// channel-major [3][pixels] values 0–1 (`out`, as long as `rgb`; extra
+/// values on either side are left alone). Real-time safe.
+pub fn bytes_to_channel_major(rgb: &[u8], out: &mut [f32]) {
+    let n = rgb.len().min(out.len()) / 3;
+    for (i, px) in rgb.chunks_exact(3).take(n).enumerate() {
+        for (c, &v) in px.iter().enumerate() {
+            out[c * n + i] = f32::from(v) / 255.0;
         }
     }
-    Ok(out)
+}
+
+/// The inverse of [`bytes_to_channel_major`], rounded to the nearest byte
+/// and clamped to 0–255.
+pub fn channel_major_to_bytes(chw: &[f32], out: &mut [u8]) {
+    let n = chw.len().min(out.len()) / 3;
+    for (i, px) in out.chunks_exact_mut(3).take(n).enumerate() {
+        for (c, v) in px.iter_mut().enumerate() {
+            *v = (chw[c * n + i] * 255.0).round().clamp(0.0, 255.0) as u8;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -265,5 +283,17 @@ mod tests {
         let mut b = vec![0.0; 3 * side * side];
         random_resized_crop(&img, side, true, &mut rng, &mut b).unwrap();
         assert!((1..side).all(|x| b[x] <= b[x - 1] + 1e-6));
+    }
+
+    #[test]
+    fn bytes_and_channel_major_values_round_trip() {
+        let rgb: Vec<u8> = (0..4 * 3).map(|i| (i * 20) as u8).collect();
+        let mut chw = vec![0.0f32; 12];
+        bytes_to_channel_major(&rgb, &mut chw);
+        // Pixel 1's green is byte 4, channel 1's second value.
+        assert!((chw[4 + 1] - 80.0 / 255.0).abs() < 1e-7);
+        let mut back = vec![0u8; 12];
+        channel_major_to_bytes(&chw, &mut back);
+        assert_eq!(back, rgb);
     }
 }

@@ -31,9 +31,10 @@ pub(crate) fn fold_map(
     acc.into_iter().fold(init, op)
 }
 
-/// Σ a_i b_i in eight lanes.
+/// Σ map(a_i, b_i) in eight lanes; `a` and `b` as long as each other.
 #[inline(always)]
 pub(crate) fn dot(a: &[f32], b: &[f32], map: impl Fn(f32, f32) -> f32) -> f32 {
+    debug_assert_eq!(a.len(), b.len());
     let mut acc = [0.0f32; 8];
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
     let (ra, rb) = (ca.remainder(), cb.remainder());

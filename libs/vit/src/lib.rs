@@ -45,6 +45,6 @@ pub mod train;
 
 pub use arch::VitArchitecture;
 pub use error::VitError;
-pub use forward::VitForward;
+pub use forward::{VitForward, softmax};
 pub use model::Vit;
 pub use torch::TorchTensor;

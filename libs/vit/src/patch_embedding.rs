@@ -6,11 +6,13 @@
 //! one a pixel of the (p + 2) × (p + 2) window around the patch (or a zero
 //! where a shift leaves the image). Its LayerNorm then linear map is
 //!
-//!   e = b + W (γ ⊙ (v − μ)/σ + β)
-//!     = (b + W β) + (1/σ) · (W_γ v − μ · W γ),      W_γ = W diag(γ),
+//!   e = b + W (γ ⊙ (v − μ)/σ + β) = (b + W β) + (1/σ) · W_γ (v − μ),
+//!   W_γ = W diag(γ),
 //!
-//! and W_γ v sums, for each window value, the columns of every feature that
-//! reads it. So e needs one product of the window, (p + 2)² · c values
+//! and W_γ (v − μ) sums, for each window value less μ, the columns of every
+//! feature that reads it (a zero a shift let in reads as 0 − μ, as it does
+//! in the features). The window is centred before the product, so a flat
+//! patch (σ → 0, 1/σ up to 316) multiplies no cancellation error. So e needs one product of the window, (p + 2)² · c values
 //! (3,468 at p = 32, c = 3), with a folded matrix, instead of one of the
 //! 15,360 features: 4.4 times fewer multiply–adds, the same function. μ and
 //! σ come from the window too, each value counted as often as features read
@@ -37,8 +39,6 @@ pub(crate) struct PatchEmbedding {
     folded: PackedWeights,
     /// How many features read each window value, [(p + 2)² c].
     reads: Vec<f32>,
-    /// W γ, [dim].
-    gamma_w: Vec<f32>,
     /// b + W β, [dim].
     offset: Vec<f32>,
     /// Features of a patch, 5 p² c.
@@ -62,10 +62,9 @@ impl PatchEmbedding {
         let features = 5 * p * p * c;
         let side = p + 2;
         let window = side * side * c;
-        // Sums in f64: γ W and β W add up 15,360 products.
+        // Sums in f64: β W adds up 15,360 products.
         let mut folded = vec![0.0f64; window * dim];
         let mut reads = vec![0.0f32; window];
-        let mut gamma_w = vec![0.0f64; dim];
         let mut offset: Vec<f64> = bias.iter().map(|&b| f64::from(b)).collect();
         let mut f = 0;
         for py in 0..p {
@@ -84,7 +83,6 @@ impl PatchEmbedding {
                         for (j, &wv) in row.iter().enumerate() {
                             let wv = f64::from(wv);
                             folded[q * dim + j] += g * wv;
-                            gamma_w[j] += g * wv;
                             offset[j] += b * wv;
                         }
                         f += 1;
@@ -98,7 +96,6 @@ impl PatchEmbedding {
             channels,
             folded: PackedWeights::of(&folded, window, dim),
             reads,
-            gamma_w: gamma_w.iter().map(|&v| v as f32).collect(),
             offset: offset.iter().map(|&v| v as f32).collect(),
             features: features as f32,
         }
@@ -136,26 +133,31 @@ impl PatchEmbedding {
         }
     }
 
-    /// The mean and 1/σ of a patch's features from its window.
-    pub(crate) fn moments(&self, window: &[f32]) -> (f32, f32) {
+    /// Centre a patch's window on its features' mean, in place, and return
+    /// 1/σ of the features (each window value counted as often as features
+    /// read it).
+    pub(crate) fn normalise(&self, window: &mut [f32]) -> f32 {
         let n = self.features;
         let mean = lanes::dot(window, &self.reads, |v, r| v * r) / n;
-        let var = lanes::dot(window, &self.reads, |v, r| r * (v - mean) * (v - mean)) / n;
-        (mean, 1.0 / (var + EPSILON).sqrt())
+        for v in window.iter_mut() {
+            *v -= mean;
+        }
+        let var = lanes::dot(window, &self.reads, |v, r| r * v * v) / n;
+        1.0 / (var + EPSILON).sqrt()
     }
 
-    /// Embeddings of `patches` windows ([patches][window]) into `tokens`
-    /// ([patches][dim]), given each patch's (mean, 1/σ) in `moments`.
-    /// Real-time safe.
+    /// Embeddings of `inv_sigma.len()` centred windows ([patches][window],
+    /// from [`Self::normalise`]) into `tokens` ([patches][dim]). Real-time
+    /// safe.
     pub(crate) fn embed(
         &self,
         kernel: Kernel,
         windows: &[f32],
-        moments: &[(f32, f32)],
+        inv_sigma: &[f32],
         tokens: &mut [f32],
     ) {
         let dim = self.offset.len();
-        let patches = moments.len();
+        let patches = inv_sigma.len();
         tokens[..patches * dim].fill(0.0);
         gemm::accumulate(
             kernel,
@@ -168,9 +170,9 @@ impl PatchEmbedding {
                 rows: patches,
             },
         );
-        for (row, &(mean, inv)) in tokens.chunks_exact_mut(dim).zip(moments) {
-            for ((e, o), g) in row.iter_mut().zip(&self.offset).zip(&self.gamma_w) {
-                *e = o + inv * (*e - mean * g);
+        for (row, &inv) in tokens.chunks_exact_mut(dim).zip(inv_sigma) {
+            for (e, o) in row.iter_mut().zip(&self.offset) {
+                *e = o + inv * *e;
             }
         }
     }
@@ -225,11 +227,14 @@ mod tests {
                 .collect();
             let mut window = vec![0.0; emb.window()];
             emb.gather(&image, s, gy, gx, &mut window);
-            let moments = [emb.moments(&window)];
-            assert!((moments[0].0 - mean).abs() < 1e-6 && (moments[0].1 - inv).abs() < 1e-4);
+            let inv_sigma = [emb.normalise(&mut window)];
+            assert!(
+                (inv_sigma[0] - inv).abs() < 1e-4 * inv,
+                "{inv_sigma:?} vs {inv}"
+            );
             for kernel in [Kernel::Portable, Kernel::detect()] {
                 let mut got = vec![0.0; dim];
-                emb.embed(kernel, &window, &moments, &mut got);
+                emb.embed(kernel, &window, &inv_sigma, &mut got);
                 for (g, e) in got.iter().zip(&want) {
                     assert!(
                         (g - e).abs() < 1e-4,
@@ -237,6 +242,32 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// A flat patch has σ = 0 (1/σ ≈ 316): its embedding is b + Wβ, with
+    /// no cancellation error blown up by the scale.
+    #[test]
+    fn a_flat_patch_embeds_to_the_bias_and_beta_term() {
+        let (p, c, dim, s) = (3, 2, 4, 9);
+        let features = 5 * p * p * c;
+        let val = |i: usize, m: usize, d: f32| ((i * m) % 23) as f32 / 23.0 - d;
+        let gamma: Vec<f32> = (0..features).map(|i| 1.0 + val(i, 7, 0.5)).collect();
+        let beta: Vec<f32> = (0..features).map(|i| val(i, 5, 0.5)).collect();
+        let w: Vec<f32> = (0..features * dim).map(|i| val(i, 11, 0.5)).collect();
+        let bias: Vec<f32> = (0..dim).map(|i| val(i, 3, 0.2)).collect();
+        let emb = PatchEmbedding::fold(p, c, &gamma, &beta, &w, &bias);
+        let image = vec![0.3f32; c * s * s];
+        let mut window = vec![0.0; emb.window()];
+        // Patch (1, 1): its window and every shift stay inside the image.
+        emb.gather(&image, s, 1, 1, &mut window);
+        let inv_sigma = [emb.normalise(&mut window)];
+        assert!(inv_sigma[0] > 300.0, "{inv_sigma:?}");
+        let mut got = vec![0.0; dim];
+        emb.embed(Kernel::detect(), &window, &inv_sigma, &mut got);
+        for (j, g) in got.iter().enumerate() {
+            let want = bias[j] + (0..features).map(|f| beta[f] * w[f * dim + j]).sum::<f32>();
+            assert!((g - want).abs() < 1e-4, "{j}: {g} vs {want}");
         }
     }
 }

@@ -42,6 +42,10 @@ pub struct Settings {
     pub augment: bool,
     /// Seed of the initial weights, the batches and the augmentation.
     pub seed: u64,
+    /// Where the training computes (the CPU; a GPU with the `wgpu` feature).
+    /// The trained model comes back on the CPU either way.
+    #[serde(default)]
+    pub backend: gentlegrip_burn::Backend,
 }
 
 impl Default for Settings {
@@ -53,6 +57,7 @@ impl Default for Settings {
             decay_per_epoch: 0.7,
             augment: true,
             seed: 0,
+            backend: gentlegrip_burn::Backend::Cpu,
         }
     }
 }
@@ -137,13 +142,8 @@ fn batch_tensors(
             }
         }
         None => {
-            let px = side * side;
             for (k, q) in batch.iter().enumerate() {
-                for i in 0..px {
-                    for c in 0..3 {
-                        images[k * n + c * px + i] = f32::from(q.rgb[i * 3 + c]) / 255.0;
-                    }
-                }
+                crate::image::bytes_to_channel_major(&q.rgb, &mut images[k * n..(k + 1) * n]);
             }
         }
     }
@@ -173,7 +173,8 @@ pub fn train(
     progress: BatchProgress<'_>,
 ) -> Result<Vit, VitError> {
     check(arch, samples, settings)?;
-    let device = gentlegrip_burn::training_device();
+    let device = gentlegrip_burn::training_device_on(settings.backend)
+        .map_err(|e| VitError::Training(e.to_string()))?;
     device.seed(settings.seed);
     let mut vit = Vit::new(arch, &device)?;
     let mut adam = AdamConfig::new().init();
@@ -209,7 +210,9 @@ pub fn train(
         }
         rate *= settings.decay_per_epoch;
     }
-    let vit = vit.valid();
+    // Back to the CPU: the scoring, the saving and the plain forward all
+    // read it there.
+    let vit = vit.valid().to_device(&gentlegrip_burn::device());
     if let Some(tensor) = gentlegrip_burn::first_non_finite(&vit) {
         return Err(VitError::Training(format!(
             "training left a non-finite weight in {tensor}"
@@ -270,23 +273,41 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn training_lowers_the_loss_and_bad_data_is_named() {
-        let arch = tiny();
-        let data = samples(16);
-        let s = Settings {
+    fn settings(backend: gentlegrip_burn::Backend) -> Settings {
+        Settings {
             epochs: 30,
             batch: 8,
             learning_rate: 3e-3,
             decay_per_epoch: 1.0,
             augment: false,
             seed: 1,
-        };
+            backend,
+        }
+    }
+
+    /// Train the tiny network on `backend`; the loss (on the CPU, where the
+    /// trained model comes back) falls by more than half.
+    fn training_lowers_the_loss_on(backend: gentlegrip_burn::Backend) {
+        let (arch, data) = (tiny(), samples(16));
         let untrained = Vit::new(&arch, &gentlegrip_burn::device()).unwrap();
         let before = loss(&untrained, &arch, &data).unwrap();
-        let vit = train(&arch, &data, &s, &|_, _, _| {}).unwrap();
+        let vit = train(&arch, &data, &settings(backend), &|_, _, _| {}).unwrap();
         let after = loss(&vit, &arch, &data).unwrap();
-        assert!(after < 0.5 * before, "loss {before} → {after}");
+        assert!(after < 0.5 * before, "{backend:?}: loss {before} → {after}");
+        // And the allocation-free forward reads the model it came back as.
+        let mut fwd = crate::VitForward::of(&vit);
+        let mut logits = [0.0f32; 2];
+        let mut chw = vec![0.0f32; data[0].rgb.len()];
+        crate::image::bytes_to_channel_major(&data[0].rgb, &mut chw);
+        fwd.forward(&chw, &mut logits).unwrap();
+        assert!(logits[0] > logits[1], "sample 0 is class 0: {logits:?}");
+    }
+
+    #[test]
+    fn training_lowers_the_loss_and_bad_data_is_named() {
+        training_lowers_the_loss_on(gentlegrip_burn::Backend::Cpu);
+        let (arch, data) = (tiny(), samples(16));
+        let s = settings(gentlegrip_burn::Backend::Cpu);
 
         let mut bad = data.clone();
         bad[3].label = 2;
@@ -302,5 +323,26 @@ mod tests {
             train(&arch, &data, &none, &|_, _, _| {}),
             Err(VitError::Training(_))
         ));
+    }
+
+    #[cfg(not(feature = "wgpu"))]
+    #[test]
+    fn the_gpu_backend_without_its_feature_is_a_named_error() {
+        let (arch, data) = (tiny(), samples(16));
+        let s = settings(gentlegrip_burn::Backend::Gpu);
+        let e = train(&arch, &data, &s, &|_, _, _| {}).unwrap_err();
+        assert!(e.to_string().contains("`wgpu` feature"), "{e}");
+    }
+
+    /// With the `wgpu` feature: the same training on the GPU (on a machine
+    /// without one, wgpu's software Vulkan, Mesa's lavapipe, serves; with
+    /// neither, the test says so and passes).
+    #[cfg(feature = "wgpu")]
+    #[test]
+    fn training_on_the_gpu_lowers_the_loss() {
+        match gentlegrip_burn::training_device_on(gentlegrip_burn::Backend::Gpu) {
+            Err(e) => eprintln!("skipped: {e}"),
+            Ok(_) => training_lowers_the_loss_on(gentlegrip_burn::Backend::Gpu),
+        }
     }
 }
