@@ -60,7 +60,8 @@ enum Command {
         /// Write the time series (one row per tick) to this CSV file.
         #[arg(long)]
         csv: Option<PathBuf>,
-        /// Draw forces and heights over time into this SVG file.
+        /// Draw forces and heights over time into this file: PNG when it ends
+        /// in `.png`, SVG otherwise.
         #[arg(long)]
         plot: Option<PathBuf>,
     },

@@ -466,6 +466,9 @@ fn deformable_com_experiment_reports_paper_001s_measures_and_figures() {
     ] {
         let svg = std::fs::read_to_string(dir.join(file)).unwrap();
         assert!(svg.starts_with("<svg"), "{file}");
+        // The same figure as PNG beside it.
+        let png = std::fs::read(dir.join(file.replace(".svg", ".png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{file}");
     }
     let bad = gentlegrip(&["experiment", "deformable-com", "--objects", "unicorn"]);
     assert!(!bad.status.success());
@@ -796,6 +799,16 @@ fn run_takes_object_catalog_scenario_and_plots() {
     );
     let doc = std::fs::read_to_string(&svg).unwrap();
     assert!(doc.starts_with("<svg") && doc.contains("finger 0 normal force"));
+    // A `.png` path gets a PNG.
+    let png = svg.with_extension("png");
+    let o = gentlegrip(&[
+        "run",
+        &preset("baseline-constant-force.toml"),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
 }
 
 #[test]

@@ -228,7 +228,7 @@ fn write_files(
     report: &Report,
     traces: &[(String, Vec<TraceRow>)],
 ) -> Result<Vec<PathBuf>> {
-    use crate::plot::{Panel, Series, svg};
+    use crate::plot::{Panel, Series, lines};
     let mut out = OutDir::create(dir)?;
     out.write_json("report.json", report)?;
     for (object, trace) in traces {
@@ -279,9 +279,9 @@ fn write_files(
                 ],
             },
         ];
-        out.write(
-            &format!("forces-{object}.svg"),
-            svg(
+        out.write_figure(
+            &format!("forces-{object}"),
+            &lines(
                 &format!("paper 004 §4.3: {object} pushed and shaken (biotac-lstm-pid, trial 0)"),
                 "time [s]",
                 &panels,

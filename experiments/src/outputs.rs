@@ -90,6 +90,14 @@ impl OutDir {
         Ok(())
     }
 
+    /// Write `figure` as `stem.svg` and `stem.png` in the folder.
+    pub fn write_figure(&mut self, stem: &str, figure: &crate::plot::Figure) -> Result<()> {
+        let encode =
+            |e: crate::plot::PlotError| ExperimentError::encode(format!("{stem}.svg/.png"), e);
+        self.write(&format!("{stem}.svg"), figure.svg().map_err(encode)?)?;
+        self.write(&format!("{stem}.png"), figure.png().map_err(encode)?)
+    }
+
     /// Write `value` as pretty JSON to the file `name` in the folder.
     pub fn write_json(&mut self, name: &str, value: &impl serde::Serialize) -> Result<()> {
         let text = serde_json::to_string_pretty(value)

@@ -226,11 +226,12 @@ pub fn write_csv(path: &Path, trace: &[TraceRow]) -> Result<()> {
     )?)
 }
 
-/// Draw forces and heights over time as an SVG file.
+/// Draw forces and heights over time into `path`: a PNG file when its name
+/// ends in `.png`, SVG otherwise.
 pub fn write_plot(path: &Path, title: &str, trace: &[TraceRow]) -> Result<()> {
-    use gentlegrip_experiments::plot::{Panel, Series, svg};
+    use gentlegrip_experiments::plot::{Panel, Series, lines};
     let pts = |f: fn(&TraceRow) -> f64| trace.iter().map(|r| (r.t_s, f(r))).collect::<Vec<_>>();
-    let doc = svg(
+    let figure = lines(
         title,
         "time [s]",
         &[
@@ -278,5 +279,13 @@ pub fn write_plot(path: &Path, title: &str, trace: &[TraceRow]) -> Result<()> {
             },
         ],
     );
-    std::fs::write(path, doc).with_context(|| format!("cannot write {}", path.display()))
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let bytes = if png {
+        figure.png()?
+    } else {
+        figure.svg()?.into_bytes()
+    };
+    std::fs::write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
 }

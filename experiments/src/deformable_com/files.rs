@@ -109,9 +109,9 @@ pub(super) fn write(
     )?;
     out.write_json("report.json", report)?;
     if let Some(trace) = fig5 {
-        out.write(
-            &format!("fig5-{FIG5_OBJECT}.svg"),
-            force_figure(
+        out.write_figure(
+            &format!("fig5-{FIG5_OBJECT}"),
+            &force_figure(
                 &format!("paper 001 Fig 5 reproduction: Algorithm 1 rotating {FIG5_OBJECT}"),
                 "finger A",
                 0,
@@ -121,9 +121,9 @@ pub(super) fn write(
     }
     for (label, trace) in heavy {
         let slug = label.to_lowercase().replace(' ', "");
-        out.write(
-            &format!("fig6-{}-{slug}.svg", FIG6.0),
-            force_figure(
+        out.write_figure(
+            &format!("fig6-{}-{slug}", FIG6.0),
+            &force_figure(
                 &format!(
                     "paper 001 Fig 6 reproduction: {label} on {} while rice is poured in",
                     FIG6.0
@@ -136,24 +136,29 @@ pub(super) fn write(
     }
     for (name, unit, pick) in [
         (
-            "fig7a-deformation-mm.svg",
+            "fig7a-deformation-mm",
             "max deformation [mm]",
             (|c: &CellStats| c.max_deformation_mm) as fn(&CellStats) -> f64,
         ),
         (
-            "fig7b-deformation-pct.svg",
+            "fig7b-deformation-pct",
             "max deformation [% of width]",
             |c: &CellStats| c.max_deformation_pct,
         ),
     ] {
-        out.write(name, deformation_figure(report, unit, pick))?;
+        out.write_figure(name, &deformation_figure(report, unit, pick))?;
     }
     Ok(out.into_files())
 }
 
 /// One finger's normal and tangential force, and the grasp rotation and mass, over a trial.
-pub fn force_figure(title: &str, finger_name: &str, finger: usize, trace: &[TraceRow]) -> String {
-    use crate::plot::{Panel, Series, svg};
+pub fn force_figure(
+    title: &str,
+    finger_name: &str,
+    finger: usize,
+    trace: &[TraceRow],
+) -> crate::plot::Figure {
+    use crate::plot::{Panel, Series, lines};
     let pts = |f: &dyn Fn(&TraceRow) -> f64| -> Vec<(f64, f64)> {
         trace.iter().map(|r| (r.t_s, f(r))).collect()
     };
@@ -197,11 +202,15 @@ pub fn force_figure(title: &str, finger_name: &str, finger: usize, trace: &[Trac
             ],
         },
     ];
-    svg(title, "time [s]", &panels)
+    lines(title, "time [s]", &panels)
 }
 
 /// Fig 7: mean maximum deformation per object, every strategy, both disturbances.
-fn deformation_figure(report: &Report, unit: &str, pick: fn(&CellStats) -> f64) -> String {
+fn deformation_figure(
+    report: &Report,
+    unit: &str,
+    pick: fn(&CellStats) -> f64,
+) -> crate::plot::Figure {
     use crate::plot::{BarGroup, bars};
     // Dark for pouring, light for rotation; red built-in, grey minimum force, blue Algorithm 1.
     const COLORS: [&str; 6] = [

@@ -294,7 +294,7 @@ fn write(dir: &Path, report: &Report) -> Result<Vec<PathBuf>> {
     let mut out = crate::outputs::OutDir::create(dir)?;
     out.write_json("report.json", report)?;
     out.write_csv("grasps.csv", report.grasps.iter().map(metrics::CsvRow::of))?;
-    out.write("fig-force-trace.svg", plots::trace(report))?;
-    out.write("fig-excess-force.svg", plots::excess(report))?;
+    out.write_figure("fig-force-trace", &plots::trace(report))?;
+    out.write_figure("fig-excess-force", &plots::excess(report))?;
     Ok(out.into_files())
 }

@@ -3,7 +3,7 @@
 
 use super::Report;
 use super::metrics::BeliefSample;
-use crate::plot::{BarGroup, Panel, Series, bars, svg};
+use crate::plot::{BarGroup, Figure, Panel, Series, bars, lines};
 
 const COLORS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
 
@@ -32,9 +32,9 @@ fn flat<'a>(name: &'a str, value: f64, trace: &[BeliefSample]) -> Series<'a> {
 }
 
 /// Force, E and m over time for the example instance, every approach.
-pub fn trace(r: &Report) -> String {
+pub fn trace(r: &Report) -> Figure {
     let Some(truth) = r.grasps.iter().find(|g| g.object == r.example_object) else {
-        return svg("no example instance", "time (s)", &[]);
+        return lines("no example instance", "time (s)", &[]);
     };
     let (mut force, mut modulus, mut mass) = (Vec::new(), Vec::new(), Vec::new());
     for (k, (approach, samples)) in r.example.iter().enumerate() {
@@ -50,7 +50,7 @@ pub fn trace(r: &Report) -> String {
         modulus.push(flat("true E", truth.true_elastic_modulus_pa / 1e6, samples));
         mass.push(flat("true m", truth.true_mass_kg * 1e3, samples));
     }
-    svg(
+    lines(
         &format!("{}: grip force and beliefs", r.example_object),
         "time (s)",
         &[
@@ -77,7 +77,7 @@ pub fn trace(r: &Report) -> String {
 const EDGES_N: [f64; 9] = [-1.0, 0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0];
 
 /// Share of grasps per excess-force bin, every approach.
-pub fn excess(r: &Report) -> String {
+pub fn excess(r: &Report) -> Figure {
     let labels: Vec<String> = (0..=EDGES_N.len())
         .map(|i| match i {
             0 => format!("< {}", EDGES_N[0]),

@@ -99,15 +99,15 @@ pub(super) fn write(
             .map(|(_, m, t)| (*m, t.as_slice()))
             .collect();
         if !traces.is_empty() {
-            out.write(&format!("fig9-{object}.svg"), fig9_svg(object, &traces))?;
+            out.write_figure(&format!("fig9-{object}"), &fig9_figure(object, &traces))?;
         }
     }
     Ok(out.into_files())
 }
 
 /// The paper's Fig 9 for one object: f̂_d, f_y and f_z over time, one panel per method.
-pub fn fig9_svg(object: &str, traces: &[(usize, &[TraceRow])]) -> String {
-    use crate::plot::{Panel, Series, svg};
+pub fn fig9_figure(object: &str, traces: &[(usize, &[TraceRow])]) -> crate::plot::Figure {
+    use crate::plot::{Panel, Series, lines};
     let titles: Vec<String> = traces
         .iter()
         .map(|(m, _)| format!("{} on {object}: fingertip forces (taxel mean)", METHODS[*m]))
@@ -142,7 +142,7 @@ pub fn fig9_svg(object: &str, traces: &[(usize, &[TraceRow])]) -> String {
             }
         })
         .collect();
-    svg(
+    lines(
         &format!("paper 000 Fig 9 reproduction: {object}"),
         "time [s]",
         &panels,

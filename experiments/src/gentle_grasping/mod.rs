@@ -22,7 +22,7 @@ pub mod ablations;
 mod files;
 mod text;
 
-pub use files::fig9_svg;
+pub use files::fig9_figure;
 pub use text::text;
 
 use crate::error::Result;

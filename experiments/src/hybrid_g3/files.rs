@@ -89,8 +89,8 @@ pub(super) fn write(dir: &Path, report: &Report, metrics: &[TrialMetrics]) -> Re
         }),
     )?;
     out.write_json("report.json", report)?;
-    out.write("success.svg", success_svg(report))?;
-    out.write("hold-force.svg", hold_force_svg(report))?;
+    out.write_figure("success", &success_figure(report))?;
+    out.write_figure("hold-force", &hold_force_figure(report))?;
     Ok(out.into_files())
 }
 
@@ -102,7 +102,7 @@ fn arm_series() -> Vec<(&'static str, &'static str)> {
 }
 
 /// Success rate per object and arm.
-pub fn success_svg(r: &Report) -> String {
+pub fn success_figure(r: &Report) -> crate::plot::Figure {
     let groups: Vec<BarGroup<'_>> = r
         .rows
         .iter()
@@ -122,7 +122,7 @@ pub fn success_svg(r: &Report) -> String {
 /// Mean true hold force per jaw of successful trials per object and arm
 /// (every arm: G3 (magnetic) commands taxel means, but its true jaw force is
 /// what is drawn), beside the least force that holds.
-pub fn hold_force_svg(r: &Report) -> String {
+pub fn hold_force_figure(r: &Report) -> crate::plot::Figure {
     let mut series = arm_series();
     series.push(("least force that holds", COLORS[5]));
     let groups: Vec<BarGroup<'_>> = r

@@ -36,7 +36,7 @@ use crate::error::Result;
 use crate::experiment::{Progress, ProgressFn};
 use crate::options::OptionValues;
 use crate::outputs::OutDir;
-use crate::plot::{Panel, Series as Line, svg};
+use crate::plot::{Figure, Panel, Series as Line};
 use gentlegrip_core::registry::ParamSpec;
 use gentlegrip_inversion::SmoothRamp;
 use gentlegrip_sindy::paper002;
@@ -376,7 +376,7 @@ pub fn run(opts: &Options, progress: &ProgressFn<'_>) -> Result<Report> {
         files: Vec::new(),
     };
     if let Some(mut o) = out {
-        o.write("tracking.svg", plot(&lines))?;
+        o.write_figure("tracking", &plot(&lines))?;
         o.write_json("report.json", &report)?;
         report.files = o.into_files();
     }
@@ -391,7 +391,7 @@ fn mode(feedforward: bool) -> &'static str {
     }
 }
 
-fn plot(lines: &[(String, Series)]) -> String {
+fn plot(lines: &[(String, Series)]) -> Figure {
     let panels: Vec<Panel<'_>> = lines
         .iter()
         .map(|(name, s)| {
@@ -431,7 +431,7 @@ fn plot(lines: &[(String, Series)]) -> String {
             }
         })
         .collect();
-    svg(
+    crate::plot::lines(
         "Paper 002 §3: tracking a slip reference (Figs 3.3 and 3.6)",
         "time since engagement, s",
         &panels,

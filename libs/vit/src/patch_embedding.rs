@@ -184,17 +184,54 @@ mod tests {
 
     /// The folded embedding equals LayerNorm over the five shifted copies
     /// then the linear map, computed the plain way, on a small patch.
-    #[test]
-    fn the_fold_equals_layer_norm_then_the_linear_map() {
-        let (p, c, dim, s) = (3, 2, 4, 6);
-        let features = 5 * p * p * c;
-        let val = |i: usize, m: usize, d: f32| ((i * m) % 23) as f32 / 23.0 - d;
+    /// Patch 3, 2 channels, width 4.
+    const P: usize = 3;
+    const C: usize = 2;
+    const DIM: usize = 4;
+
+    /// Deterministic values in [-d, 1 - d).
+    fn val(i: usize, m: usize, d: f32) -> f32 {
+        ((i * m) % 23) as f32 / 23.0 - d
+    }
+
+    /// A LayerNorm (γ, β) and linear map (W, b) of arbitrary values, and
+    /// their fold.
+    struct Fixture {
+        beta: Vec<f32>,
+        gamma: Vec<f32>,
+        w: Vec<f32>,
+        bias: Vec<f32>,
+        emb: PatchEmbedding,
+    }
+
+    fn fixture() -> Fixture {
+        let features = 5 * P * P * C;
         let gamma: Vec<f32> = (0..features).map(|i| 1.0 + val(i, 7, 0.5)).collect();
         let beta: Vec<f32> = (0..features).map(|i| val(i, 5, 0.5)).collect();
-        let w: Vec<f32> = (0..features * dim).map(|i| val(i, 11, 0.5)).collect();
-        let bias: Vec<f32> = (0..dim).map(|i| val(i, 3, 0.2)).collect();
+        let w: Vec<f32> = (0..features * DIM).map(|i| val(i, 11, 0.5)).collect();
+        let bias: Vec<f32> = (0..DIM).map(|i| val(i, 3, 0.2)).collect();
+        let emb = PatchEmbedding::fold(P, C, &gamma, &beta, &w, &bias);
+        Fixture {
+            beta,
+            gamma,
+            w,
+            bias,
+            emb,
+        }
+    }
+
+    #[test]
+    fn the_fold_equals_layer_norm_then_the_linear_map() {
+        let (p, c, dim, s) = (P, C, DIM, 6);
+        let features = 5 * p * p * c;
+        let Fixture {
+            gamma,
+            beta,
+            w,
+            bias,
+            emb,
+        } = fixture();
         let image: Vec<f32> = (0..c * s * s).map(|i| val(i, 13, 0.0)).collect();
-        let emb = PatchEmbedding::fold(p, c, &gamma, &beta, &w, &bias);
         for (gy, gx) in [(0, 0), (1, 0), (1, 1)] {
             // The plain way: the 5 p² c features, LayerNorm, W.
             let mut v = Vec::with_capacity(features);
@@ -249,14 +286,11 @@ mod tests {
     /// no cancellation error blown up by the scale.
     #[test]
     fn a_flat_patch_embeds_to_the_bias_and_beta_term() {
-        let (p, c, dim, s) = (3, 2, 4, 9);
-        let features = 5 * p * p * c;
-        let val = |i: usize, m: usize, d: f32| ((i * m) % 23) as f32 / 23.0 - d;
-        let gamma: Vec<f32> = (0..features).map(|i| 1.0 + val(i, 7, 0.5)).collect();
-        let beta: Vec<f32> = (0..features).map(|i| val(i, 5, 0.5)).collect();
-        let w: Vec<f32> = (0..features * dim).map(|i| val(i, 11, 0.5)).collect();
-        let bias: Vec<f32> = (0..dim).map(|i| val(i, 3, 0.2)).collect();
-        let emb = PatchEmbedding::fold(p, c, &gamma, &beta, &w, &bias);
+        let (c, dim, s) = (C, DIM, 9);
+        let features = 5 * P * P * C;
+        let Fixture {
+            beta, w, bias, emb, ..
+        } = fixture();
         let image = vec![0.3f32; c * s * s];
         let mut window = vec![0.0; emb.window()];
         // Patch (1, 1): its window and every shift stay inside the image.
